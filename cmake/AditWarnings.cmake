@@ -1,0 +1,54 @@
+# adit_set_warnings(<target>): the one warnings policy of every adit target.
+function(adit_set_warnings target)
+  target_compile_options(${target} PRIVATE
+    $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion -Wshadow
+      -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Wnull-dereference -Wdouble-promotion>)
+  if(ADIT_WARNINGS_AS_ERRORS)
+    target_compile_options(${target} PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Werror>)
+  endif()
+endfunction()
+
+# adit_library(<name> SOURCES ... DEPS ...): a static library with alias adit::<name>,
+# its folder's parent on the include path (so headers are included as "memory/grid.h").
+function(adit_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(adit_${name} STATIC ${ARG_SOURCES})
+  add_library(adit::${name} ALIAS adit_${name})
+  target_include_directories(adit_${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(adit_${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  adit_set_warnings(adit_${name})
+endfunction()
+
+# adit_test(<name> SOURCES ... DEPS ... [LABELS ...]): a GoogleTest executable registered
+# with ctest through gtest_discover_tests. Tests get ADIT_SHARED_DATA_DIR and the path of
+# the adit program in their environment.
+function(adit_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  adit_set_warnings(${name})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  gtest_discover_tests(${name}
+    DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}"
+      ENVIRONMENT "ADIT_SHARED_DATA_DIR=${ADIT_SHARED_DATA_DIR};ADIT_BIN=$<TARGET_FILE_DIR:${name}>/adit;ADIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+
+# adit_glob_library(<name> DEPS ...): library adit::<name> from every *.cpp in the current
+# folder (re-globbed at build time), so that parallel work on one folder never edits the
+# same CMake file. An empty folder gives an INTERFACE library.
+function(adit_glob_library name)
+  cmake_parse_arguments(ARG "" "" "DEPS;PRIVATE_DEPS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
+  if(sources)
+    adit_library(${name} SOURCES ${sources} DEPS ${ARG_DEPS} PRIVATE_DEPS ${ARG_PRIVATE_DEPS})
+  else()
+    add_library(adit_${name} INTERFACE)
+    add_library(adit::${name} ALIAS adit_${name})
+    target_include_directories(adit_${name} INTERFACE ${PROJECT_SOURCE_DIR})
+    target_link_libraries(adit_${name} INTERFACE ${ARG_DEPS})
+  endif()
+endfunction()

@@ -1,0 +1,1 @@
+# Cyclone DDS telemetry (filled by the telemetry issue).

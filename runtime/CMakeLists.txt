@@ -1,0 +1,2 @@
+# The executor: release thread, stage threads, deadline accounting, statistics.
+adit_glob_library(runtime DEPS adit::stages adit::platform_rt adit::memory)

@@ -1,0 +1,78 @@
+#pragma once
+// A* on the ESDF grid (paper Eq. 4-6): 26-connected in 3D, 8-connected in 2D, no corner
+// cutting (a move is legal only if every voxel of the box it spans is traversable, the
+// Moving AI rule). Per step: cost = step length (voxels) + f_dist of the voxel entered;
+// f = g + (1 + epsilon * w(n)) * h with Pohl's dynamic weighting w = 1 - depth/N for
+// depth <= N, else 0, N the estimated path length in steps (octile distance start-goal).
+// A voxel is traversable when its ESDF value is > robot_radius_m (so radius 0 = free).
+// With obstacle_weight 0 and epsilon 0 the result is an exact shortest path.
+#include <cstdint>
+#include <memory>
+
+#include "memory/expected.h"
+#include "memory/grid.h"
+#include "memory/path.h"
+
+namespace adit {
+
+struct AstarConfig {
+  GridShape max_shape{50, 50, 50};   // node arrays are sized from it at create()
+  double robot_radius_m = 0.175;     // voxels with ESDF <= this are not traversable
+  double epsilon = 0.0;              // Pohl's epsilon, >= 0
+  double obstacle_weight = 0.0;      // weight of f_dist, >= 0 (0 = pure shortest path)
+  double clearance_ref_m = 1.0;      // f_dist penalty grows as clearance falls below this
+  double goal_search_radius_m = 0.5; // a blocked goal moves to the nearest traversable voxel
+                                     // within this radius
+  uint32_t max_expansions = 0;       // node budget; 0 = no limit besides the grid
+};
+
+enum class AstarStatus : uint8_t {
+  kFound,         // a complete path to the goal
+  kGoalMoved,     // goal was blocked; a complete path to the nearest traversable voxel
+  kPartial,       // budget hit: path to the expanded node closest (by h) to the goal
+  kStartBlocked,  // start outside the grid or not traversable
+  kGoalBlocked,   // goal outside the grid, or blocked with no traversable voxel in radius
+  kNoPath,        // search space exhausted
+  kPathTooLong,   // the path does not fit the caller's buffer (count = 0)
+  kBadInput,      // shape too large, bad resolution
+};
+
+struct AstarBudget {
+  uint32_t max_expansions = 0;        // 0 = config's value
+  int64_t deadline_ns = 0;            // 0 = none; else stop when now_ns() >= deadline_ns
+  int64_t (*now_ns)() noexcept = nullptr;  // a clock supplied by the caller (stages own none)
+};
+
+struct AstarResult {
+  AstarStatus status = AstarStatus::kNoPath;
+  Index3 goal{};                 // the goal actually planned to (after a move)
+  double cost = 0.0;             // g of the last path voxel (voxel units, incl. f_dist)
+  double length = 0.0;           // geometric length of the path (voxel units)
+  uint32_t expansions = 0;
+};
+
+class AstarStage {
+ public:
+  // Validates the config (finite, non-negative, max_shape non-empty) and preallocates the
+  // node arrays and the open-list heap for max_shape.
+  static Expected<AstarStage> create(const AstarConfig& config);
+
+  // esdf_m: the ESDF of the frame (metres); resolution_m converts it to voxels.
+  // Writes the path (start first) into `path`. Thread-safety: not reentrant. No allocation.
+  AstarResult plan(GridView<const float> esdf_m, double resolution_m, Index3 start, Index3 goal,
+                   const AstarBudget& budget, PathView& path) noexcept;
+
+  const AstarConfig& config() const noexcept { return config_; }
+
+  AstarStage(AstarStage&&) noexcept;
+  AstarStage& operator=(AstarStage&&) noexcept;
+  ~AstarStage();
+
+ private:
+  struct Nodes;
+  AstarStage(const AstarConfig& config, std::unique_ptr<Nodes> nodes);
+  AstarConfig config_;
+  std::unique_ptr<Nodes> nodes_;
+};
+
+}  // namespace adit

@@ -1,0 +1,1 @@
+# DDS telemetry tests (filled by the telemetry issue).

@@ -1,0 +1,11 @@
+// Placeholder until the command is implemented.
+#include <cstdio>
+
+#include "tools/adit/commands.h"
+
+namespace adit::cli {
+int monitor_main(int /*argc*/, char** /*argv*/) {
+  std::fprintf(stderr, "adit: this command is not built yet\n");
+  return 2;
+}
+}  // namespace adit::cli

@@ -1,0 +1,12 @@
+#pragma once
+// The subcommands of the `adit` program. Each returns the process exit code:
+// 0 success, 1 the job ran but failed its own check, 2 bad input or usage.
+namespace adit::cli {
+
+int run_main(int argc, char** argv);         // adit run
+int esdt_main(int argc, char** argv);        // adit esdt IN OUT
+int plan_bench_main(int argc, char** argv);  // adit plan-bench MAP SCEN
+int endpoint_main(int argc, char** argv);    // adit endpoint SCANS
+int monitor_main(int argc, char** argv);     // adit monitor
+
+}  // namespace adit::cli

@@ -1,0 +1,56 @@
+// adit: the real-time local planner of Jung et al., "Robust Collision-free Lightweight
+// Aerial Autonomy for Unknown Area Exploration". See README.md for the commands.
+#include <cstdio>
+#include <cstring>
+
+#include "tools/adit/commands.h"
+
+namespace {
+
+void print_usage(std::FILE* out) {
+  std::fputs(
+      "usage: adit <command> [options]\n"
+      "\n"
+      "commands:\n"
+      "  run          fly the built-in mine world through the planner (the main job)\n"
+      "  esdt         signed Euclidean distance transform of a map: adit esdt IN OUT\n"
+      "  plan-bench   A* on a Moving AI benchmark: adit plan-bench MAP SCEN\n"
+      "  endpoint     end-point selection on a scan file: adit endpoint SCANS\n"
+      "  monitor      live view of the deadline telemetry over DDS\n"
+      "\n"
+      "adit <command> --help shows the options of a command.\n",
+      out);
+}
+
+struct Command {
+  const char* name;
+  int (*main)(int, char**);
+};
+
+constexpr Command kCommands[] = {
+    {"run", adit::cli::run_main},
+    {"esdt", adit::cli::esdt_main},
+    {"plan-bench", adit::cli::plan_bench_main},
+    {"endpoint", adit::cli::endpoint_main},
+    {"monitor", adit::cli::monitor_main},
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    print_usage(stderr);
+    return 2;
+  }
+  if (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0 ||
+      std::strcmp(argv[1], "help") == 0) {
+    print_usage(stdout);
+    return 0;
+  }
+  for (const Command& command : kCommands) {
+    if (std::strcmp(argv[1], command.name) == 0) return command.main(argc - 1, argv + 1);
+  }
+  std::fprintf(stderr, "adit: unknown command '%s'\n", argv[1]);
+  print_usage(stderr);
+  return 2;
+}
