@@ -47,7 +47,12 @@ class EndpointStage {
   static Expected<EndpointStage> create(const EndpointConfig& config);
 
   // dt_s: time since the previous step (for the filter). The filter state resets on the
-  // first step, after reset(), and when the previous step had no end-point.
+  // first step, after reset(), and when the previous step had no end-point (any status
+  // other than kOk). A reset step outputs filtered_m = raw_m; so does a step with a
+  // non-finite or negative dt_s, which restarts the filter from the raw point.
+  // Filter: filtered += alpha (raw - filtered), alpha = dt / (tau + dt); tau = 0: raw.
+  // kBadScan: count < samples, count > kMaxScanBeams, non-finite angle_min/increment.
+  // kBadPose: any non-finite position component or yaw.
   // Thread-safety: not reentrant (filter state). No allocation.
   EndpointResult step(const LaserScan& scan, const Pose& pose, double dt_s) noexcept;
 
