@@ -1,8 +1,122 @@
-// Placeholder; the scan file loader replaces this file.
 #include "platform/scan_file.h"
 
+#include <cerrno>
+#include <cfloat>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
 namespace adit {
-Expected<std::vector<ScanRecord>> load_scan_file(const std::string& path) {
-  return make_error(path + ": scan loader not built yet");
+namespace {
+
+// Splits a line on spaces and tabs; '#' starts a comment that runs to the end of the line.
+std::vector<std::string> tokens_of(const std::string& line) {
+  std::vector<std::string> tokens;
+  std::size_t i = 0;
+  const std::size_t end = line.find('#');
+  const std::size_t n = end == std::string::npos ? line.size() : end;
+  while (i < n) {
+    while (i < n && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
+    const std::size_t start = i;
+    while (i < n && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
+    if (i > start) tokens.push_back(line.substr(start, i - start));
+  }
+  return tokens;
 }
+
+// A whole token as a double; strtod accepts "inf", "nan", "-inf" (any case).
+bool parse_double(const std::string& token, double* out) {
+  if (token.empty()) return false;
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(token.c_str(), &end);
+  if (end != token.c_str() + token.size()) return false;
+  // Overflow to +-HUGE_VAL from a finite literal is an error, not a silent inf.
+  if (errno == ERANGE && std::isinf(v)) return false;
+  *out = v;
+  return true;
+}
+
+bool parse_count(const std::string& token, unsigned long* out) {
+  if (token.empty() || token[0] == '-' || token[0] == '+') return false;
+  for (char c : token) {
+    if (c < '0' || c > '9') return false;
+  }
+  if (token.size() > 9) {  // far above kMaxScanBeams; avoids overflow
+    *out = static_cast<unsigned long>(kMaxScanBeams) + 1;
+    return true;
+  }
+  *out = std::strtoul(token.c_str(), nullptr, 10);
+  return true;
+}
+
+}  // namespace
+
+Expected<std::vector<ScanRecord>> load_scan_file(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return make_error(path + ": cannot open scan file");
+  std::vector<ScanRecord> records;
+  std::string line;
+  int line_no = 0;
+  const char* const pose_fields[5] = {"x", "y", "yaw", "angle_min", "angle_increment"};
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::vector<std::string> tokens = tokens_of(line);
+    if (tokens.empty()) continue;
+    const std::string where = path + ":" + std::to_string(line_no) + ": ";
+    double head[5] = {0, 0, 0, 0, 0};
+    for (std::size_t f = 0; f < 5; ++f) {
+      if (f >= tokens.size()) {
+        return make_error(where + "field " + pose_fields[f] + ": missing (a line is `x y yaw " +
+                          "angle_min angle_increment n r_0 ... r_{n-1}`)");
+      }
+      if (!parse_double(tokens[f], &head[f])) {
+        return make_error(where + "field " + pose_fields[f] + ": not a number: '" + tokens[f] + "'");
+      }
+      if (!std::isfinite(head[f])) {
+        return make_error(where + "field " + pose_fields[f] + ": must be finite, got '" +
+                          tokens[f] + "'");
+      }
+    }
+    if (tokens.size() < 6) return make_error(where + "field n: missing");
+    unsigned long n = 0;
+    if (!parse_count(tokens[5], &n)) {
+      return make_error(where + "field n: not a non-negative integer: '" + tokens[5] + "'");
+    }
+    if (n > kMaxScanBeams) {
+      return make_error(where + "field n: " + tokens[5] + " beams is more than the maximum " +
+                        std::to_string(kMaxScanBeams));
+    }
+    const std::size_t have = tokens.size() - 6;
+    if (have != n) {
+      return make_error(where + "field n: says " + std::to_string(n) + " ranges but the line has " +
+                        std::to_string(have) + (have < n ? " (too few)" : " (too many)"));
+    }
+    ScanRecord record;
+    record.line = line_no;
+    record.pose.position_m = Eigen::Vector3d(head[0], head[1], 0.0);
+    record.pose.yaw_rad = head[2];
+    record.scan.angle_min_rad = head[3];
+    record.scan.angle_increment_rad = head[4];
+    record.scan.count = static_cast<uint32_t>(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::string& token = tokens[6 + i];
+      double r = 0.0;
+      if (!parse_double(token, &r)) {
+        return make_error(where + "field r_" + std::to_string(i) + ": not a number: '" + token + "'");
+      }
+      if (std::isfinite(r) && std::fabs(r) > static_cast<double>(FLT_MAX)) {
+        return make_error(where + "field r_" + std::to_string(i) + ": out of float range: '" +
+                          token + "'");
+      }
+      record.scan.ranges_m[i] = static_cast<float>(r);
+    }
+    records.push_back(record);
+  }
+  if (in.bad()) return make_error(path + ": read error");
+  return records;
+}
+
 }  // namespace adit

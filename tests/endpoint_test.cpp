@@ -2,13 +2,18 @@
 // random scans against an independent reference, the low-pass filter and bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <string>
 #include <limits>
 #include <memory>
 #include <random>
 #include <vector>
 
 #include "stages/endpoint.h"
+#include "tests/tests_support/test_support.h"
 
 namespace adit {
 namespace {
@@ -506,6 +511,89 @@ TEST(EndpointBadInput, BadPoses) {
       EXPECT_EQ(r.sample_index, -1);
     }
   }
+}
+
+// --- The `adit endpoint` command ---
+
+class EndpointCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    bin_ = test::adit_binary();
+    if (bin_.empty()) GTEST_SKIP() << "ADIT_BIN is not set (run through ctest)";
+    dir_ = test::make_temp_dir();
+  }
+  void TearDown() override {
+    if (!dir_.empty()) (void)test::run_command("rm -rf '" + dir_ + "'");
+  }
+  std::string write(const std::string& text) {
+    const std::string path = dir_ + "/scans.txt";
+    std::ofstream(path) << text;
+    return path;
+  }
+  test::CommandResult run(const std::string& args) {
+    return test::run_command("'" + bin_ + "' endpoint " + args + " 2>&1");
+  }
+  std::string bin_, dir_;
+};
+
+// One scan line of the paper's scanner with every beam `value`.
+std::string scan_line(double x, double y, double yaw, const char* value) {
+  char head[200];
+  std::snprintf(head, sizeof head, "%.17g %.17g %.17g %.17g %.17g 1440", x, y, yaw, -120.0 * kDeg,
+                240.0 / 1440.0 * kDeg);
+  std::string line = head;
+  for (int i = 0; i < 1440; ++i) line += std::string(" ") + value;
+  return line + "\n";
+}
+
+TEST_F(EndpointCommand, PrintsKAndPointNoneAndBad) {
+  const std::string path = write("# two open scans, a blocked one, a short one\n" +
+                                 scan_line(0, 0, 0, "inf") + scan_line(1, 0, 0, "inf") +
+                                 scan_line(0, 0, 0, "1") + "0 0 0 0 0.1 3 inf inf inf\n");
+  // Sample 47 is beam 1410 at +115 degrees; l = 5 m for no return.
+  const double a = 115.0 * kDeg;
+  char expected[400];
+  std::snprintf(expected, sizeof expected, "47 %.6f %.6f\n47 %.6f %.6f\nnone\nbad\n",
+                5.0 * std::cos(a), 5.0 * std::sin(a), 1.0 + 5.0 * std::cos(a), 5.0 * std::sin(a));
+  test::CommandResult r = run("'" + path + "' --lpf off");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output, expected);
+  // Filter on (tau 0.2 s, dt 0.1 s: alpha = 1/3): the second point moves a third of the way.
+  std::snprintf(expected, sizeof expected, "47 %.6f %.6f\n47 %.6f %.6f\nnone\nbad\n",
+                5.0 * std::cos(a), 5.0 * std::sin(a), 1.0 / 3.0 + 5.0 * std::cos(a),
+                5.0 * std::sin(a));
+  r = run("'" + path + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.output, expected);
+  r = run("'" + path + "' --lpf 0.4 --dt 0.4");  // alpha = 1/2
+  std::snprintf(expected, sizeof expected, "47 %.6f %.6f\n", 0.5 + 5.0 * std::cos(a), 5.0 * std::sin(a));
+  EXPECT_NE(r.output.find(expected), std::string::npos) << r.output;
+  r = run("'" + path + "' --lpf off --horizon 3 --samples 4");  // sample 3 = beam 1080, +60 deg
+  std::snprintf(expected, sizeof expected, "3 %.6f %.6f\n", 3.0 * std::cos(60.0 * kDeg),
+                3.0 * std::sin(60.0 * kDeg));
+  EXPECT_EQ(r.output.substr(0, r.output.find('\n') + 1), expected);
+}
+
+TEST_F(EndpointCommand, BadInputIsOneLineAndExitTwo) {
+  const std::string bad = write(scan_line(0, 0, 0, "inf") + "0 0 0 0 0.1 2 1\n");
+  test::CommandResult r = run("'" + bad + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.output.rfind("adit endpoint: " + bad + ":2: field n:", 0), 0u) << r.output;
+  EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
+  r = run("'" + dir_ + "/missing.txt'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("missing.txt"), std::string::npos);
+  const std::string ok = write(scan_line(0, 0, 0, "inf"));
+  for (const char* args : {"", " --lpf", " --lpf -1", " --lpf x", " --samples 0", " --samples 2.5",
+                           " --horizon 0.5", " --max-range 2", " --dt -1", " --bogus"}) {
+    const std::string cmd = std::string(args).empty() ? std::string() : "'" + ok + "'" + args;
+    r = run(cmd);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.output;
+    EXPECT_EQ(r.output.rfind("adit endpoint: ", 0), 0u) << args << ": " << r.output;
+  }
+  r = run("--help");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find("usage: adit endpoint SCANS"), std::string::npos);
 }
 
 }  // namespace
