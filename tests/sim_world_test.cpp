@@ -1,0 +1,236 @@
+// World queries and the procedural mine generator: determinism, required features,
+// widths and heights in range, a flyable route.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <queue>
+
+#include "tools/sim/mine_world.h"
+#include "tools/sim/world.h"
+
+namespace adit::sim {
+namespace {
+
+TEST(SimWorld, CreateRejectsBadInput) {
+  EXPECT_FALSE(World::create({0, 0}, 0, 10, 0.05));
+  EXPECT_FALSE(World::create({0, 0}, 10, 10, 0.0));
+  EXPECT_FALSE(World::create({0, 0}, 10, 10, std::nan("")));
+  EXPECT_FALSE(World::create({std::nan(""), 0}, 10, 10, 0.05));
+  EXPECT_TRUE(World::create({0, 0}, 10, 10, 0.05));
+}
+
+TEST(SimWorld, QueriesFollowCellAndBand) {
+  auto w = World::create({-1.0, 2.0}, 20, 10, 0.1);
+  ASSERT_TRUE(w);
+  EXPECT_TRUE(w->is_occupied(-0.95, 2.05, 0.5));  // all rock at first
+  ASSERT_TRUE(w->set_free(3, 4, 0.5F, 2.0F));
+  // Cell (3, 4) covers x in [-0.7, -0.6), y in [2.4, 2.5).
+  EXPECT_FALSE(w->is_occupied(-0.65, 2.45, 0.5));
+  EXPECT_FALSE(w->is_occupied(-0.65, 2.45, 1.99));
+  EXPECT_TRUE(w->is_occupied(-0.65, 2.45, 0.49));  // below the floor
+  EXPECT_TRUE(w->is_occupied(-0.65, 2.45, 2.0));   // at the ceiling
+  EXPECT_TRUE(w->is_occupied(-0.55, 2.45, 1.0));   // neighbour cell
+  EXPECT_TRUE(w->is_occupied(-5.0, 2.45, 1.0));    // outside
+  EXPECT_TRUE(w->is_occupied(std::nan(""), 2.45, 1.0));
+  EXPECT_EQ(w->grid().shape, (GridShape{20, 10, 1}));
+  EXPECT_EQ(w->grid().at({3, 4, 0}), kCellFree);
+  EXPECT_EQ(w->grid().at({4, 4, 0}), kCellRock);
+  EXPECT_FALSE(w->set_free(3, 4, 1.0F, 1.0F));  // empty band
+  EXPECT_FALSE(w->set_free(30, 4, 0.0F, 1.0F)); // outside
+  EXPECT_TRUE(w->set_rock(3, 4));
+  EXPECT_TRUE(w->is_occupied(-0.65, 2.45, 1.0));
+  EXPECT_EQ(w->free_cells(), 0U);
+}
+
+TEST(SimWorld, PaletteFullIsAnErrorNotAWrap) {
+  auto w = World::create({0, 0}, 300, 1, 0.1);
+  ASSERT_TRUE(w);
+  for (int32_t i = 0; i < 255; ++i) ASSERT_TRUE(w->set_free(i, 0, 0.0F, 1.0F + 0.01F * static_cast<float>(i)));
+  EXPECT_FALSE(w->set_free(255, 0, 0.0F, 9.0F));
+  EXPECT_TRUE(w->set_free(256, 0, 0.0F, 1.0F));  // an existing band is fine
+}
+
+bool same_world(const World& a, const World& b) {
+  if (a.nx() != b.nx() || a.ny() != b.ny() || a.origin_m() != b.origin_m()) return false;
+  const std::size_t n = a.grid().size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (a.grid()[i] != b.grid()[i]) return false;
+    if (a.grid()[i] == kCellFree) {
+      const Band& x = a.palette()[a.band_indices()[i]];
+      const Band& y = b.palette()[b.band_indices()[i]];
+      if (x.floor_m != y.floor_m || x.ceiling_m != y.ceiling_m) return false;
+    }
+  }
+  return true;
+}
+
+TEST(SimMineWorld, DeterministicForASeed) {
+  MineWorldConfig c;
+  c.seed = 7;
+  auto a = build_mine_world(c);
+  auto b = build_mine_world(c);
+  ASSERT_TRUE(a && b);
+  EXPECT_TRUE(same_world(a->world, b->world));
+  c.seed = 8;
+  auto d = build_mine_world(c);
+  ASSERT_TRUE(d);
+  EXPECT_FALSE(same_world(a->world, d->world));
+}
+
+TEST(SimMineWorld, RejectsBadConfig) {
+  MineWorldConfig c;
+  c.min_width_m = 5.0;  // > max_width_m
+  auto r = build_mine_world(c);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("max_width_m"), std::string::npos);
+  c = {};
+  c.total_length_m = 10.0;
+  EXPECT_FALSE(build_mine_world(c));
+  c = {};
+  c.resolution_m = -1.0;
+  EXPECT_FALSE(build_mine_world(c));
+}
+
+bool walk_free(const World& w, Eigen::Vector2d from, Eigen::Vector2d dir, double length, double z) {
+  for (double s = 0.0; s <= length; s += 0.02) {
+    const Eigen::Vector2d p = from + s * dir;
+    if (w.is_occupied(p.x(), p.y(), z)) return false;
+  }
+  return true;
+}
+
+// Directions of every tunnel segment leaving point p.
+std::vector<Eigen::Vector2d> branches_at(const MineWorld& m, Eigen::Vector2d p) {
+  std::vector<Eigen::Vector2d> dirs;
+  for (const Tunnel& t : m.tunnels) {
+    const auto& c = t.centreline_m;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      if ((c[i] - p).norm() > 1e-6) continue;
+      if (i > 0) dirs.push_back((c[i - 1] - p).normalized());
+      if (i + 1 < c.size()) dirs.push_back((c[i + 1] - p).normalized());
+    }
+  }
+  return dirs;
+}
+
+void check_mine(const MineWorld& m, const MineWorldConfig& c, std::size_t min_junctions) {
+  const World& w = m.world;
+  // Widths and heights, per segment and in the ground truth's bands.
+  for (const Tunnel& t : m.tunnels) {
+    ASSERT_EQ(t.width_m.size() + 1, t.centreline_m.size());
+    for (double x : t.width_m) {
+      EXPECT_GE(x, c.min_width_m);
+      EXPECT_LE(x, c.max_width_m);
+    }
+    for (double h : t.height_m) {
+      EXPECT_GE(h, c.min_height_m);
+      EXPECT_LE(h, c.max_height_m);
+    }
+  }
+  for (std::size_t b = 1; b < w.palette().size(); ++b) {
+    EXPECT_EQ(w.palette()[b].floor_m, 0.0F);
+    EXPECT_GE(w.palette()[b].ceiling_m, static_cast<float>(c.min_height_m));
+    EXPECT_LE(w.palette()[b].ceiling_m, static_cast<float>(c.max_height_m) + 1e-6F);
+  }
+  // Four-way junctions: four branches, pairwise apart, each free for 4 m at 0.5 m height.
+  ASSERT_GE(m.features.four_way_junctions_m.size(), min_junctions);
+  for (const Eigen::Vector2d& j : m.features.four_way_junctions_m) {
+    const auto dirs = branches_at(m, j);
+    ASSERT_EQ(dirs.size(), 4U);
+    for (std::size_t a = 0; a < 4; ++a) {
+      EXPECT_TRUE(walk_free(w, j, dirs[a], 4.0, 0.5)) << "junction " << j.transpose();
+      for (std::size_t b = a + 1; b < 4; ++b) EXPECT_LT(dirs[a].dot(dirs[b]), std::cos(0.8));
+    }
+  }
+  // Dead ends: free at the end, rock within half the widest tunnel ahead, free behind.
+  ASSERT_GE(m.features.dead_ends_m.size(), 2U);
+  for (std::size_t i = 0; i < m.features.dead_ends_m.size(); ++i) {
+    const Eigen::Vector2d p = m.features.dead_ends_m[i];
+    const Eigen::Vector2d d = m.features.dead_end_dirs[i];
+    EXPECT_FALSE(w.is_occupied(p.x(), p.y(), 0.5));
+    EXPECT_FALSE(walk_free(w, p, d, 0.5 * c.max_width_m + 0.1, 0.5)) << "dead end " << p.transpose();
+    EXPECT_TRUE(walk_free(w, p, -d, 3.0, 0.5));
+  }
+  EXPECT_GE(m.features.bends_m.size(), 1U);
+  // The route flies inside the tunnel band all the way, starting at the world's start.
+  ASSERT_GE(m.route_m.size(), 2U);
+  EXPECT_EQ(m.route_m.front(), w.start().position_m);
+  for (std::size_t i = 1; i < m.route_m.size(); ++i) {
+    const Eigen::Vector3d a = m.route_m[i - 1];
+    const Eigen::Vector3d b = m.route_m[i];
+    for (double u = 0.0; u <= 1.0; u += 0.001) {
+      const Eigen::Vector3d p = a + u * (b - a);
+      ASSERT_FALSE(w.is_occupied(p.x(), p.y(), p.z())) << p.transpose();
+      ASSERT_GE(p.z(), 0.4);
+    }
+  }
+}
+
+TEST(SimMineWorld, SmallWorldHasJunctionDeadEndBendAndRoute) {
+  for (uint64_t seed : {1ULL, 2ULL, 3ULL, 42ULL}) {
+    MineWorldConfig c;
+    c.seed = seed;
+    auto m = build_mine_world(c);
+    ASSERT_TRUE(m) << m.error().message;
+    SCOPED_TRACE(seed);
+    check_mine(*m, c, 1);
+    EXPECT_GE(m->route_length_m, 120.0);
+    EXPECT_LE(m->route_length_m, 200.0);
+  }
+}
+
+TEST(SimMineWorld, TotalLengthScalesTheLayout) {
+  MineWorldConfig c;
+  c.total_length_m = 300.0;
+  auto m = build_mine_world(c);
+  ASSERT_TRUE(m);
+  EXPECT_NEAR(m->total_length_m, 300.0, 1e-6);
+}
+
+TEST(SimMineWorld, SubtWorldHasEveryFeature) {
+  MineWorldConfig c;
+  c.kind = MineKind::kSubt;
+  c.seed = 3;
+  auto m = build_mine_world(c);
+  ASSERT_TRUE(m) << m.error().message;
+  const World& w = m->world;
+  check_mine(*m, c, 3);
+  EXPECT_NEAR(m->total_length_m, 800.0, 1e-6);
+  EXPECT_GE(m->features.dead_ends_m.size(), 5U);
+  EXPECT_GE(m->features.bends_m.size(), 3U);
+  ASSERT_EQ(m->features.pillars_m.size(), 4U);
+  for (const auto& p : m->features.pillars_m) EXPECT_TRUE(w.is_occupied(p.x(), p.y(), 0.5));
+  ASSERT_EQ(m->features.blocked_plugs_m.size(), 1U);
+  // The plug is rock, and the pocket behind it is not reachable from the start.
+  const Eigen::Vector2d plug = m->features.blocked_plugs_m[0];
+  EXPECT_TRUE(w.is_occupied(plug.x(), plug.y(), 0.5));
+  const Tunnel& pocket = m->tunnels.back();
+  const Eigen::Vector2d in_pocket = pocket.centreline_m[1];
+  ASSERT_FALSE(w.is_occupied(in_pocket.x(), in_pocket.y(), 0.5));
+  std::vector<uint8_t> seen(w.grid().size(), 0);
+  std::queue<std::pair<int32_t, int32_t>> q;
+  const auto sx = w.cell_x(w.start().position_m.x());
+  const auto sy = w.cell_y(w.start().position_m.y());
+  q.emplace(sx, sy);
+  seen[static_cast<std::size_t>(sy * w.nx() + sx)] = 1;
+  while (!q.empty()) {
+    auto [x, y] = q.front();
+    q.pop();
+    const int32_t nb[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+    for (const auto& d : nb) {
+      const int32_t ax = x + d[0];
+      const int32_t ay = y + d[1];
+      if (!w.cell_free(ax, ay)) continue;
+      auto& s = seen[static_cast<std::size_t>(ay * w.nx() + ax)];
+      if (s) continue;
+      s = 1;
+      q.emplace(ax, ay);
+    }
+  }
+  EXPECT_EQ(seen[static_cast<std::size_t>(w.cell_y(in_pocket.y()) * w.nx() + w.cell_x(in_pocket.x()))], 0);
+  const Eigen::Vector2d end = m->route_m.back().head<2>();
+  EXPECT_EQ(seen[static_cast<std::size_t>(w.cell_y(end.y()) * w.nx() + w.cell_x(end.x()))], 1);
+}
+
+}  // namespace
+}  // namespace adit::sim
