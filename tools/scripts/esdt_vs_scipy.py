@@ -1,0 +1,133 @@
+#!/usr/bin/python3
+"""Times adit's signed EDT against scipy.ndimage.distance_transform_edt on the same frames.
+
+Usage: /usr/bin/python3 tools/scripts/esdt_vs_scipy.py --adit build/release/bin/adit [--sizes 50 100]
+
+Each frame is a 5 m cube around a vehicle in a horizontal tunnel with a side branch, rock
+everywhere else (the same frame as bench/esdt_bench.cpp's BM_Esdt/N), saved as a uint8 .npy
+(0 free, 100 occupied) with N^3 voxels at 5/N m. scipy's signed transform is computed the way
+adit defines it: edt(free) on free voxels, minus edt(occupied) on occupied voxels, with
+sampling = resolution. Both timings are medians over --repeat runs of the transform alone
+(adit's `--repeat` line times threshold + signed EDT, no file I/O). The outputs are compared
+once (max abs difference, metres). Exit code 0 when every size ran and agreed, 1 otherwise.
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+from scipy import ndimage
+
+FRAME_SIZE_M = 5.0
+
+
+def tunnel_frame(n):
+    """uint8 (n, n, n) in (z, y, x) C order: 0 free, 100 occupied. Keep in step with the bench."""
+    res = FRAME_SIZE_M / n
+    c = (np.arange(n) + 0.5) * res - FRAME_SIZE_M / 2
+    z, y, x = np.meshgrid(c, c, c, indexing="ij")
+    in_height = (z > -0.8) & (z < 1.2)
+    tunnel = (y > -1.0) & (y < 1.4)
+    branch = (x > 0.4) & (x < 2.4) & (y > 0.2)
+    free = in_height & (tunnel | branch)
+    return np.where(free, 0, 100).astype(np.uint8)
+
+
+def scipy_signed(frame, res):
+    occupied = frame > 70
+    free = ~occupied
+    to_occupied = ndimage.distance_transform_edt(free, sampling=res)
+    to_free = ndimage.distance_transform_edt(occupied, sampling=res)
+    return np.where(occupied, -to_free, to_occupied)
+
+
+def time_scipy(frame, res, repeat):
+    times = []
+    out = None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        out = scipy_signed(frame, res)
+        times.append((time.perf_counter() - t0) * 1e3)
+    return float(np.median(times)), out
+
+
+def run_adit(adit, path_in, path_out, res, repeat):
+    """Returns (median_ms, error message or None)."""
+    cmd = [adit, "esdt", path_in, path_out, "--resolution", repr(res), "--repeat", str(repeat)]
+    try:
+        proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    except (OSError, subprocess.TimeoutExpired) as e:
+        return None, f"adit esdt failed to run: {e}"
+    if proc.returncode != 0:
+        msg = (proc.stderr.strip() or proc.stdout.strip()).splitlines()
+        return None, f"adit esdt failed (exit {proc.returncode}): {msg[-1] if msg else ''}"
+    for line in proc.stdout.splitlines():
+        line = line.strip()
+        if line.startswith("{"):
+            try:
+                return float(json.loads(line)["median_ms"]), None
+            except (ValueError, KeyError) as e:
+                return None, f"adit esdt printed a bad JSON line {line!r}: {e}"
+    return None, f"adit esdt printed no JSON line with median_ms: {proc.stdout.strip()!r}"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--adit", required=True, help="path of the adit program")
+    ap.add_argument("--sizes", type=int, nargs="+", default=[50, 100], help="frame edge in voxels")
+    ap.add_argument("--repeat", type=int, default=11, help="runs per timing (median)")
+    args = ap.parse_args()
+    if args.repeat < 1:
+        ap.error(f"--repeat must be >= 1, got {args.repeat}")
+    if any(n < 1 for n in args.sizes):
+        ap.error(f"--sizes must be >= 1, got {args.sizes}")
+    if not os.access(args.adit, os.X_OK):
+        print(f"esdt_vs_scipy: --adit {args.adit}: not an executable file", file=sys.stderr)
+        return 2
+
+    ok = True
+    rows = []
+    with tempfile.TemporaryDirectory(prefix="esdt_vs_scipy_") as tmp:
+        for n in args.sizes:
+            res = FRAME_SIZE_M / n
+            frame = tunnel_frame(n)
+            path_in = os.path.join(tmp, f"tunnel_{n}.npy")
+            path_out = os.path.join(tmp, f"esdf_{n}.npy")
+            np.save(path_in, frame)
+            scipy_ms, reference = time_scipy(frame, res, args.repeat)
+            adit_ms, err = run_adit(args.adit, path_in, path_out, res, args.repeat)
+            diff = None
+            if err is None:
+                try:
+                    got = np.load(path_out)
+                except (OSError, ValueError) as e:
+                    err = f"cannot read adit's output {path_out}: {e}"
+                else:
+                    if got.shape != reference.shape:
+                        err = f"adit's output shape {got.shape} != input shape {reference.shape}"
+                    else:
+                        diff = float(np.max(np.abs(got.astype(np.float64) - reference)))
+            if err is not None:
+                print(f"size {n}: {err}", file=sys.stderr)
+                ok = False
+            elif diff > 1e-5 * FRAME_SIZE_M:
+                print(f"size {n}: outputs disagree, max abs diff {diff:.3g} m", file=sys.stderr)
+                ok = False
+            rows.append((n, frame.size, float(np.mean(frame > 70)), scipy_ms, adit_ms, diff))
+
+    print(f"{'size':>6} {'voxels':>9} {'occ':>5} {'scipy ms':>10} {'adit ms':>9} {'ratio':>7} "
+          f"{'max|diff| m':>12}")
+    for n, voxels, occ, scipy_ms, adit_ms, diff in rows:
+        adit_text = f"{adit_ms:9.3f}" if adit_ms is not None else f"{'failed':>9}"
+        ratio_text = f"{scipy_ms / adit_ms:6.1f}x" if adit_ms else f"{'-':>7}"
+        diff_text = f"{diff:12.3g}" if diff is not None else f"{'-':>12}"
+        print(f"{n:>6} {voxels:>9} {occ:5.2f} {scipy_ms:10.2f} {adit_text} {ratio_text} {diff_text}")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
