@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
+#include <cstdlib>
+#include <new>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -14,6 +17,23 @@
 
 #include "stages/endpoint.h"
 #include "tests/tests_support/test_support.h"
+
+// Counts heap allocations so that a test can prove the step allocates nothing.
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+// GCC 12 flags malloc/free in replaced operators as mismatched once they are inlined into
+// callers; the pair is matched here by construction.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t size) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
 
 namespace adit {
 namespace {
@@ -449,6 +469,28 @@ TEST(EndpointFilter, ResetsOnResetCallAndAfterNoEndPoint) {
   EXPECT_GT((r.filtered_m - r.raw_m).norm(), 0.5);
   r = stage.step(*open, pose_at(41, 0, 0), 0.0);  // dt 0: the filter holds
   EXPECT_TRUE(std::isfinite(r.filtered_m.x()));
+}
+
+TEST(EndpointRealTime, StepAllocatesNothing) {
+  EndpointConfig config;
+  auto stage = make_stage(config);
+  auto open = scan_world(four_way_junction(), 2.0, 0.0, 0.0);
+  auto blocked = uniform_scan(1440, 1.0F);
+  LaserScan bad;
+  const long before = g_allocations.load();
+  double sum = 0.0;
+  for (int i = 0; i < 1000; ++i) {
+    const Pose pose = pose_at(i * 0.01, 0.0, 0.0);
+    sum += stage.step(*open, pose, 0.1).filtered_m.x();
+    sum += static_cast<double>(stage.step(*blocked, pose, 0.1).sample_index);
+    sum += static_cast<double>(stage.step(bad, pose, 0.1).sample_index);
+  }
+  const long after = g_allocations.load();
+  EXPECT_EQ(after - before, 0);
+  EXPECT_TRUE(std::isfinite(sum));
+  // The counter works: a vector allocates.
+  std::vector<int> v(10);
+  EXPECT_GT(g_allocations.load(), after);
 }
 
 // --- Bad input ---
