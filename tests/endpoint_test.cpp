@@ -1,6 +1,7 @@
 // End-point stage (paper Eq. 1-2): the paper's three tunnel shapes on ray-cast scans,
 // random scans against an independent reference, the low-pass filter and bad input.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -561,7 +562,17 @@ class EndpointCommand : public ::testing::Test {
  protected:
   void SetUp() override {
     bin_ = test::adit_binary();
-    if (bin_.empty()) GTEST_SKIP() << "ADIT_BIN is not set (run through ctest)";
+    if (bin_.empty()) {
+      // The adit program is built next to the test executables (bin/).
+      char self[4096] = {};
+      const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+      if (n > 0) {
+        std::string dir(self, static_cast<std::size_t>(n));
+        dir = dir.substr(0, dir.rfind('/'));
+        if (access((dir + "/adit").c_str(), X_OK) == 0) bin_ = dir + "/adit";
+      }
+    }
+    if (bin_.empty()) GTEST_SKIP() << "adit program not found (ADIT_BIN unset, not next to the test)";
     dir_ = test::make_temp_dir();
   }
   void TearDown() override {
