@@ -1,0 +1,237 @@
+// Occupancy mapping from scans against an independent ray march on small worlds: cells
+// seen free become < 50, walls hit become > 50, unseen stay 255; Cartographer's update
+// and clamp values; the local frame cut from the map; bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <set>
+
+#include "memory/grid.h"
+#include "tools/sim/occupancy_mapper.h"
+#include "tools/sim/scanner.h"
+#include "tools/sim/world.h"
+
+namespace adit::sim {
+namespace {
+
+World room_world(uint32_t seed) {
+  // 6 m x 6 m room (0.05 m cells) with random pillars; the map covers the same area.
+  auto w = World::create({0.0, 0.0}, 120, 120, 0.05);
+  for (int32_t y = 2; y < 118; ++y)
+    for (int32_t x = 2; x < 118; ++x) w->set_free(x, y, 0.0F, 2.0F);
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int32_t> pos(10, 110);
+  for (int p = 0; p < 12; ++p) {
+    const int32_t cx = pos(rng), cy = pos(rng);
+    for (int32_t y = cy - 2; y <= cy + 2; ++y)
+      for (int32_t x = cx - 2; x <= cx + 2; ++x) w->set_rock(x, y);
+  }
+  return std::move(*w);
+}
+
+OccupancyMapConfig map_config() {
+  OccupancyMapConfig c;
+  c.origin_m = {0.0, 0.0};
+  c.nx = 120;
+  c.ny = 120;
+  c.resolution_m = 0.05;
+  return c;
+}
+
+using Cell = std::pair<int32_t, int32_t>;
+
+TEST(SimMapper, MatchesRayMarchOnRandomWorlds) {
+  for (uint32_t seed = 0; seed < 6; ++seed) {
+    const World w = room_world(seed);
+    OccupancyMapConfig mc = map_config();
+    mc.max_range_m = 4.0;  // the scanner's range: a no-return clears that far
+    mc.no_return_free_m = 4.0;
+    auto mapper = OccupancyMapper::create(mc);
+    ASSERT_TRUE(mapper);
+    ScannerConfig sc;
+    sc.beams = 360;
+    sc.fov_deg = 240.0;
+    sc.max_range_m = 4.0;
+    auto scanner = Scanner::create(sc);
+    std::set<Cell> seen_free, hit;
+    std::mt19937 rng(seed + 100);
+    std::uniform_real_distribution<double> u(0.5, 5.5);
+    int scans = 0;
+    while (scans < 4) {
+      Pose p;
+      p.position_m = {u(rng), u(rng), 1.0};
+      p.yaw_rad = u(rng);
+      if (w.is_occupied(p.position_m.x(), p.position_m.y(), 1.0)) continue;
+      LaserScan scan;
+      scanner->scan(w, p, scan);
+      ASSERT_EQ(mapper->integrate(scan, p).beams_used, 360U);
+      ++scans;
+      // Independent oracle: march each beam in small steps.
+      for (uint32_t i = 0; i < scan.count; ++i) {
+        const double a = p.yaw_rad + scan.angle_min_rad + i * scan.angle_increment_rad;
+        const double r = static_cast<double>(scan.ranges_m[i]);
+        const double len = std::isfinite(r) ? r : 4.0;
+        for (double t = 0.0; t < len - 2e-3; t += 1e-3) {
+          seen_free.insert({w.cell_x(p.position_m.x() + t * std::cos(a)),
+                            w.cell_y(p.position_m.y() + t * std::sin(a))});
+        }
+        if (std::isfinite(r)) {
+          hit.insert({w.cell_x(p.position_m.x() + (r + 1e-3) * std::cos(a)),
+                      w.cell_y(p.position_m.y() + (r + 1e-3) * std::sin(a))});
+        }
+      }
+    }
+    std::size_t checked_free = 0, checked_hit = 0;
+    for (int32_t y = 0; y < 120; ++y) {
+      for (int32_t x = 0; x < 120; ++x) {
+        const uint8_t v = mapper->value(x, y);
+        const bool rock = !w.cell_free(x, y);
+        const bool f = seen_free.count({x, y}) > 0;
+        const bool h = hit.count({x, y}) > 0;
+        if (rock && h) {
+          EXPECT_GT(v, 50) << x << "," << y;
+          ++checked_hit;
+        } else if (!rock && f) {
+          EXPECT_LT(v, 50) << x << "," << y;
+          ++checked_free;
+        } else if (!f && !h) {
+          // Unseen, unless a neighbour was seen (corner clips the march can step over).
+          bool near = false;
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx)
+              near = near || seen_free.count({x + dx, y + dy}) || hit.count({x + dx, y + dy});
+          if (!near) {
+            EXPECT_EQ(v, kMapUnknown) << x << "," << y;
+          }
+        }
+        // Ground truth never contradicted: a free cell is never more likely occupied.
+        if (!rock && v != kMapUnknown) {
+          EXPECT_LT(v, 50);
+        }
+      }
+    }
+    EXPECT_GT(checked_free, 1000U);
+    EXPECT_GT(checked_hit, 100U);
+  }
+}
+
+TEST(SimMapper, UsesCartographerProbabilitiesAndClamps) {
+  // A 3 m corridor along x, closed at x = 2.5 m.
+  auto w = World::create({0.0, 0.0}, 60, 60, 0.05);
+  for (int32_t y = 20; y < 40; ++y)
+    for (int32_t x = 2; x < 50; ++x) w->set_free(x, y, 0.0F, 2.0F);
+  auto mapper = OccupancyMapper::create(map_config());
+  ScannerConfig sc;
+  sc.beams = 1;
+  sc.fov_deg = 1.0;
+  auto scanner = Scanner::create(sc);  // one beam, at -0.5 deg
+  Pose p;
+  p.position_m = {0.5, 1.5, 1.0};
+  LaserScan scan;
+  scanner->scan(*w, p, scan);
+  scan.angle_min_rad = 0.0;
+  scan.ranges_m[0] = 2.0F;  // wall at x = 2.5
+  mapper->integrate(scan, p);
+  const int32_t wall = mapper->cell_x(2.5 + 1e-3), mid = mapper->cell_x(1.5), row = mapper->cell_y(1.5);
+  EXPECT_NEAR(mapper->probability(wall, row), 0.55, 1e-6);
+  EXPECT_NEAR(mapper->probability(mid, row), 0.49, 1e-6);
+  EXPECT_EQ(mapper->value(wall, row), 55);
+  EXPECT_EQ(mapper->value(mid, row), 49);
+  EXPECT_EQ(mapper->value(wall, row + 5), kMapUnknown);
+  for (int i = 0; i < 200; ++i) mapper->integrate(scan, p);
+  EXPECT_NEAR(mapper->probability(wall, row), 0.9, 1e-6);
+  EXPECT_NEAR(mapper->probability(mid, row), 0.1, 1e-6);
+  // A no-return beam clears no_return_free_m; an invalid one changes nothing.
+  scan.ranges_m[0] = std::numeric_limits<float>::infinity();
+  Pose q = p;
+  q.position_m.y() = 1.0;
+  EXPECT_EQ(mapper->integrate(scan, q).beams_used, 1U);
+  EXPECT_EQ(mapper->value(mapper->cell_x(2.9), mapper->cell_y(1.0)), 49);
+  scan.ranges_m[0] = std::nanf("");
+  q.position_m.y() = 0.5;
+  EXPECT_EQ(mapper->integrate(scan, q).beams_invalid, 1U);
+  EXPECT_EQ(mapper->value(mapper->cell_x(1.0), mapper->cell_y(0.5)), kMapUnknown);
+  q.position_m.x() = std::nan("");
+  EXPECT_TRUE(mapper->integrate(scan, q).bad_pose);
+}
+
+TEST(SimMapper, OneUpdatePerCellPerScanHitsFirst) {
+  // Two beams: one hits the cell at (1.0, 0.5); the other passes through it further on.
+  // The hit wins for this scan.
+  auto mapper = OccupancyMapper::create(map_config());
+  LaserScan scan;
+  scan.count = 2;
+  scan.angle_min_rad = 0.0;
+  scan.angle_increment_rad = 0.0;  // both beams along +x
+  scan.ranges_m[0] = 1.0F;
+  scan.ranges_m[1] = 2.0F;
+  Pose p;
+  p.position_m = {0.0125, 0.5125, 1.0};
+  mapper->integrate(scan, p);
+  EXPECT_EQ(mapper->value(mapper->cell_x(1.0125), mapper->cell_y(0.5125)), 55);
+  EXPECT_EQ(mapper->value(mapper->cell_x(0.5), mapper->cell_y(0.5125)), 49);
+}
+
+TEST(SimMapper, ExportAndFrameCutExtrudeTheMap) {
+  const World w = room_world(3);
+  OccupancyMapConfig c = map_config();
+  c.band_floor_m = 0.3;
+  c.band_ceiling_m = 1.5;
+  auto mapper = OccupancyMapper::create(c);
+  ASSERT_TRUE(mapper);
+  auto scanner = Scanner::create({});
+  Pose p;
+  p.position_m = {3.0, 3.0, 1.0};
+  while (w.is_occupied(p.position_m.x(), p.position_m.y(), 1.0)) p.position_m.x() += 0.1;
+  LaserScan scan;
+  scanner->scan(w, p, scan);
+  mapper->integrate(scan, p);
+  Grid<uint8_t> map(mapper->map_shape());
+  ASSERT_TRUE(mapper->export_grid(map.view()));
+  for (int32_t y = 0; y < 120; ++y)
+    for (int32_t x = 0; x < 120; ++x) ASSERT_EQ(map.at({x, y, 0}), mapper->value(x, y));
+  EXPECT_FALSE(mapper->export_grid(Grid<uint8_t>(GridShape{10, 10, 1}).view()));
+
+  Grid<uint8_t> frame_grid(mapper->frame_shape());
+  ASSERT_EQ(mapper->frame_shape(), (GridShape{50, 50, 50}));
+  VoxelFrame f;
+  ASSERT_TRUE(mapper->cut(p.position_m, frame_grid.view(), f));
+  std::size_t unknown = 0;
+  for (int32_t k = 0; k < 50; ++k)
+    for (int32_t j = 0; j < 50; ++j)
+      for (int32_t i = 0; i < 50; ++i) {
+        const Eigen::Vector3d ctr = f.center_of({i, j, k});
+        const uint8_t want = (ctr.z() >= 0.3 && ctr.z() < 1.5)
+                                 ? mapper->value(mapper->cell_x(ctr.x()), mapper->cell_y(ctr.y()))
+                                 : 100;
+        ASSERT_EQ(frame_grid.at({i, j, k}), want) << i << " " << j << " " << k;
+        unknown += want == kMapUnknown;
+      }
+  EXPECT_GT(unknown, 0U);  // outside the room / behind the scanner
+  EXPECT_EQ(frame_grid.at(f.voxel_of(p.position_m)), 49);
+  EXPECT_FALSE(mapper->cut({std::nan(""), 0, 0}, frame_grid.view(), f));
+}
+
+TEST(SimMapper, CreateRejectsBadConfig) {
+  OccupancyMapConfig c = map_config();
+  c.hit_probability = 0.4;
+  auto r = OccupancyMapper::create(c);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("hit_probability"), std::string::npos);
+  c = map_config();
+  c.nx = 0;
+  EXPECT_FALSE(OccupancyMapper::create(c));
+  c = map_config();
+  c.frame_resolution_m = 0.3;
+  EXPECT_FALSE(OccupancyMapper::create(c));
+  c = map_config();
+  c.band_ceiling_m = c.band_floor_m;
+  EXPECT_FALSE(OccupancyMapper::create(c));
+  c = map_config();
+  c.no_return_free_m = 30.0;
+  EXPECT_FALSE(OccupancyMapper::create(c));
+}
+
+}  // namespace
+}  // namespace adit::sim
