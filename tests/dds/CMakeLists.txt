@@ -1,1 +1,14 @@
-# DDS telemetry tests (filled by the telemetry issue).
+# DDS telemetry tests (label "dds"). Each test uses its own DDS domain (101..130), so that
+# tests running at the same time never see each other's samples.
+add_executable(adit_dds_test_peer dds_test_peer.cpp)
+target_link_libraries(adit_dds_test_peer PRIVATE adit::platform_dds)
+adit_set_warnings(adit_dds_test_peer)
+
+adit_test(dds_window_stats_test SOURCES dds_window_stats_test.cpp
+  DEPS adit::platform_dds LABELS dds)
+
+adit_test(dds_telemetry_test SOURCES dds_telemetry_test.cpp ../tests_support/test_support.cpp
+  DEPS adit::platform_dds adit::memory LABELS dds)
+target_compile_definitions(dds_telemetry_test PRIVATE
+  ADIT_DDS_TEST_PEER="$<TARGET_FILE:adit_dds_test_peer>")
+add_dependencies(dds_telemetry_test adit adit_dds_test_peer)
