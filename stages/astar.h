@@ -24,6 +24,10 @@ struct AstarConfig {
   double goal_search_radius_m = 0.5; // a blocked goal moves to the nearest traversable voxel
                                      // within this radius
   uint32_t max_expansions = 0;       // node budget; 0 = no limit besides the grid
+  bool prefault = true;              // touch every page of the node arrays at create() so the
+                                     // run phase never page-faults; off for huge offline grids
+                                     // (Moving AI A1: 89 M voxels) where only the searched
+                                     // region should become resident
 };
 
 enum class AstarStatus : uint8_t {
