@@ -20,21 +20,26 @@ function(adit_library name)
 endfunction()
 
 # adit_test(<name> SOURCES ... DEPS ... [LABELS ...]): a GoogleTest executable registered
-# with ctest through gtest_discover_tests. Tests get ADIT_SHARED_DATA_DIR and the path of
-# the adit program in their environment.
+# with ctest through gtest_discover_tests. Every test links tests/tests_support, which
+# knows where the shared reference data, the source tree and the adit program are (compiled
+# in as defaults, overridable through ADIT_SHARED_DATA_DIR, ADIT_SOURCE_DIR and ADIT_BIN,
+# and exported into the test's environment at start so child processes see them too).
 function(adit_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES})
+  add_executable(${name} ${ARG_SOURCES} ${PROJECT_SOURCE_DIR}/tests/tests_support/test_support.cpp)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    ADIT_DEFAULT_SHARED_DATA_DIR="${ADIT_SHARED_DATA_DIR}"
+    ADIT_DEFAULT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    ADIT_DEFAULT_BIN="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/adit")
   adit_set_warnings(${name})
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
   gtest_discover_tests(${name}
     DISCOVERY_TIMEOUT 60
-    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}"
-      ENVIRONMENT "ADIT_SHARED_DATA_DIR=${ADIT_SHARED_DATA_DIR};ADIT_BIN=$<TARGET_FILE_DIR:${name}>/adit;ADIT_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
 endfunction()
 
 # adit_glob_library(<name> DEPS ...): library adit::<name> from every *.cpp in the current

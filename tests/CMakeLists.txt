@@ -8,7 +8,7 @@ foreach(source ${test_sources})
   if(name MATCHES "_stress_test$")
     set(labels concurrency)
   endif()
-  adit_test(${name} SOURCES ${source} tests_support/test_support.cpp
+  adit_test(${name} SOURCES ${source}
     DEPS adit::runtime adit::stages adit::platform_io adit::platform_rt adit::sim
     LABELS ${labels})
   add_dependencies(${name} adit)

@@ -10,16 +10,34 @@
 
 namespace adit::test {
 namespace {
+
 bool is_dir(const std::string& path) {
   struct stat st {};
   return stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode);
 }
+
+// Exports the build's defaults into the environment before main(), unless the caller set
+// them: tests read them with getenv, and programs the tests start inherit them.
+struct ExportDefaults {
+  ExportDefaults() {
+    setenv("ADIT_SHARED_DATA_DIR", ADIT_DEFAULT_SHARED_DATA_DIR, 0);
+    setenv("ADIT_SOURCE_DIR", ADIT_DEFAULT_SOURCE_DIR, 0);
+    setenv("ADIT_BIN", ADIT_DEFAULT_BIN, 0);
+  }
+};
+const ExportDefaults export_defaults;
+
 }  // namespace
 
 std::string shared_data_dir() {
   const char* dir = std::getenv("ADIT_SHARED_DATA_DIR");
   if (dir == nullptr || !is_dir(dir)) return "";
   return dir;
+}
+
+std::string source_dir() {
+  const char* dir = std::getenv("ADIT_SOURCE_DIR");
+  return dir == nullptr ? "" : dir;
 }
 
 std::string adit_binary() {

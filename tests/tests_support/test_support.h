@@ -8,6 +8,8 @@ namespace adit::test {
 // ADIT_SHARED_DATA_DIR from ctest's environment, or "" when it is unset or missing.
 // Tests that need it call GTEST_SKIP() with a message when it is "".
 std::string shared_data_dir();
+// The source tree (ADIT_SOURCE_DIR), for scripts under tests/scripts.
+std::string source_dir();
 // Path of the built adit program (ADIT_BIN), or "" when unknown.
 std::string adit_binary();
 // Runs `command` through /bin/sh, returns its exit code and stdout (+ stderr if merged).
