@@ -103,7 +103,8 @@ TEST_F(NpyTest, HeaderIsPaddedTo64BytesAndTwoDWhenNzIsOne) {
   std::size_t n = 0;
   while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) bytes.append(buffer, n);
   std::fclose(f);
-  const std::size_t header_len = static_cast<unsigned char>(bytes[8]) | (static_cast<unsigned char>(bytes[9]) << 8);
+  const std::size_t header_len = static_cast<std::size_t>(static_cast<unsigned char>(bytes[8])) |
+                                 (static_cast<std::size_t>(static_cast<unsigned char>(bytes[9])) << 8);
   EXPECT_EQ((10 + header_len) % 64, 0u);
   EXPECT_EQ(bytes[10 + header_len - 1], '\n');
   EXPECT_NE(bytes.find("'shape': (5, 7)"), std::string::npos);
