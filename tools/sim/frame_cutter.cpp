@@ -4,7 +4,6 @@
 #include <cmath>
 #include <string>
 
-#include "tools/sim/column_fill.h"
 
 namespace adit::sim {
 
@@ -28,9 +27,8 @@ Expected<FrameCutter> FrameCutter::create(const FrameCutConfig& config) {
   f.z_centres_.assign(nn, 0.0);
   f.band_lo_.assign(256, 0);
   f.band_hi_.assign(256, 0);
-  f.col_lo_.assign(nn * nn, 0);
-  f.col_hi_.assign(nn * nn, 0);
-  f.col_inside_.assign(nn * nn, kCellFree);
+  f.filler_ = detail::ColumnFiller(f.n_);
+  std::fill(f.filler_.inside(), f.filler_.inside() + nn * nn, kCellFree);
   return f;
 }
 
@@ -77,6 +75,8 @@ FrameCutStatus FrameCutter::cut(const World& world, const Eigen::Vector3d& posit
   const uint8_t* bands = world.band_indices();
   const uint8_t* cells = world.grid().data;
   const auto wnx = static_cast<std::size_t>(world.nx());
+  int16_t* col_lo = filler_.lo();
+  int16_t* col_hi = filler_.hi();
   for (int32_t j = 0; j < n; ++j) {
     const int32_t iy = world.cell_y(frame.origin_m.y() + res * (j + 0.5));
     for (int32_t i = 0; i < n; ++i) {
@@ -87,12 +87,11 @@ FrameCutStatus FrameCutter::cut(const World& world, const Eigen::Vector3d& posit
         const std::size_t w = static_cast<std::size_t>(iy) * wnx + static_cast<std::size_t>(ix);
         b = cells[w] == kCellFree ? bands[w] : 0;
       }
-      col_lo_[c] = band_lo_[b];
-      col_hi_[c] = band_hi_[b];
+      col_lo[c] = band_lo_[b];
+      col_hi[c] = band_hi_[b];
     }
   }
-  detail::fill_columns(col_lo_.data(), col_hi_.data(), col_inside_.data(), kCellRock, n,
-                       out.data);
+  filler_.fill(kCellRock, out.data);
   return FrameCutStatus::kOk;
 }
 

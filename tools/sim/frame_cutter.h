@@ -14,6 +14,7 @@
 #include "memory/expected.h"
 #include "memory/grid.h"
 #include "memory/voxel_frame.h"
+#include "tools/sim/column_fill.h"
 #include "tools/sim/world.h"
 
 namespace adit::sim {
@@ -54,9 +55,7 @@ class FrameCutter {
   std::vector<double> z_centres_;     // n
   std::vector<int16_t> band_lo_;      // 256: first free layer per palette entry
   std::vector<int16_t> band_hi_;      // 256: one past the last free layer
-  std::vector<int16_t> col_lo_;       // n * n
-  std::vector<int16_t> col_hi_;       // n * n
-  std::vector<uint8_t> col_inside_;   // n * n, all 0 (free)
+  detail::ColumnFiller filler_;       // per-column bands (inside value 0: free)
 };
 
 }  // namespace adit::sim

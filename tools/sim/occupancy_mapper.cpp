@@ -5,8 +5,6 @@
 #include <limits>
 #include <string>
 
-#include "tools/sim/column_fill.h"
-
 namespace adit::sim {
 
 namespace {
@@ -65,10 +63,7 @@ Expected<OccupancyMapper> OccupancyMapper::create(const OccupancyMapConfig& c) {
   m.logodds_.assign(cells, std::numeric_limits<float>::quiet_NaN());
   m.stamp_.assign(cells, 0);
   m.n_ = static_cast<int32_t>(std::round(q));
-  const std::size_t columns = static_cast<std::size_t>(m.n_) * static_cast<std::size_t>(m.n_);
-  m.col_lo_.assign(columns, 0);
-  m.col_hi_.assign(columns, 0);
-  m.col_value_.assign(columns, kMapUnknown);
+  m.filler_ = detail::ColumnFiller(m.n_);
   return m;
 }
 
@@ -203,12 +198,12 @@ bool OccupancyMapper::cut(const Eigen::Vector3d& position_m, GridView<uint8_t> o
     for (int32_t i = 0; i < n_; ++i) {
       const int32_t ix = cell_x(frame.origin_m.x() + res * (i + 0.5));
       const auto c = static_cast<std::size_t>(j * n_ + i);
-      col_lo_[c] = lo;
-      col_hi_[c] = hi;
-      col_value_[c] = value(ix, iy);
+      filler_.lo()[c] = lo;
+      filler_.hi()[c] = hi;
+      filler_.inside()[c] = value(ix, iy);
     }
   }
-  detail::fill_columns(col_lo_.data(), col_hi_.data(), col_value_.data(), 100, n_, out.data);
+  filler_.fill(100, out.data);
   return true;
 }
 

@@ -18,6 +18,7 @@
 #include "memory/laser_scan.h"
 #include "memory/pose.h"
 #include "memory/voxel_frame.h"
+#include "tools/sim/column_fill.h"
 
 namespace adit::sim {
 
@@ -95,8 +96,7 @@ class OccupancyMapper {
   std::vector<uint16_t> stamp_;    // scan stamp of the last update (one update per scan)
   uint16_t scan_stamp_ = 0;
   int32_t n_ = 0;
-  std::vector<int16_t> col_lo_, col_hi_;
-  std::vector<uint8_t> col_value_;
+  detail::ColumnFiller filler_;
 };
 
 }  // namespace adit::sim
