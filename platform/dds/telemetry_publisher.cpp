@@ -4,6 +4,7 @@
 #include <sched.h>
 #include <time.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -31,6 +32,8 @@ Status check_config(const TelemetryConfig& c) {
   if (!(c.window_s > 0.0f && c.window_s <= 3600.0f)) return bad("window_s", double{c.window_s}, "(0, 3600]");
   if (!(c.poll_ms > 0.0f && c.poll_ms <= 1000.0f)) return bad("poll_ms", double{c.poll_ms}, "(0, 1000]");
   if (!(c.roudi_check_s > 0.0f && c.roudi_check_s <= 3600.0f)) return bad("roudi_check_s", double{c.roudi_check_s}, "(0, 3600]");
+  if (!(c.deadline_ms >= 0.0f && c.deadline_ms <= 3.6e6f)) return bad("deadline_ms", double{c.deadline_ms}, "0 (= period) or (0, 3600000]");
+  if (c.sink_queue_capacity < 16 || c.sink_queue_capacity > (1u << 20)) return bad("sink_queue_capacity", c.sink_queue_capacity, "16..1048576");
   if (c.max_frames_per_window == 0 || c.max_frames_per_window > (1u << 24)) return bad("max_frames_per_window", c.max_frames_per_window, "1..16777216");
   if (c.cpu_core < -1 || c.cpu_core >= CPU_SETSIZE) return bad("cpu_core", c.cpu_core, "-1 or a CPU number");
   return {};
@@ -92,7 +95,17 @@ TelemetryPublisher::TelemetryPublisher(const TelemetryConfig& config, DdsPartici
       event_queues_(std::move(event_queues)),
       plan_queue_(plan_queue),
       counters_(counters),
+      sink_events_(config.sink_queue_capacity),
+      sink_plans_(std::max<uint32_t>(config.sink_queue_capacity / 16, 4)),
       window_(config.max_frames_per_window) {}
+
+void TelemetryPublisher::on_event(const TelemetryEvent& event) noexcept {
+  if (!sink_events_.try_push(event)) sink_lost_.fetch_add(1, std::memory_order_relaxed);
+}
+
+void TelemetryPublisher::on_plan(const PlanEvent& plan) noexcept {
+  if (!sink_plans_.try_push(plan)) sink_lost_.fetch_add(1, std::memory_order_relaxed);
+}
 
 TelemetryPublisher::~TelemetryPublisher() {
   stop();
@@ -135,7 +148,8 @@ TelemetryStatus TelemetryPublisher::status() const noexcept {
   s.misses_written = misses_written_.load(std::memory_order_relaxed);
   s.plans_written = plans_written_.load(std::memory_order_relaxed);
   s.write_failures = write_failures_.load(std::memory_order_relaxed);
-  s.events_lost = counters_ ? PipelineCounters::get(counters_->events_lost) : 0;
+  s.events_lost = (counters_ ? PipelineCounters::get(counters_->events_lost) : 0) +
+                  sink_lost_.load(std::memory_order_relaxed);
   s.window_truncated = window_truncated_.load(std::memory_order_relaxed);
   return s;
 }
@@ -190,9 +204,13 @@ bool TelemetryPublisher::drain() noexcept {
       any = true;
     }
   }
-  if (plan_queue_ != nullptr) {
-    PlanEvent plan;
-    for (int i = 0; i < 64 && plan_queue_->try_pop(plan); ++i) {
+  for (int i = 0; i < 1024 && sink_events_.try_pop(event); ++i) {
+    handle(event);
+    any = true;
+  }
+  PlanEvent plan;
+  for (SpscQueue<PlanEvent>* q : {plan_queue_, &sink_plans_}) {
+    for (int i = 0; q != nullptr && i < 64 && q->try_pop(plan); ++i) {
       publish_plan(plan);
       any = true;
     }
@@ -203,11 +221,12 @@ bool TelemetryPublisher::drain() noexcept {
 void TelemetryPublisher::handle(const TelemetryEvent& e) noexcept {
   events_.fetch_add(1, std::memory_order_relaxed);
   window_.add(e);
-  const auto period_ns = static_cast<int64_t>(static_cast<double>(config_.period_ms) * 1e6);
+  const float deadline_ms = config_.deadline_ms > 0.0f ? config_.deadline_ms : config_.period_ms;
+  const auto deadline_ns = static_cast<int64_t>(static_cast<double>(deadline_ms) * 1e6);
   switch (e.kind) {
     case TelemetryKind::kFrameDone:
       ++own_frames_;
-      if (e.latency_ns <= period_ns) ++own_completed_;
+      if (e.latency_ns <= deadline_ns) ++own_completed_;
       return;
     case TelemetryKind::kFrameBad:
       ++own_frames_;

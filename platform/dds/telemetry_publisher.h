@@ -32,6 +32,8 @@ namespace adit::dds {
 struct TelemetryConfig {
   DomainConfig domain{};           // domain id (-1: ROS_DOMAIN_ID), SHM mode, logging
   float period_ms = 100.0f;        // the pipeline's period, copied into DeadlineStats_
+  float deadline_ms = 0.0f;        // release-to-plan deadline; 0: period_ms (own counting)
+  uint32_t sink_queue_capacity = 4096;  // on_event()/on_plan() hand-over queues, events
   float window_s = 1.0f;           // statistics window, s, (0, 3600]
   uint32_t max_frames_per_window = 4096;  // preallocated percentile storage
   float poll_ms = 2.0f;            // sleep when all queues are empty, ms, (0, 1000]
@@ -48,7 +50,7 @@ struct TelemetryStatus {
   uint64_t plans = 0;        // PlanEvents drained
   uint64_t stats_written = 0, misses_written = 0, plans_written = 0;
   uint64_t write_failures = 0;   // dds_write returned an error
-  uint64_t events_lost = 0;      // counters->events_lost (queues full), 0 without counters
+  uint64_t events_lost = 0;      // counters->events_lost (queues full) + sink-mode losses
   uint64_t window_truncated = 0; // frames beyond max_frames_per_window (percentiles only)
 };
 
@@ -57,7 +59,8 @@ const char* transport_name(bool shm) noexcept;  // "shm" / "udp"
 class TelemetryPublisher {
  public:
   // event_queues / plan_queue / counters are borrowed and must outlive the publisher;
-  // plan_queue and counters may be null. Creates participant, topics and all writers.
+  // event_queues may be empty, plan_queue and counters null (sink mode: on_event/on_plan).
+  // Creates participant, topics and all writers.
   static Expected<std::unique_ptr<TelemetryPublisher>> create(
       const TelemetryConfig& config, std::vector<SpscQueue<TelemetryEvent>*> event_queues,
       SpscQueue<PlanEvent>* plan_queue, PipelineCounters* counters);
@@ -65,6 +68,13 @@ class TelemetryPublisher {
   ~TelemetryPublisher();  // stop()s
   TelemetryPublisher(const TelemetryPublisher&) = delete;
   TelemetryPublisher& operator=(const TelemetryPublisher&) = delete;
+
+  // Sink mode, for a caller that already drains the RT queues on its own telemetry thread
+  // (Executor's TelemetrySink, see dds_telemetry_sink.h): hands one event over to the
+  // publisher thread through an internal queue. Never blocks, never allocates; a full
+  // queue counts the event in status().events_lost. One calling thread at a time.
+  void on_event(const TelemetryEvent& event) noexcept;
+  void on_plan(const PlanEvent& plan) noexcept;
 
   // Starts the adit-telemetry thread. An affinity that cannot be set is a warning only.
   Status start();
@@ -93,6 +103,9 @@ class TelemetryPublisher {
   std::vector<SpscQueue<TelemetryEvent>*> event_queues_;
   SpscQueue<PlanEvent>* plan_queue_;
   PipelineCounters* counters_;
+  SpscQueue<TelemetryEvent> sink_events_;
+  SpscQueue<PlanEvent> sink_plans_;
+  std::atomic<uint64_t> sink_lost_{0};
   dds_entity_t stats_writer_ = 0, miss_writer_ = 0, plan_writer_ = 0;
   bool shm_ = false;
   WindowStats window_;

@@ -7,7 +7,7 @@ adit_set_warnings(adit_dds_test_peer)
 adit_test(dds_window_stats_test SOURCES dds_window_stats_test.cpp
   DEPS adit::platform_dds LABELS dds)
 
-adit_test(dds_telemetry_test SOURCES dds_telemetry_test.cpp ../tests_support/test_support.cpp
+adit_test(dds_telemetry_test SOURCES dds_telemetry_test.cpp
   DEPS adit::platform_dds adit::memory LABELS dds)
 target_compile_definitions(dds_telemetry_test PRIVATE
   ADIT_DDS_TEST_PEER="$<TARGET_FILE:adit_dds_test_peer>")

@@ -307,6 +307,60 @@ TEST(DdsTelemetry, PublishAndReceiveInOneProcess) {
   EXPECT_EQ(p.publisher->status().write_failures, 0u);
 }
 
+// Sink mode (the Executor drains its own queues and calls on_event/on_plan): no borrowed
+// queues or counters; totals are counted from the events.
+TEST(DdsTelemetry, SinkModeCountsFromEvents) {
+  clean_env();
+  TelemetryConfig cfg;
+  cfg.domain.domain_id = 111;
+  cfg.domain.shm = ShmMode::kOff;
+  cfg.cpu_core = -1;
+  cfg.window_s = 0.2f;
+  cfg.period_ms = 100.0f;
+  auto pub = TelemetryPublisher::create(cfg, {}, nullptr, nullptr);
+  ASSERT_TRUE(pub.has_value()) << pub.error().message;
+  DomainConfig dc = cfg.domain;
+  auto sub = TelemetrySubscriber::create(dc);
+  ASSERT_TRUE(sub.has_value()) << sub.error().message;
+  ASSERT_TRUE((*pub)->start().has_value());
+  for (int i = 0; i < 2000 && (*pub)->matched_readers(Topic::kDeadlineStats) < 1; ++i) sleep_ms(5);
+  ASSERT_GE((*pub)->matched_readers(Topic::kDeadlineStats), 1);
+  TelemetryEvent e;
+  for (uint64_t f = 0; f < 10; ++f) {  // 8 on time, 1 late (+ its miss), 1 dropped
+    e = TelemetryEvent{};
+    e.frame = f;
+    e.kind = f == 9 ? TelemetryKind::kFrameDropped : TelemetryKind::kFrameDone;
+    e.stage = f == 9 ? StageId::kRelease : StageId::kAstar;
+    e.latency_ns = f == 8 ? 150'000'000 : 50'000'000;
+    (*pub)->on_event(e);
+    if (f == 8) {
+      e.kind = TelemetryKind::kDeadlineMiss;
+      e.budget_ns = 100'000'000;
+      (*pub)->on_event(e);
+    }
+  }
+  PlanEvent plan;
+  plan.frame = 3;
+  (*pub)->on_plan(plan);
+  Collect got;
+  const auto end = Clock::now() + std::chrono::seconds(10);
+  while (Clock::now() < end && (got.stats.empty() || got.stats.back().frames < 10 ||
+                                got.misses.size() < 2 || got.plans.empty())) {
+    (*sub)->poll(DDS_MSECS(50), got);
+  }
+  ASSERT_FALSE(got.stats.empty());
+  const auto& last = got.stats.back();
+  EXPECT_EQ(last.frames, 10u);
+  EXPECT_EQ(last.completed, 8u);
+  EXPECT_EQ(last.misses, 1u);
+  EXPECT_EQ(last.drops, 1u);
+  ASSERT_EQ(got.misses.size(), 2u);  // the miss and the drop
+  EXPECT_EQ(got.misses[0].frame, 8u);
+  EXPECT_EQ(got.misses[1].stage, 4u);
+  ASSERT_FALSE(got.plans.empty());
+  EXPECT_EQ(got.plans.back().frame, 3u);
+}
+
 // ---- two processes ----------------------------------------------------------------------
 // The child subscribes with `extra_env`; the parent publishes with the built-in config.
 void two_process_run(int domain, ShmMode parent_shm, const std::vector<std::string>& extra_env,
