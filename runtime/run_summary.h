@@ -1,0 +1,54 @@
+#pragma once
+// RunSummary: what a pipeline run did, filled by Executor::summary() (at the end, or as a
+// snapshot while running), written as JSON by `adit run --summary`.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "platform/rt/rt_thread.h"
+#include "runtime/latency_histogram.h"
+#include "runtime/telemetry_event.h"
+
+namespace adit {
+
+struct Percentiles {
+  double p50 = 0.0;
+  double p99 = 0.0;
+  double p999 = 0.0;
+  double max = 0.0;
+  uint64_t count = 0;
+};
+
+// Percentiles of `h` (ns) divided by `ns_per_unit` (1e6 for ms, 1e3 for us).
+Percentiles summarize(const LatencyHistogram& h, double ns_per_unit) noexcept;
+
+struct RunSummary {
+  // frames = completed + misses + drops + bad, once the run has ended.
+  uint64_t frames = 0;        // releases (ticks of the clock)
+  uint64_t completed = 0;     // plans finished by their deadline
+  uint64_t misses = 0;        // frames finished after their deadline (counted once each)
+  uint64_t drops = 0;         // no free slot at release
+  uint64_t bad = 0;           // bad input data (source, occupancy, scan, pose)
+  std::array<uint64_t, kStageCount> misses_by_stage{};  // the stage blamed for each miss
+  std::array<uint64_t, kStageCount> overruns{};         // stage budget exceeded
+  uint64_t events_lost = 0;   // telemetry events dropped because a queue was full
+  uint64_t heap_allocs_after_start = 0;  // on the RT threads after their loops began
+  bool alloc_counting = false;           // hooks linked, so the count above is meaningful
+  bool realtime = false;      // every RT thread got SCHED_FIFO
+  bool memory_locked = false;
+  std::vector<rt::AppliedThread> threads;
+  double period_ms = 0.0;
+  double deadline_ms = 0.0;
+  double resolution_m = 0.0;
+  std::array<Percentiles, kStageCount> stage_latency_ms{};  // index = StageId
+  Percentiles frame_latency_ms{};  // scheduled release to end of A*
+  Percentiles jitter_us{};         // actual minus scheduled wake-up of the release thread
+};
+
+// The summary as one JSON object (keys of issue 3: frames, completed, misses, drops, bad,
+// heap_allocs_after_start, realtime, threads, latency_ms{threshold,esdt,endpoint,astar,frame},
+// jitter_us, plus misses_by_stage, overruns, events_lost and the config figures).
+std::string to_json(const RunSummary& summary);
+
+}  // namespace adit
