@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <new>
+#include <random>
 
 #include "memory/grid.h"
 #include "tools/sim/frame_cutter.h"
@@ -86,6 +87,34 @@ TEST(SimFrameCut, MatchesPerVoxelQueriesAlongTheRoute) {
       // The vehicle's own voxel is free.
       EXPECT_EQ(grid.at(f.voxel_of(p.position_m)), 0);
       expect_matches_world(m.world, grid.view(), f);
+    }
+  }
+}
+
+TEST(SimFrameCut, MatchesPerVoxelQueriesOnRandomBands) {
+  // Random floors and ceilings per cell, so bands start and end at every layer of the
+  // frame, below it and above it.
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> z(-3.0F, 4.0F);
+  std::uniform_int_distribution<int> rock(0, 9);
+  auto w = World::create({-3.0, -2.0}, 160, 160, 0.05);
+  ASSERT_TRUE(w);
+  for (int32_t y = 0; y < 160; ++y)
+    for (int32_t x = 0; x < 160; ++x) {
+      if (rock(rng) == 0) continue;
+      float a = std::round(z(rng) * 2.0F) / 2.0F;  // 15 levels: at most 105 bands
+      float b = std::round(z(rng) * 2.0F) / 2.0F;
+      if (a == b) continue;
+      ASSERT_TRUE(w->set_free(x, y, std::min(a, b), std::max(a, b)));
+    }
+  for (double res : {0.1, 0.05}) {
+    auto cutter = FrameCutter::create({res, 5.0});
+    Grid<uint8_t> grid(cutter->shape());
+    VoxelFrame f;
+    for (const Eigen::Vector3d& p : {Eigen::Vector3d(1.0, 2.0, 0.5), Eigen::Vector3d(-2.0, 5.5, -1.3),
+                                    Eigen::Vector3d(3.3, 3.7, 2.6)}) {
+      ASSERT_EQ(cutter->cut(*w, p, grid.view(), f), FrameCutStatus::kOk);
+      expect_matches_world(*w, grid.view(), f);
     }
   }
 }
