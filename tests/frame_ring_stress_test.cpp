@@ -16,7 +16,7 @@ namespace adit {
 namespace {
 
 #if defined(__SANITIZE_THREAD__)
-constexpr uint64_t kFrames = 30'000;
+constexpr uint64_t kFrames = 100'000;
 #else
 constexpr uint64_t kFrames = 300'000;
 #endif
