@@ -4,8 +4,12 @@
 
 #include <cmath>
 #include <queue>
+#include <random>
 
+#include "tools/sim/forest_world.h"
 #include "tools/sim/mine_world.h"
+#include "tools/sim/office_world.h"
+#include "tools/sim/world_metrics.h"
 #include "tools/sim/world.h"
 
 namespace adit::sim {
@@ -230,6 +234,91 @@ TEST(SimMineWorld, SubtWorldHasEveryFeature) {
   EXPECT_EQ(seen[static_cast<std::size_t>(w.cell_y(in_pocket.y()) * w.nx() + w.cell_x(in_pocket.x()))], 0);
   const Eigen::Vector2d end = m->route_m.back().head<2>();
   EXPECT_EQ(seen[static_cast<std::size_t>(w.cell_y(end.y()) * w.nx() + w.cell_x(end.x()))], 1);
+}
+
+std::size_t count_reachable(const World& w) {
+  const auto r = reachable_cells(w, w.start().position_m.head<2>());
+  return static_cast<std::size_t>(std::count(r.begin(), r.end(), uint8_t{1}));
+}
+
+TEST(SimOfficeWorld, RoomsOpenOnTheCorridorAndAllIsReachable) {
+  for (uint64_t seed : {1ULL, 5ULL}) {
+    OfficeWorldConfig c;
+    c.seed = seed;
+    auto w = build_office_world(c);
+    ASSERT_TRUE(w) << w.error().message;
+    const Pose& s = w->start();
+    EXPECT_FALSE(w->is_occupied(s.position_m.x(), s.position_m.y(), s.position_m.z()));
+    // Every free cell (corridor and every room) is reachable through the doors.
+    EXPECT_EQ(count_reachable(*w), w->free_cells());
+    // Rooms: free space well beyond the corridor on both sides.
+    EXPECT_FALSE(w->is_occupied(10.0, 1.0 + 0.2 + 2.5, 1.0));
+    EXPECT_FALSE(w->is_occupied(10.0, -(1.0 + 0.2 + 2.5), 1.0));
+    EXPECT_TRUE(w->is_occupied(10.0, 0.0, 2.6));  // above the ceiling
+    auto again = build_office_world(c);
+    EXPECT_TRUE(same_world(*w, *again));
+  }
+  OfficeWorldConfig bad;
+  bad.door_width_m = 10.0;
+  auto r = build_office_world(bad);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("door_width_m"), std::string::npos);
+}
+
+TEST(SimForestWorld, TrunksKeepTheirGapAndTheStartIsClear) {
+  ForestWorldConfig c;
+  c.seed = 2;
+  auto f = build_forest_world(c);
+  ASSERT_TRUE(f) << f.error().message;
+  ASSERT_GT(f->trunks_m.size(), 30U);
+  double dmin = 1e9, dmax = 0;
+  for (std::size_t i = 0; i < f->trunks_m.size(); ++i) {
+    const auto& a = f->trunks_m[i];
+    dmin = std::min(dmin, a.z());
+    dmax = std::max(dmax, a.z());
+    EXPECT_TRUE(f->world.is_occupied(a.x(), a.y(), 1.0));
+    for (std::size_t j = i + 1; j < f->trunks_m.size(); ++j) {
+      const auto& b = f->trunks_m[j];
+      EXPECT_GE((a.head<2>() - b.head<2>()).norm() - 0.5 * (a.z() + b.z()), c.min_gap_m);
+    }
+  }
+  EXPECT_LT(dmin, dmax);  // varied diameters
+  const Pose& s = f->world.start();
+  EXPECT_GE(clearance_m(f->world, s.position_m, 5.0), 1.0);
+  EXPECT_EQ(count_reachable(f->world), f->world.free_cells());
+  auto again = build_forest_world(c);
+  EXPECT_TRUE(same_world(f->world, again->world));
+  c.max_trunk_diameter_m = 5.0;
+  EXPECT_FALSE(build_forest_world(c));
+}
+
+TEST(SimWorldMetrics, ClearanceMatchesDenseSampling) {
+  // Random rock on a 3 m x 3 m world; low ceilings in part of it.
+  auto w = World::create({0.0, 0.0}, 60, 60, 0.05);
+  std::mt19937 rng(1);
+  std::uniform_int_distribution<int> r(0, 24);
+  for (int32_t y = 1; y < 59; ++y)
+    for (int32_t x = 1; x < 59; ++x)
+      if (r(rng) != 0) w->set_free(x, y, 0.0F, x > 40 ? 0.9F : 2.0F);
+  std::uniform_real_distribution<double> u(0.2, 2.8);
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector3d p(u(rng), u(rng), 0.5 + 0.3 * u(rng));
+    const double fast = clearance_m(*w, p, 0.6);
+    if (w->is_occupied(p.x(), p.y(), p.z())) {
+      EXPECT_EQ(fast, 0.0);
+      continue;
+    }
+    // Oracle: nearest of dense samples in rock at p's height, and floor/ceiling.
+    const Band& b = w->band_of(w->cell_x(p.x()), w->cell_y(p.y()));
+    double slow = std::min({0.6, p.z() - static_cast<double>(b.floor_m),
+                            static_cast<double>(b.ceiling_m) - p.z()});
+    for (double y = p.y() - 0.7; y <= p.y() + 0.7; y += 0.0025)
+      for (double x = p.x() - 0.7; x <= p.x() + 0.7; x += 0.0025)
+        if (w->is_occupied(x, y, p.z())) slow = std::min(slow, std::hypot(x - p.x(), y - p.y()));
+    EXPECT_LE(fast, slow + 1e-9) << i;
+    EXPECT_GE(fast, slow - 0.004) << i;
+  }
+  EXPECT_EQ(clearance_m(*w, {-1.0, 1.0, 1.0}, 1.0), 0.0);
 }
 
 }  // namespace
