@@ -14,6 +14,7 @@
 #include "platform/rt/memory_lock.h"
 #include "platform/rt/rt_thread.h"
 #include "runtime/latency_histogram.h"
+#include "runtime/pipeline_counters.h"
 #include "stages/goal_projection.h"
 
 namespace adit {
@@ -64,7 +65,7 @@ struct Executor::Impl {
   void run_stage(StageId stage, FrameSlot& slot) noexcept;
   void finish_frame(FrameSlot& slot) noexcept;
   void push(std::size_t queue, const TelemetryEvent& e) noexcept {
-    if (!events[queue]->try_push(e)) events_lost[queue].add();
+    push_or_count_lost(*events[queue], e, counters);
   }
   TelemetryEvent event_for(const FrameSlot& slot, TelemetryKind kind, StageId stage) const noexcept;
 
@@ -86,12 +87,9 @@ struct Executor::Impl {
   LatencyHistogram frame_hist;
   LatencyHistogram jitter_hist;
 
-  Counter frames, drops;                         // release thread
-  Counter completed, misses, bad;                // A* thread
+  PipelineCounters counters;                     // frames/drops: release; the rest: A*
   std::array<Counter, kStages> misses_by_stage;  // A* thread
   std::array<Counter, kStages> overruns;         // each stage thread its own
-  std::array<Counter, kRtThreads> events_lost;   // each RT thread its own
-  Counter plans_lost;                            // A* thread
   std::atomic<uint64_t> heap_allocs{0};          // summed by the RT threads as they end
 
   int64_t period_ns = 0;
@@ -124,9 +122,9 @@ void Executor::Impl::release_loop() noexcept {
     if (stop.load(std::memory_order_relaxed)) break;
     const int64_t actual = rt::now_ns();
     jitter_hist.record(actual - scheduled);
-    frames.add();
+    PipelineCounters::add(counters.frames);
     if (!ring.can_claim(seq)) {
-      drops.add();
+      PipelineCounters::add(counters.drops);
       TelemetryEvent e;
       e.kind = TelemetryKind::kFrameDropped;
       e.stage = StageId::kRelease;
@@ -258,7 +256,7 @@ TelemetryEvent Executor::Impl::event_for(const FrameSlot& slot, TelemetryKind ki
 void Executor::Impl::finish_frame(FrameSlot& slot) noexcept {
   constexpr std::size_t kQueue = kStages;  // the A* thread's queue
   if (slot.bad()) {
-    bad.add();
+    PipelineCounters::add(counters.bad);
     push(kQueue, event_for(slot, TelemetryKind::kFrameBad, StageId::kRelease));
     return;
   }
@@ -288,14 +286,14 @@ void Executor::Impl::finish_frame(FrameSlot& slot) noexcept {
         }
       }
     }
-    misses.add();
+    PipelineCounters::add(counters.misses);
     misses_by_stage[culprit].add();
     TelemetryEvent e = event_for(slot, TelemetryKind::kDeadlineMiss, static_cast<StageId>(culprit));
     e.latency_ns = latency;
     e.budget_ns = deadline_ns;
     push(kQueue, e);
   } else {
-    completed.add();
+    PipelineCounters::add(counters.completed);
   }
   TelemetryEvent done = event_for(slot, TelemetryKind::kFrameDone, StageId::kAstar);
   done.latency_ns = latency;
@@ -320,7 +318,7 @@ void Executor::Impl::finish_frame(FrameSlot& slot) noexcept {
     const Eigen::Vector3d w = slot.frame.center_of(slot.path.voxels[src]);
     for (int k = 0; k < 3; ++k) p.points_m[i][k] = static_cast<float>(w[k]);
   }
-  if (!plans.try_push(p)) plans_lost.add();
+  push_or_count_lost(plans, p, counters);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -458,21 +456,22 @@ bool Executor::running() const noexcept {
 
 const PipelineConfig& Executor::config() const noexcept { return impl_->config; }
 
+PipelineCounters& Executor::counters() noexcept { return impl_->counters; }
+
 RunSummary Executor::summary() const {
   const Impl& m = *impl_;
   RunSummary s;
-  s.frames = m.frames.get();
-  s.completed = m.completed.get();
-  s.misses = m.misses.get();
-  s.drops = m.drops.get();
-  s.bad = m.bad.get();
+  s.frames = PipelineCounters::get(m.counters.frames);
+  s.completed = PipelineCounters::get(m.counters.completed);
+  s.misses = PipelineCounters::get(m.counters.misses);
+  s.drops = PipelineCounters::get(m.counters.drops);
+  s.bad = PipelineCounters::get(m.counters.bad);
   for (std::size_t i = 0; i < kStages; ++i) {
     s.misses_by_stage[i] = m.misses_by_stage[i].get();
     s.overruns[i] = m.overruns[i].get();
     s.stage_latency_ms[i] = summarize(m.stage_hist[i], 1e6);
   }
-  for (const Counter& c : m.events_lost) s.events_lost += c.get();
-  s.events_lost += m.plans_lost.get();
+  s.events_lost = PipelineCounters::get(m.counters.events_lost);
   s.heap_allocs_after_start = m.heap_allocs.load(std::memory_order_relaxed);
   s.alloc_counting = rt::alloc_hooks_installed();
   s.memory_locked = m.memory_locked;

@@ -28,6 +28,7 @@
 
 #include "memory/expected.h"
 #include "runtime/frame_source.h"
+#include "runtime/pipeline_counters.h"
 #include "runtime/pipeline_config.h"
 #include "runtime/plan_event.h"
 #include "runtime/run_summary.h"
@@ -72,6 +73,9 @@ class Executor {
   // a consistent-enough snapshot while running.
   RunSummary summary() const;
   const PipelineConfig& config() const noexcept;
+  // The live totals (relaxed atomics), e.g. for the DDS telemetry's DeadlineStats_. The
+  // executor's threads write them; readers only read (non-const for that API's sake).
+  PipelineCounters& counters() noexcept;
 
  private:
   struct Impl;
