@@ -4,6 +4,11 @@
 // Trinary rule: p = (255 - v) / 255 (negate 0) or v / 255 (negate 1); p > occupied_thresh
 // -> 100, p < free_thresh -> 0, else unknown 255. Row 0 of the image is the top; the grid
 // is stored with y growing upward (cell (i, j) = image row H - 1 - j), as OccupancyGrid.
+// mode scale: alpha < 255 -> unknown, in between round(99 (p - free) / (occ - free)).
+// mode raw: the grey value itself; a value in 101..254 is an error naming the pixel.
+// Colour images use the R, G, B average (platform/image_io.h). Errors name the file, the
+// line and key (unknown keys are rejected), or the pixel. A non-zero origin yaw is rejected:
+// adit grids are axis-aligned. Start-up only (allocates, reads files).
 #include <string>
 #include <vector>
 
