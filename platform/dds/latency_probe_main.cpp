@@ -75,7 +75,6 @@ class LatencyHandler : public TelemetryHandler {
     last_frame_ = m.frame;
     if (m.frame < static_cast<uint64_t>(warmup_)) return;
     latencies_ns_.push_back(now - static_cast<int64_t>(m.stamp_ns));
-    if (std::getenv("ADIT_LAT_DEBUG") && latencies_ns_.back() > 1000000) std::fprintf(stderr, "slow frame %lu %ld\n", static_cast<unsigned long>(m.frame), static_cast<long>(latencies_ns_.back()));
   }
   std::vector<int64_t> latencies_ns_;
   uint64_t last_frame_ = 0;

@@ -1,6 +1,5 @@
 #include "platform/dds/telemetry_publisher.h"
 
-#include <pthread.h>
 #include <sched.h>
 #include <time.h>
 
@@ -116,19 +115,10 @@ Status TelemetryPublisher::start() {
   if (thread_.joinable()) return make_error("telemetry: already started");
   mono_to_real_ns_ = now_ns(CLOCK_REALTIME) - now_ns(CLOCK_MONOTONIC);
   running_.store(true, std::memory_order_release);
-  thread_ = std::thread([this] { run(); });
-  pthread_setname_np(thread_.native_handle(), "adit-telemetry");
-  if (config_.cpu_core >= 0) {
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    CPU_SET(static_cast<std::size_t>(config_.cpu_core), &set);
-    const int rc = pthread_setaffinity_np(thread_.native_handle(), sizeof set, &set);
-    if (rc != 0) {
-      std::fprintf(stderr, "adit-telemetry: warning: cpu_core=%d: cannot pin the thread: %s\n",
-                   config_.cpu_core, std::strerror(rc));
-    }
-  }
-  return {};
+  rt::ThreadConfig tc{"adit-telemetry", config_.cpu_core, rt::SchedPolicy::kOther, 0};
+  Status started = thread_.start(tc, [this] { run(); });
+  if (!started) running_.store(false, std::memory_order_release);
+  return started;
 }
 
 void TelemetryPublisher::stop() {

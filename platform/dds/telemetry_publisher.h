@@ -15,7 +15,6 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
-#include <thread>
 #include <vector>
 
 #include "memory/expected.h"
@@ -23,6 +22,7 @@
 #include "platform/dds/topics.h"
 #include "platform/dds/transport.h"
 #include "platform/dds/window_stats.h"
+#include "platform/rt/rt_thread.h"
 #include "runtime/pipeline_counters.h"
 #include "runtime/plan_event.h"
 #include "runtime/telemetry_event.h"
@@ -76,7 +76,8 @@ class TelemetryPublisher {
   void on_event(const TelemetryEvent& event) noexcept;
   void on_plan(const PlanEvent& plan) noexcept;
 
-  // Starts the adit-telemetry thread. An affinity that cannot be set is a warning only.
+  // Starts the adit-telemetry thread (rt::RtThread: named, SCHED_OTHER, pinned to
+  // cpu_core when possible; what was applied is in thread()).
   Status start();
   // Drains what is queued, publishes a last DeadlineStats_ and joins; idempotent.
   void stop();
@@ -86,6 +87,7 @@ class TelemetryPublisher {
   // or < 0 on error. Any thread.
   int32_t matched_readers(Topic topic) const noexcept;
   const DdsParticipant& participant() const noexcept { return participant_; }
+  const rt::AppliedThread& thread() const noexcept { return thread_.applied(); }
 
  private:
   TelemetryPublisher(const TelemetryConfig& config, DdsParticipant participant,
@@ -113,7 +115,7 @@ class TelemetryPublisher {
   uint64_t own_frames_ = 0, own_completed_ = 0, own_misses_ = 0, own_drops_ = 0;
   int64_t mono_to_real_ns_ = 0;  // CLOCK_REALTIME - CLOCK_MONOTONIC at start
 
-  std::thread thread_;
+  rt::RtThread thread_;
   std::atomic<bool> running_{false};
   std::atomic<bool> roudi_lost_{false};
   std::atomic<uint64_t> events_{0}, plans_{0};
