@@ -6,7 +6,9 @@
 #include <queue>
 #include <random>
 
+#include "tests/tests_support/test_support.h"
 #include "tools/sim/forest_world.h"
+#include "tools/sim/loaded_world.h"
 #include "tools/sim/mine_world.h"
 #include "tools/sim/office_world.h"
 #include "tools/sim/world_metrics.h"
@@ -319,6 +321,52 @@ TEST(SimWorldMetrics, ClearanceMatchesDenseSampling) {
     EXPECT_GE(fast, slow - 0.004) << i;
   }
   EXPECT_EQ(clearance_m(*w, {-1.0, 1.0, 1.0}, 1.0), 0.0);
+}
+
+TEST(SimLoadedWorld, FromOccupancyThresholdsAndFindsAStart) {
+  // 10 x 6 cells: border rock, an unknown cell and one occupied at 60.
+  std::vector<uint8_t> occ(60, 0);
+  for (int32_t x = 0; x < 10; ++x) occ[static_cast<std::size_t>(x)] = occ[static_cast<std::size_t>(50 + x)] = 100;
+  occ[22] = 255;
+  occ[23] = 60;
+  occ[24] = 40;
+  LoadedWorldConfig c;
+  auto w = world_from_occupancy(occ.data(), 10, 6, 0.1, {1.0, 2.0}, c);
+  ASSERT_TRUE(w) << w.error().message;
+  EXPECT_TRUE(w->is_occupied(1.25, 2.05, 1.0));   // cell (2, 0): border
+  EXPECT_TRUE(w->is_occupied(1.25, 2.25, 1.0));   // cell (2, 2): unknown is rock
+  EXPECT_TRUE(w->is_occupied(1.35, 2.25, 1.0));   // cell (3, 2): 60 > 50
+  EXPECT_FALSE(w->is_occupied(1.45, 2.25, 1.0));  // cell (4, 2): 40
+  EXPECT_TRUE(w->is_occupied(1.45, 2.25, 2.6));   // above the band
+  const Pose& s = w->start();
+  EXPECT_FALSE(w->is_occupied(s.position_m.x(), s.position_m.y(), s.position_m.z()));
+  c.unknown_is_rock = false;
+  auto w2 = world_from_occupancy(occ.data(), 10, 6, 0.1, {1.0, 2.0}, c);
+  EXPECT_FALSE(w2->is_occupied(1.25, 2.25, 1.0));
+  occ[30] = 150;
+  auto bad = world_from_occupancy(occ.data(), 10, 6, 0.1, {1.0, 2.0}, c);
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("(0, 3)"), std::string::npos);
+  c.use_start = true;
+  c.start.position_m = {1.05, 2.05, 1.0};
+  occ[30] = 0;
+  EXPECT_FALSE(world_from_occupancy(occ.data(), 10, 6, 0.1, {1.0, 2.0}, c));
+  EXPECT_FALSE(load_world("nowhere.txt", {}));
+  EXPECT_FALSE(load_world("/nonexistent/x.yaml", {}));
+}
+
+TEST(SimLoadedWorld, LoadsSharedMaps) {
+  const std::string dir = adit::test::shared_data_dir();
+  if (dir.empty()) GTEST_SKIP() << "ADIT_SHARED_DATA_DIR not set: shared maps not available";
+  auto cave = load_world(dir + "/occmaps/stage_cave.yaml", {});
+  ASSERT_TRUE(cave) << cave.error().message;
+  EXPECT_NEAR(cave->resolution_m(), 0.032, 1e-12);
+  EXPECT_GT(count_reachable(*cave), 1000U);
+  const Pose& s = cave->start();
+  EXPECT_GT(clearance_m(*cave, s.position_m, 5.0), 0.5);
+  auto room = load_world(dir + "/movingai2d/maps/8room_000.map", {});
+  ASSERT_TRUE(room) << room.error().message;
+  EXPECT_GT(room->free_cells(), 1000U);
 }
 
 }  // namespace
