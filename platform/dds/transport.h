@@ -8,6 +8,8 @@
 //    RouDi, participant creation blocks 60 s and then aborts the process.
 // Domain id: explicit, or ROS_DOMAIN_ID (default 0). ADIT_DDS_SHM=off in the environment
 // (or ShmMode::kOff) keeps shared memory out of the built-in configuration.
+// Within one process, all built-in-config participants of a domain share the domain (and
+// so the SHM choice) of the first one opened; it is deleted with the last of them.
 // Thread-safety: open() and the destructor may be called from any thread (a process-wide
 // mutex guards the domain table); the handle is used by one owner.
 #include <dds/dds.h>

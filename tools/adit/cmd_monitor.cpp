@@ -291,6 +291,8 @@ int monitor_main(int argc, char** argv) {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  // A closed pipe (adit monitor --json | head) ends the monitor normally, not by SIGPIPE.
+  signal(SIGPIPE, SIG_IGN);
 
   const bool tty = isatty(STDOUT_FILENO) == 1;
   const char* transport = dds::transport_name((*sub)->shm());
@@ -304,6 +306,7 @@ int monitor_main(int argc, char** argv) {
     const int64_t wait = std::min<int64_t>(DDS_MSECS(100), end - now);
     (*sub)->poll(wait, view);
     view.maybe_redraw((*sub)->counts(), mono_ns());
+    if (std::ferror(stdout)) return 0;  // the reader of our output went away
   }
   const dds::SubscriberCounts& c = (*sub)->counts();
   if (o.json) {
