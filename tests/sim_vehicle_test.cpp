@@ -1,0 +1,96 @@
+// Vehicle: speed and acceleration limits, path following to a stop, braking on an empty
+// path, and the ground-truth collision rule.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "tools/sim/mine_world.h"
+#include "tools/sim/vehicle.h"
+#include "tools/sim/world_metrics.h"
+
+namespace adit::sim {
+namespace {
+
+TEST(SimVehicle, FollowsAPathWithinItsLimitsAndStopsAtTheEnd) {
+  VehicleConfig c;
+  Pose start;
+  start.position_m = {0.0, 0.0, 1.0};
+  auto v = Vehicle::create(c, start);
+  ASSERT_TRUE(v);
+  const std::vector<Eigen::Vector3d> path = {{0, 0, 1}, {10, 0, 1}, {10, 6, 1.5}};
+  ASSERT_TRUE(v->set_path(path.data(), static_cast<uint32_t>(path.size())));
+  const double dt = 0.01;
+  Eigen::Vector3d last_v = Eigen::Vector3d::Zero();
+  double max_speed = 0.0;
+  for (int i = 0; i < 2000; ++i) {
+    v->step(dt);
+    const Eigen::Vector3d vel = v->state().velocity_mps;
+    max_speed = std::max(max_speed, vel.norm());
+    ASSERT_LE(vel.norm(), c.max_speed_mps + 1e-9);
+    ASSERT_LE((vel - last_v).norm() / dt, c.max_accel_mps2 + 1e-6);
+    last_v = vel;
+  }
+  EXPECT_GT(max_speed, 1.9);  // it does reach cruise speed on the 10 m leg
+  EXPECT_LT((v->state().position_m - path.back()).norm(), 0.05);
+  EXPECT_LT(v->state().velocity_mps.norm(), 0.05);
+  EXPECT_NEAR(v->pose().yaw_rad, 3.14159265358979 / 2, 0.4);  // last leg goes +y (after the corner overshoot)
+}
+
+TEST(SimVehicle, EmptyPathBrakesToAHover) {
+  VehicleConfig c;
+  auto v = Vehicle::create(c, Pose{});
+  const std::vector<Eigen::Vector3d> path = {{0, 0, 0}, {50, 0, 0}};
+  v->set_path(path.data(), 2);
+  for (int i = 0; i < 200; ++i) v->step(0.01);
+  ASSERT_GT(v->state().velocity_mps.norm(), 1.5);
+  v->clear_path();
+  for (int i = 0; i < 200; ++i) v->step(0.01);
+  EXPECT_LT(v->state().velocity_mps.norm(), 1e-9);
+}
+
+TEST(SimVehicle, FliesTheSmallMineRouteWithoutCollision) {
+  MineWorldConfig mc;
+  mc.seed = 5;
+  auto m = build_mine_world(mc);
+  ASSERT_TRUE(m);
+  auto v = Vehicle::create({}, m->world.start());
+  ASSERT_TRUE(v->set_path(m->route_m.data(), static_cast<uint32_t>(m->route_m.size())));
+  double min_clearance = 1e9;
+  for (int i = 0; i < 20000; ++i) {
+    v->step(0.01);
+    ASSERT_FALSE(v->collides(m->world)) << v->state().position_m.transpose();
+    min_clearance = std::min(min_clearance, v->clearance(m->world));
+  }
+  EXPECT_LT((v->state().position_m - m->route_m.back()).norm(), 0.1);
+  EXPECT_GE(min_clearance, 0.175);
+}
+
+TEST(SimVehicle, CollisionMeansCloserThanTheRadiusToRock) {
+  auto w = World::create({0.0, 0.0}, 40, 40, 0.05);  // 2 m x 2 m
+  for (int32_t y = 0; y < 40; ++y)
+    for (int32_t x = 0; x < 20; ++x) w->set_free(x, y, 0.0F, 2.0F);  // free for x < 1 m
+  Pose p;
+  p.position_m = {0.8, 1.0, 1.0};  // 0.2 m from the rock at x = 1
+  auto far = Vehicle::create({}, p);
+  EXPECT_FALSE(far->collides(*w));
+  EXPECT_NEAR(far->clearance(*w), 0.2, 1e-9);
+  p.position_m.x() = 0.85;  // 0.15 m < 0.175 m
+  EXPECT_TRUE(Vehicle::create({}, p)->collides(*w));
+  p.position_m = {0.5, 1.0, 0.1};  // 0.1 m above the floor
+  EXPECT_TRUE(Vehicle::create({}, p)->collides(*w));
+}
+
+TEST(SimVehicle, RejectsBadConfig) {
+  VehicleConfig c;
+  c.max_accel_mps2 = 0.0;
+  auto r = Vehicle::create(c, Pose{});
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("max_accel_mps2"), std::string::npos);
+  Pose bad;
+  bad.yaw_rad = std::nan("");
+  EXPECT_FALSE(Vehicle::create({}, bad));
+}
+
+}  // namespace
+}  // namespace adit::sim

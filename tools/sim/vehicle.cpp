@@ -1,0 +1,147 @@
+#include "tools/sim/vehicle.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "tools/sim/world_metrics.h"
+
+namespace adit::sim {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+double wrap(double a) noexcept {
+  while (a > kPi) a -= 2.0 * kPi;
+  while (a < -kPi) a += 2.0 * kPi;
+  return a;
+}
+}  // namespace
+
+Expected<Vehicle> Vehicle::create(const VehicleConfig& c, const Pose& start) {
+  auto bad = [](const char* field, double v) {
+    return make_error(std::string("vehicle: ") + field + " = " + std::to_string(v) +
+                      " must be finite and > 0");
+  };
+  auto ok = [](double v) { return std::isfinite(v) && v > 0.0; };
+  if (!ok(c.radius_m)) return bad("radius_m", c.radius_m);
+  if (!ok(c.max_speed_mps)) return bad("max_speed_mps", c.max_speed_mps);
+  if (!ok(c.max_accel_mps2)) return bad("max_accel_mps2", c.max_accel_mps2);
+  if (!ok(c.max_yaw_rate_radps)) return bad("max_yaw_rate_radps", c.max_yaw_rate_radps);
+  if (!ok(c.lookahead_m)) return bad("lookahead_m", c.lookahead_m);
+  if (c.max_path_points == 0) return make_error("vehicle: max_path_points must be > 0");
+  if (!start.position_m.allFinite() || !std::isfinite(start.yaw_rad))
+    return make_error("vehicle: start pose is not finite");
+  Vehicle v(c);
+  v.state_.position_m = start.position_m;
+  v.state_.yaw_rad = start.yaw_rad;
+  v.path_.assign(c.max_path_points, Eigen::Vector3d::Zero());
+  return v;
+}
+
+bool Vehicle::set_path(const Eigen::Vector3d* points_m, uint32_t count) noexcept {
+  const uint32_t n = std::min(count, config_.max_path_points);
+  uint32_t kept = 0;
+  for (uint32_t i = 0; i < n; ++i) {
+    if (points_m[i].allFinite()) path_[kept++] = points_m[i];
+  }
+  path_count_ = kept;
+  return count <= config_.max_path_points && kept == n;
+}
+
+bool Vehicle::set_path(const PathView& path, const VoxelFrame& frame) noexcept {
+  const uint32_t n = std::min({path.count, path.capacity, config_.max_path_points});
+  for (uint32_t i = 0; i < n; ++i) path_[i] = frame.center_of(path.voxels[i]);
+  path_count_ = n;
+  return n == path.count;
+}
+
+Eigen::Vector3d Vehicle::pursuit_target(double* remaining_m) const noexcept {
+  const Eigen::Vector3d& p = state_.position_m;
+  if (path_count_ == 1) {
+    *remaining_m = (path_[0] - p).norm();
+    return path_[0];
+  }
+  // Nearest point on the polyline.
+  std::size_t seg = 0;
+  double seg_u = 0.0;
+  double best = 1e300;
+  for (uint32_t i = 0; i + 1 < path_count_; ++i) {
+    const Eigen::Vector3d ab = path_[i + 1] - path_[i];
+    const double len2 = ab.squaredNorm();
+    const double u = len2 > 0.0 ? std::clamp((p - path_[i]).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    const double d = (path_[i] + u * ab - p).squaredNorm();
+    if (d < best) {
+      best = d;
+      seg = i;
+      seg_u = u;
+    }
+  }
+  // Walk lookahead_m further along the path, and measure what remains to its end.
+  double ahead = config_.lookahead_m;
+  Eigen::Vector3d q = path_[seg] + seg_u * (path_[seg + 1] - path_[seg]);
+  Eigen::Vector3d target = path_[path_count_ - 1];
+  bool placed = false;
+  double remaining = 0.0;
+  for (std::size_t i = seg; i + 1 < path_count_; ++i) {
+    const Eigen::Vector3d from = (i == seg) ? q : path_[i];
+    const double len = (path_[i + 1] - from).norm();
+    remaining += len;
+    if (!placed && len >= ahead && len > 0.0) {
+      target = from + (ahead / len) * (path_[i + 1] - from);
+      placed = true;
+    } else if (!placed) {
+      ahead -= len;
+    }
+  }
+  *remaining_m = remaining + std::sqrt(best);
+  return target;
+}
+
+void Vehicle::step(double dt) noexcept {
+  if (!(std::isfinite(dt) && dt > 0.0)) return;
+  Eigen::Vector3d desired = Eigen::Vector3d::Zero();
+  if (path_count_ > 0) {
+    double remaining = 0.0;
+    const Eigen::Vector3d target = pursuit_target(&remaining);
+    const Eigen::Vector3d to = target - state_.position_m;
+    const double dist = to.norm();
+    if (dist > 1e-6) {
+      const double speed = std::min(config_.max_speed_mps,
+                                    std::sqrt(2.0 * config_.max_accel_mps2 * remaining));
+      desired = (speed / dist) * to;
+    }
+  }
+  // Acceleration-limited velocity change, then integrate.
+  Eigen::Vector3d dv = desired - state_.velocity_mps;
+  const double max_dv = config_.max_accel_mps2 * dt;
+  if (dv.norm() > max_dv) dv *= max_dv / dv.norm();
+  const Eigen::Vector3d v0 = state_.velocity_mps;
+  state_.velocity_mps += dv;
+  const double speed = state_.velocity_mps.norm();
+  if (speed > config_.max_speed_mps) state_.velocity_mps *= config_.max_speed_mps / speed;
+  state_.position_m += 0.5 * (v0 + state_.velocity_mps) * dt;
+  // Yaw towards the horizontal direction of motion, rate limited.
+  const Eigen::Vector2d h = state_.velocity_mps.head<2>();
+  if (h.norm() > 0.05) {
+    const double err = wrap(std::atan2(h.y(), h.x()) - state_.yaw_rad);
+    const double max_turn = config_.max_yaw_rate_radps * dt;
+    state_.yaw_rad = wrap(state_.yaw_rad + std::clamp(err, -max_turn, max_turn));
+  }
+}
+
+Pose Vehicle::pose() const noexcept {
+  Pose p;
+  p.position_m = state_.position_m;
+  p.yaw_rad = state_.yaw_rad;
+  return p;
+}
+
+bool Vehicle::collides(const World& world) const noexcept {
+  return clearance_m(world, state_.position_m, config_.radius_m + 1e-9) < config_.radius_m;
+}
+
+double Vehicle::clearance(const World& world, double cap_m) const noexcept {
+  return clearance_m(world, state_.position_m, cap_m);
+}
+
+}  // namespace adit::sim

@@ -1,0 +1,71 @@
+#pragma once
+// Vehicle: the simulated 350 mm quadrotor of the closed loop (issue 5), a point mass with
+// limited speed and acceleration that follows the latest plan by pure pursuit: it aims at
+// the point `lookahead_m` further along the path than its nearest point, at max speed,
+// braking so that it can stop at the path's end (v <= sqrt(2 a d)); yaw turns towards the
+// direction of motion at a limited rate. Collisions are judged against the ground truth:
+// see collides(). Thread-safety: one thread. set_path() and step() are noexcept and
+// allocation-free (the path buffer is sized in create()).
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "memory/expected.h"
+#include "memory/path.h"
+#include "memory/pose.h"
+#include "memory/voxel_frame.h"
+#include "tools/sim/world.h"
+
+namespace adit::sim {
+
+struct VehicleConfig {
+  double radius_m = 0.175;          // 350 mm quadrotor
+  double max_speed_mps = 2.0;
+  double max_accel_mps2 = 2.0;
+  double max_yaw_rate_radps = 2.0;
+  double lookahead_m = 0.6;         // pure-pursuit look-ahead along the path
+  uint32_t max_path_points = 4096;  // path buffer capacity
+};
+
+struct VehicleState {
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();
+  double yaw_rad = 0.0;
+};
+
+class Vehicle {
+ public:
+  // Errors: non-positive or non-finite limits, zero capacity, non-finite start.
+  static Expected<Vehicle> create(const VehicleConfig& config, const Pose& start);
+
+  // Replaces the path (world points, start first). Points beyond the capacity are
+  // dropped (returns false then); an empty path makes the vehicle brake to a hover.
+  bool set_path(const Eigen::Vector3d* points_m, uint32_t count) noexcept;
+  // The planner's voxel path, converted with its frame's voxel centres.
+  bool set_path(const PathView& path, const VoxelFrame& frame) noexcept;
+  void clear_path() noexcept { path_count_ = 0; }
+
+  // Advances by dt_s seconds (ignored unless finite and > 0).
+  void step(double dt_s) noexcept;
+
+  const VehicleState& state() const noexcept { return state_; }
+  Pose pose() const noexcept;
+  uint32_t path_size() const noexcept { return path_count_; }
+  // True when the vehicle's sphere touches rock: ground-truth clearance < radius.
+  bool collides(const World& world) const noexcept;
+  // Ground-truth clearance of the vehicle's centre (metres), capped at cap_m.
+  double clearance(const World& world, double cap_m = 2.0) const noexcept;
+  const VehicleConfig& config() const noexcept { return config_; }
+
+ private:
+  explicit Vehicle(const VehicleConfig& c) : config_(c) {}
+  Eigen::Vector3d pursuit_target(double* remaining_m) const noexcept;
+
+  VehicleConfig config_;
+  VehicleState state_;
+  std::vector<Eigen::Vector3d> path_;
+  uint32_t path_count_ = 0;
+};
+
+}  // namespace adit::sim
