@@ -251,6 +251,26 @@ TEST(DdsTransport, ShmOffGivesUdpWriters) {
   EXPECT_EQ(st.domain_id, 101);
 }
 
+// CYCLONEDDS_URI replaces the built-in configuration and is reported as "user".
+TEST(DdsTransport, UserConfigFromCycloneddsUri) {
+  clean_env();
+  setenv("CYCLONEDDS_URI",
+         "<CycloneDDS><Domain Id=\"any\"><General><Interfaces><NetworkInterface "
+         "address=\"127.0.0.1\"/></Interfaces><AllowMulticast>false</AllowMulticast></General>"
+         "<Discovery><ParticipantIndex>auto</ParticipantIndex><Peers><Peer "
+         "address=\"127.0.0.1\"/></Peers></Discovery></Domain></CycloneDDS>",
+         1);
+  TestPipeline p;
+  const Status ok = p.open(112, ShmMode::kAuto);
+  unsetenv("CYCLONEDDS_URI");
+  ASSERT_TRUE(ok.has_value()) << ok.error().message;
+  const TelemetryStatus st = p.publisher->status();
+  EXPECT_EQ(st.source, ConfigSource::kUser);
+  EXPECT_FALSE(p.publisher->participant().shm_configured());
+  EXPECT_FALSE(st.shm);
+  EXPECT_STREQ(config_source_name(st.source), "user");
+}
+
 // ---- one process, UDP -------------------------------------------------------------------
 TEST(DdsTelemetry, PublishAndReceiveInOneProcess) {
   clean_env();
