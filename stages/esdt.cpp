@@ -23,20 +23,27 @@
 #include "stages/esdt.h"
 
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <limits>
 #include <new>
 #include <string>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace adit {
 namespace {
 
-constexpr int32_t kInf = std::numeric_limits<int32_t>::max();
+constexpr int32_t kInf = int32_t{1} << 30;  // no site yet; kInf + a small square still fits
 // Squared distances up to 3 * kMaxAxis^2 stay far below kInf, and breakpoint products fit
 // int64. Larger grids are rejected by create().
 constexpr int32_t kMaxAxis = 16384;
 constexpr std::size_t kMaxVoxels = std::size_t{1} << 30;
-constexpr int kBlock = 16;  // columns per block: one 64-byte cache line of int32
+// Columns per block. Wide blocks make the copy-in read whole rows (nx ints, contiguous in
+// one page, which the hardware prefetcher follows) instead of one cache line per page.
+constexpr int kBlock = 128;
 
 template <class T>
 std::unique_ptr<T[]> allocate(std::size_t n) {
@@ -49,6 +56,8 @@ std::unique_ptr<T[]> allocate(std::size_t n) {
 struct EsdtStage::Scratch {
   std::unique_ptr<int32_t[]> h;        // signed squared distances, max_shape voxels
   std::unique_ptr<int32_t[]> columns;  // kBlock columns of the longest axis, contiguous
+  std::unique_ptr<float[]> metres;     // the same block converted to metres (last pass)
+  std::unique_ptr<int32_t[]> window;   // one column: the window shortcut's result
   // One envelope (the run plus its two boundary sites): site position, site value, and the
   // breakpoint where the site starts to be the minimum, as the rational za / zb (zb > 0).
   std::unique_ptr<int32_t[]> v;
@@ -95,104 +104,244 @@ void pass_x(const uint8_t* occ, int32_t* h, int32_t nx, std::size_t rows) noexce
   }
 }
 
-// One column of length n, in place. Each run of one class is solved by its own envelope.
-void column_pass(int32_t* c, int32_t n, const Envelope& e) noexcept {
-  int32_t* const v = e.v;
-  int32_t* const g = e.g;
-  int64_t* const za = e.za;
-  int32_t* const zb = e.zb;
+// Lower envelope of the parabolas of one run: sites are added left to right, queries follow.
+// Entry 0 never pops (its breakpoint is -infinity); the entry above the top is a sentinel
+// at +infinity so the query walk needs no bounds check.
+class RunEnvelope {
+ public:
+  explicit RunEnvelope(const Envelope& e) noexcept : e_(e) {}
+  void clear() noexcept { k_ = -1; }
+  bool empty() const noexcept { return k_ < 0; }
+
+  // Adds the parabola (x - q)^2 + gq, q greater than every site added so far.
+  void push(int32_t q, int32_t gq) noexcept {
+    int32_t* const v = e_.v;
+    int32_t* const g = e_.g;
+    int64_t* const za = e_.za;
+    int32_t* const zb = e_.zb;
+    const int64_t fq = int64_t{gq} + int64_t{q} * q;
+    int32_t k = k_;
+    int64_t num = 0;
+    int32_t den = 1;
+    while (k >= 0) {
+      num = fq - (int64_t{g[k]} + int64_t{v[k]} * v[k]);
+      den = 2 * (q - v[k]);
+      // The new parabola is lower for x > num/den; the top one is the minimum only from
+      // za/zb on, so it is hidden when num/den <= za/zb. Entry 0's za is -infinity.
+      if (num * zb[k] > za[k] * den) break;
+      --k;
+    }
+    ++k;
+    v[k] = q;
+    g[k] = gq;
+    za[k] = k == 0 ? kMinusInfinityNum : num;
+    zb[k] = k == 0 ? 1 : den;
+    za[k + 1] = kPlusInfinityNum;
+    zb[k + 1] = 1;
+    k_ = k;
+  }
+
+  // Writes sign * (squared distance) for u in [a, b] into c.
+  template <class C>
+  void query(C c, int32_t a, int32_t b, int32_t sign) const noexcept {
+    const int32_t* const v = e_.v;
+    const int32_t* const g = e_.g;
+    const int64_t* const za = e_.za;
+    const int32_t* const zb = e_.zb;
+    int32_t j = 0;
+    for (int32_t u = a; u <= b; ++u) {
+      while (za[j + 1] <= int64_t{u} * zb[j + 1]) ++j;
+      const int32_t d = u - v[j];
+      c[u] = sign * (g[j] + d * d);
+    }
+  }
+
+ private:
+  // Breakpoint numerators (over 1) for -/+ infinity: beyond any |num| (< 2^31) and any u,
+  // and small enough that times den (< 2^16) they still fit int64.
+  static constexpr int64_t kMinusInfinityNum = -(int64_t{1} << 40);
+  static constexpr int64_t kPlusInfinityNum = int64_t{1} << 40;
+  Envelope e_;
+  int32_t k_ = -1;
+};
+
+// One column of length n, in place. Each run of one class is solved by its own envelope,
+// built while the run is scanned: a run's voxels are sites with their own squared distance
+// (if finite), and the voxels just outside it are sites at 0.
+template <class C>
+void column_pass(C c, int32_t n, const Envelope& e) noexcept {
+  RunEnvelope env(e);
+  env.clear();
   int32_t a = 0;
-  while (a < n) {
-    const bool occupied = c[a] < 0;
-    int32_t b = a;
-    while (b + 1 < n && (c[b + 1] < 0) == occupied) ++b;
-
-    // Adds the site (q, gq) to the envelope, popping parabolas it hides; a site that is
-    // nowhere the minimum over the query range [.., b] is not added.
-    int32_t k = -1;  // index of the top entry
-    auto push = [&](int32_t q, int32_t gq) {
-      const int64_t fq = int64_t{gq} + int64_t{q} * q;
-      int64_t num = 0;
-      int32_t den = 1;
-      while (k >= 0) {
-        num = fq - (int64_t{g[k]} + int64_t{v[k]} * v[k]);
-        den = 2 * (q - v[k]);
-        // The new parabola is below the top one for x > num/den; the top one is the
-        // minimum only from za/zb on. Pop it when it would never be the minimum.
-        if (k > 0 && num * zb[k] <= za[k] * den) {
-          --k;
-        } else {
-          break;
-        }
-      }
-      if (k >= 0 && num > int64_t{b} * den) return;  // starts beyond the last query
-      ++k;
-      v[k] = q;
-      g[k] = gq;
-      za[k] = k == 0 ? std::numeric_limits<int32_t>::min() : num;
-      zb[k] = k == 0 ? 1 : den;
-    };
-
-    if (a > 0) push(a - 1, 0);
-    for (int32_t q = a; q <= b; ++q) {
-      const int32_t m = c[q] < 0 ? -c[q] : c[q];
-      if (m != kInf) push(q, m);
+  bool occupied = c[0] < 0;
+  for (int32_t q = 0; q < n; ++q) {
+    const int32_t cq = c[q];
+    if ((cq < 0) != occupied) {
+      env.push(q, 0);
+      env.query(c, a, q - 1, occupied ? -1 : 1);
+      env.clear();
+      env.push(q - 1, 0);
+      a = q;
+      occupied = !occupied;
     }
-    if (b + 1 < n) push(b + 1, 0);
-
-    const int32_t sign = occupied ? -1 : 1;
-    if (k < 0) {
-      for (int32_t u = a; u <= b; ++u) c[u] = sign * kInf;
-    } else {
-      const int32_t top = k;
-      int32_t j = 0;
-      for (int32_t u = a; u <= b; ++u) {
-        while (j < top && za[j + 1] <= int64_t{u} * zb[j + 1]) ++j;
-        const int32_t d = u - v[j];
-        c[u] = sign * (g[j] + d * d);
-      }
-    }
-    a = b + 1;
+    const int32_t m = cq < 0 ? -cq : cq;
+    if (m != kInf) env.push(q, m);
+  }
+  const int32_t sign = occupied ? -1 : 1;
+  if (env.empty()) {
+    for (int32_t u = a; u < n; ++u) c[u] = sign * kInf;
+  } else {
+    env.query(c, a, n - 1, sign);
   }
 }
 
-inline float to_metres(int32_t h, float resolution_m) noexcept {
-  const float inf = std::numeric_limits<float>::infinity();
-  if (h == kInf) return inf;
-  if (h == -kInf) return -inf;
-  const float d = std::sqrt(static_cast<float>(h < 0 ? -h : h)) * resolution_m;
-  return h < 0 ? -d : d;
+// Window shortcut for cluttered columns: the exact result wherever it is below (R+1)^2,
+// since every site more than R voxels away adds at least (R+1)^2. Computes the minimum over
+// the 2R+1 nearest sites of each voxel into out and returns true when every voxel passes
+// that test (the column is then done); false means the caller must run the envelope.
+// Branch-free and vectorised, it costs a few operations per voxel, against the envelope's
+// branch mispredictions on every short run.
+constexpr int32_t kWindow = 2;
+
+inline int32_t site_value(int32_t hk, int32_t hu) noexcept {
+  // A voxel of the other class is a target (0); one of the same class carries its distance.
+  const int32_t m = hk < 0 ? -hk : hk;
+  return (hk ^ hu) < 0 ? 0 : m;
+}
+
+bool window_pass(const int32_t* c, int32_t* out, int32_t n) noexcept {
+  constexpr int32_t kLimit = (kWindow + 1) * (kWindow + 1);
+  int32_t bad = 0;
+  const int32_t lo = std::min(kWindow, n);
+  const int32_t hi = std::max(lo, n - kWindow);
+  for (int32_t u = lo; u < hi; ++u) {
+    const int32_t hu = c[u];
+    int32_t best = hu < 0 ? -hu : hu;
+    for (int32_t d = 1; d <= kWindow; ++d) {
+      best = std::min(best, site_value(c[u - d], hu) + d * d);
+      best = std::min(best, site_value(c[u + d], hu) + d * d);
+    }
+    bad |= best >= kLimit ? 1 : 0;
+    out[u] = hu < 0 ? -best : best;
+  }
+  auto edge = [&](int32_t u) {
+    const int32_t hu = c[u];
+    int32_t best = hu < 0 ? -hu : hu;
+    for (int32_t d = 1; d <= kWindow; ++d) {
+      if (u - d >= 0) best = std::min(best, site_value(c[u - d], hu) + d * d);
+      if (u + d < n) best = std::min(best, site_value(c[u + d], hu) + d * d);
+    }
+    bad |= best >= kLimit ? 1 : 0;
+    out[u] = hu < 0 ? -best : best;
+  };
+  for (int32_t u = 0; u < lo; ++u) edge(u);
+  for (int32_t u = hi; u < n; ++u) edge(u);
+  return bad == 0;
+}
+
+// Signed squared distances (voxels^2) to signed metres; kInf to infinity.
+void to_metres(const int32_t* h, float* out, std::size_t n, float resolution_m) noexcept {
+  std::size_t i = 0;
+#if defined(__SSE2__)
+  // Vectorised by hand: the compiler keeps scalar sqrt calls while math-errno is on.
+  const __m128i inf_bits = _mm_set1_epi32(kInf);
+  const __m128i sign_bit = _mm_set1_epi32(std::numeric_limits<int32_t>::min());
+  const __m128 res = _mm_set1_ps(resolution_m);
+  const __m128 inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
+  for (; i + 4 <= n; i += 4) {
+    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(h + i));
+    const __m128i neg = _mm_srai_epi32(v, 31);
+    const __m128i m = _mm_sub_epi32(_mm_xor_si128(v, neg), neg);
+    __m128 d = _mm_mul_ps(_mm_sqrt_ps(_mm_cvtepi32_ps(m)), res);
+    const __m128 is_inf = _mm_castsi128_ps(_mm_cmpeq_epi32(m, inf_bits));
+    d = _mm_or_ps(_mm_andnot_ps(is_inf, d), _mm_and_ps(is_inf, inf));
+    d = _mm_or_ps(d, _mm_castsi128_ps(_mm_and_si128(v, sign_bit)));
+    _mm_storeu_ps(out + i, d);
+  }
+#endif
+  for (; i < n; ++i) {
+    const int32_t v = h[i];
+    const int32_t m = v < 0 ? -v : v;
+    const float d = m == kInf ? std::numeric_limits<float>::infinity()
+                              : std::sqrt(static_cast<float>(m)) * resolution_m;
+    out[i] = v < 0 ? -d : d;
+  }
+}
+
+// dst[c * dst_stride + r] = src[r * src_stride + c] for r < rows, c < cols; 4-byte T.
+template <class T>
+void transpose(const T* src, std::size_t src_stride, T* dst, std::size_t dst_stride,
+               std::size_t rows, std::size_t cols) noexcept {
+  static_assert(sizeof(T) == 4, "transpose moves 4-byte elements");
+  std::size_t r0 = 0;
+#if defined(__SSE2__)
+  // 4 x 4 tiles in registers: 8 vector loads/stores instead of 32 scalar ones.
+  for (; r0 + 4 <= rows; r0 += 4) {
+    std::size_t c0 = 0;
+    for (; c0 + 4 <= cols; c0 += 4) {
+      const T* s = src + r0 * src_stride + c0;
+      const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s));
+      const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s + src_stride));
+      const __m128i c = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s + 2 * src_stride));
+      const __m128i d = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s + 3 * src_stride));
+      const __m128i ab_lo = _mm_unpacklo_epi32(a, b);
+      const __m128i cd_lo = _mm_unpacklo_epi32(c, d);
+      const __m128i ab_hi = _mm_unpackhi_epi32(a, b);
+      const __m128i cd_hi = _mm_unpackhi_epi32(c, d);
+      T* t = dst + c0 * dst_stride + r0;
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(t), _mm_unpacklo_epi64(ab_lo, cd_lo));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(t + dst_stride), _mm_unpackhi_epi64(ab_lo, cd_lo));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(t + 2 * dst_stride), _mm_unpacklo_epi64(ab_hi, cd_hi));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(t + 3 * dst_stride), _mm_unpackhi_epi64(ab_hi, cd_hi));
+    }
+    for (; c0 < cols; ++c0) {
+      for (std::size_t r = r0; r < r0 + 4; ++r) dst[c0 * dst_stride + r] = src[r * src_stride + c0];
+    }
+  }
+#endif
+  for (; r0 < rows; ++r0) {
+    for (std::size_t c = 0; c < cols; ++c) dst[c * dst_stride + r0] = src[r0 * src_stride + c];
+  }
 }
 
 // Runs column_pass on every column along one axis. Columns are indexed by x (adjacent in
 // memory) and an outer index; element i of a column is at base + i * len_stride.
 // With `out` set this is the last pass and writes metres there instead of back into h.
 void pass_axis(int32_t* h, int32_t nx, int32_t n_outer, std::size_t outer_stride, int32_t len,
-               std::size_t len_stride, int32_t* cols, const Envelope& s, float* out,
-               float resolution_m) noexcept {
+               std::size_t len_stride, int32_t* cols, int32_t* window, float* metres, const Envelope& s,
+               float* out, float resolution_m) noexcept {
   const std::size_t ulen = static_cast<std::size_t>(len);
+  constexpr int32_t kMaxBackoff = 31;
+  int32_t backoff = 0;
+  int32_t skip = 0;
   for (int32_t o = 0; o < n_outer; ++o) {
     const std::size_t base = static_cast<std::size_t>(o) * outer_stride;
     for (int32_t x0 = 0; x0 < nx; x0 += kBlock) {
       const int32_t w = std::min(kBlock, nx - x0);
+      const std::size_t uw = static_cast<std::size_t>(w);
       const std::size_t bx = base + static_cast<std::size_t>(x0);
-      for (std::size_t i = 0; i < ulen; ++i) {
-        const int32_t* src = h + bx + i * len_stride;
-        for (int32_t cx = 0; cx < w; ++cx) cols[static_cast<std::size_t>(cx) * ulen + i] = src[cx];
+      transpose(h + bx, len_stride, cols, ulen, ulen, uw);
+      for (std::size_t cx = 0; cx < uw; ++cx) {
+        int32_t* const col = cols + cx * ulen;
+        // Neighbouring columns look alike: after a failed window try, skip the try on the
+        // next columns, backing off exponentially, so open space pays ~nothing for it.
+        if (skip > 0) {
+          --skip;
+          column_pass(col, len, s);
+        } else if (window_pass(col, window, len)) {
+          std::memcpy(col, window, ulen * sizeof(int32_t));
+          backoff = 0;
+        } else {
+          column_pass(col, len, s);
+          backoff = std::min(2 * backoff + 1, kMaxBackoff);
+          skip = backoff;
+        }
       }
-      for (int32_t cx = 0; cx < w; ++cx) column_pass(cols + static_cast<std::size_t>(cx) * ulen, len, s);
       if (out != nullptr) {
-        for (std::size_t i = 0; i < ulen; ++i) {
-          float* dst = out + bx + i * len_stride;
-          for (int32_t cx = 0; cx < w; ++cx) {
-            dst[cx] = to_metres(cols[static_cast<std::size_t>(cx) * ulen + i], resolution_m);
-          }
-        }
+        to_metres(cols, metres, uw * ulen, resolution_m);
+        transpose(metres, ulen, out + bx, len_stride, uw, ulen);
       } else {
-        for (std::size_t i = 0; i < ulen; ++i) {
-          int32_t* dst = h + bx + i * len_stride;
-          for (int32_t cx = 0; cx < w; ++cx) dst[cx] = cols[static_cast<std::size_t>(cx) * ulen + i];
-        }
+        transpose(cols, ulen, h + bx, len_stride, uw, ulen);
       }
     }
   }
@@ -221,12 +370,15 @@ Expected<EsdtStage> EsdtStage::create(const EsdtConfig& config) {
   auto scratch = std::make_unique<Scratch>();
   const std::size_t axis = static_cast<std::size_t>(m.longest_axis());
   scratch->h = allocate<int32_t>(m.voxels());
-  scratch->columns = allocate<int32_t>(axis * kBlock);
-  scratch->v = allocate<int32_t>(axis + 2);
-  scratch->g = allocate<int32_t>(axis + 2);
-  scratch->za = allocate<int64_t>(axis + 2);
-  scratch->zb = allocate<int32_t>(axis + 2);
-  if (!scratch->h || !scratch->columns || !scratch->v || !scratch->g || !scratch->za ||
+  const std::size_t block = axis * static_cast<std::size_t>(std::min(kBlock, m.nx));
+  scratch->columns = allocate<int32_t>(block);
+  scratch->metres = allocate<float>(block);
+  scratch->window = allocate<int32_t>(axis);
+  scratch->v = allocate<int32_t>(axis + 3);
+  scratch->g = allocate<int32_t>(axis + 3);
+  scratch->za = allocate<int64_t>(axis + 3);
+  scratch->zb = allocate<int32_t>(axis + 3);
+  if (!scratch->h || !scratch->columns || !scratch->metres || !scratch->window || !scratch->v || !scratch->g || !scratch->za ||
       !scratch->zb) {
     return make_error("esdt: cannot allocate scratch for max_shape " + shape_text);
   }
@@ -247,17 +399,19 @@ EsdtStatus EsdtStage::step(GridView<const uint8_t> occupied, double resolution_m
 
   const Envelope env{s.v.get(), s.g.get(), s.za.get(), s.zb.get()};
   int32_t* const cols = s.columns.get();
+  float* const metres = s.metres.get();
+  int32_t* const window = s.window.get();
   pass_x(occupied.data, h, sh.nx, static_cast<std::size_t>(sh.ny) * static_cast<std::size_t>(sh.nz));
   const bool do_y = sh.ny > 1;
   const bool do_z = sh.nz > 1;
   if (do_y) {
-    pass_axis(h, sh.nx, sh.nz, slice, sh.ny, nx, cols, env, do_z ? nullptr : esdf_m.data, res);
+    pass_axis(h, sh.nx, sh.nz, slice, sh.ny, nx, cols, window, metres, env, do_z ? nullptr : esdf_m.data, res);
   }
   if (do_z) {
-    pass_axis(h, sh.nx, sh.ny, nx, sh.nz, slice, cols, env, esdf_m.data, res);
+    pass_axis(h, sh.nx, sh.ny, nx, sh.nz, slice, cols, window, metres, env, esdf_m.data, res);
   }
   if (!do_y && !do_z) {
-    for (std::size_t i = 0; i < sh.voxels(); ++i) esdf_m.data[i] = to_metres(h[i], res);
+    to_metres(h, esdf_m.data, sh.voxels(), res);
   }
   return EsdtStatus::kOk;
 }
