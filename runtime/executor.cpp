@@ -90,6 +90,8 @@ struct Executor::Impl {
   PipelineCounters counters;                     // frames/drops: release; the rest: A*
   std::array<Counter, kStages> misses_by_stage;  // A* thread
   std::array<Counter, kStages> overruns;         // each stage thread its own
+  std::array<Counter, 8> plan_status;            // A* thread, per AstarStatus
+  std::array<Counter, 4> endpoint_status;        // A* thread, per EndpointStatus
   std::atomic<uint64_t> heap_allocs{0};          // summed by the RT threads as they end
 
   int64_t period_ns = 0;
@@ -260,6 +262,10 @@ void Executor::Impl::finish_frame(FrameSlot& slot) noexcept {
     push(kQueue, event_for(slot, TelemetryKind::kFrameBad, StageId::kRelease));
     return;
   }
+  const auto plan = static_cast<std::size_t>(slot.astar.status);
+  if (plan < plan_status.size()) plan_status[plan].add();
+  const auto ep = static_cast<std::size_t>(slot.endpoint.status);
+  if (ep < endpoint_status.size()) endpoint_status[ep].add();
   const int64_t end = slot.stage_end_ns[index_of(StageId::kAstar)];
   const int64_t latency = end - slot.scheduled_release_ns;
   frame_hist.record(latency);
@@ -472,6 +478,10 @@ RunSummary Executor::summary() const {
     s.stage_latency_ms[i] = summarize(m.stage_hist[i], 1e6);
   }
   s.events_lost = PipelineCounters::get(m.counters.events_lost);
+  for (std::size_t i = 0; i < s.plan_status.size(); ++i) s.plan_status[i] = m.plan_status[i].get();
+  for (std::size_t i = 0; i < s.endpoint_status.size(); ++i) {
+    s.endpoint_status[i] = m.endpoint_status[i].get();
+  }
   s.heap_allocs_after_start = m.heap_allocs.load(std::memory_order_relaxed);
   s.alloc_counting = rt::alloc_hooks_installed();
   s.memory_locked = m.memory_locked;

@@ -63,6 +63,18 @@ std::string to_json(const RunSummary& s) {
   j += "  \"bad\": " + std::to_string(s.bad) + ",\n";
   j += "  \"misses_by_stage\": " + per_stage(s.misses_by_stage) + ",\n";
   j += "  \"overruns\": " + per_stage(s.overruns) + ",\n";
+  j += "  \"plan_status\": {";
+  static constexpr const char* kPlan[] = {"found", "goal_moved", "partial", "start_blocked",
+                                          "goal_blocked", "no_path", "path_too_long", "bad_input"};
+  for (std::size_t i = 0; i < s.plan_status.size(); ++i) {
+    j += (i ? ", " : "") + quoted(kPlan[i]) + ": " + std::to_string(s.plan_status[i]);
+  }
+  j += "},\n  \"endpoint_status\": {";
+  static constexpr const char* kEnd[] = {"ok", "no_candidate", "bad_scan", "bad_pose"};
+  for (std::size_t i = 0; i < s.endpoint_status.size(); ++i) {
+    j += (i ? ", " : "") + quoted(kEnd[i]) + ": " + std::to_string(s.endpoint_status[i]);
+  }
+  j += "},\n";
   j += "  \"events_lost\": " + std::to_string(s.events_lost) + ",\n";
   j += "  \"heap_allocs_after_start\": " + std::to_string(s.heap_allocs_after_start) + ",\n";
   j += std::string("  \"alloc_counting\": ") + (s.alloc_counting ? "true" : "false") + ",\n";

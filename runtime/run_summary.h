@@ -32,6 +32,8 @@ struct RunSummary {
   uint64_t bad = 0;           // bad input data (source, occupancy, scan, pose)
   std::array<uint64_t, kStageCount> misses_by_stage{};  // the stage blamed for each miss
   std::array<uint64_t, kStageCount> overruns{};         // stage budget exceeded
+  std::array<uint64_t, 8> plan_status{};      // frames per AstarStatus (good frames only)
+  std::array<uint64_t, 4> endpoint_status{};  // frames per EndpointStatus (good frames only)
   uint64_t events_lost = 0;   // telemetry events dropped because a queue was full
   uint64_t heap_allocs_after_start = 0;  // on the RT threads after their loops began
   bool alloc_counting = false;           // hooks linked, so the count above is meaningful

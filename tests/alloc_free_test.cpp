@@ -12,6 +12,7 @@
 #include "platform/rt/alloc_counter.h"
 #include "runtime/executor.h"
 #include "runtime/frame_source.h"
+#include "tools/sim/scripted_source.h"
 
 namespace adit {
 namespace {
@@ -82,6 +83,45 @@ TEST(AllocFree, RealTimeThreadsDoNotAllocateInSteadyState) {
   EXPECT_EQ(s.frames, 80u);
   EXPECT_EQ(s.heap_allocs_after_start, 0u)
       << "the release or a stage thread allocated after start-up";
+}
+
+// The real thing: the simulator's mine world through the real stages at 0.1 m (50^3).
+class SimSource final : public FrameSource {
+ public:
+  SimSource(sim::ScriptedSource& s, double period_s) : sim_(s), period_s_(period_s) {}
+  bool fill(FrameSlot& slot, int64_t, uint64_t frame) noexcept override {
+    if (!slot.set_shape(sim_.frame_shape())) return false;
+    return sim_.next(static_cast<double>(frame) * period_s_, slot.occupancy.view(), slot.frame,
+                     slot.scan, slot.pose);
+  }
+
+ private:
+  sim::ScriptedSource& sim_;
+  double period_s_;
+};
+
+TEST(AllocFree, SimulatedMineThroughRealStagesDoesNotAllocate) {
+  auto sim = sim::ScriptedSource::create(sim::ScriptedSourceConfig{});
+  ASSERT_TRUE(sim) << sim.error().message;
+  PipelineConfig c;
+  c.period_ms = 20.0;
+  c.deadline_ms = 200.0;
+  c.lock_memory = false;
+  for (rt::ThreadConfig* t : {&c.threads.release, &c.threads.threshold, &c.threads.esdt,
+                              &c.threads.endpoint, &c.threads.astar, &c.threads.telemetry}) {
+    t->cpu = -1;
+    t->policy = rt::SchedPolicy::kOther;
+  }
+  SimSource source(*sim, c.period_ms / 1000.0);
+  auto ex = Executor::create(c, source);
+  ASSERT_TRUE(ex) << ex.error().message;
+  ASSERT_TRUE((*ex)->start(60));
+  (*ex)->join();
+  const RunSummary s = (*ex)->summary();
+  EXPECT_EQ(s.frames, 60u);
+  EXPECT_EQ(s.bad, 0u);
+  EXPECT_GT(s.completed + s.misses, 0u);
+  EXPECT_EQ(s.heap_allocs_after_start, 0u) << to_json(s);
 }
 
 // The check above must be able to fail: a source that allocates on the release thread is
