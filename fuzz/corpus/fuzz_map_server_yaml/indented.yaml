@@ -1,0 +1,2 @@
+image: map.pgm
+  resolution: 0.05

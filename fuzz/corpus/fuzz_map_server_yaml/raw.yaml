@@ -1,0 +1,7 @@
+image: 'raw.pgm'
+mode: raw
+resolution: 1
+origin: [0, 0, 0]
+negate: false
+occupied_thresh: 0.5
+free_thresh: 0.5
