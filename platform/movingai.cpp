@@ -295,6 +295,15 @@ Expected<MovingAiMap> load_movingai_map(const std::string& path) {
     return make_error(path + ": map " + std::to_string(width) + "x" + std::to_string(height) +
                       " is too large");
   }
+  // Every cell is one character of the file: a header promising more cells than the file
+  // has bytes is truncated, and is rejected before the grid is allocated (a 40-byte file
+  // must not allocate 2 GB).
+  if (static_cast<uint64_t>(width) * static_cast<uint64_t>(height) > storage.size()) {
+    return make_error(path + ": too short: map " + std::to_string(width) + "x" +
+                      std::to_string(height) + " needs " +
+                      std::to_string(static_cast<uint64_t>(width) * static_cast<uint64_t>(height)) +
+                      " map characters, the file has " + std::to_string(storage.size()) + " bytes");
+  }
   MovingAiMap map;
   map.shape = GridShape{width, height, 1};
   map.occupancy.assign(map.shape.voxels(), kFree);
@@ -359,9 +368,16 @@ Expected<MovingAiMap> load_movingai_3dmap(const std::string& path) {
   }
   MovingAiMap map;
   map.shape = GridShape{dims[0], dims[1], dims[2]};
-  if (map.shape.voxels() > (std::size_t{1} << 32)) {
+  // A .3dmap lists only blocked voxels, so the file size does not bound the grid: cap it.
+  // 2^28 voxels (256 MB) is 3x the largest benchmark map (A1, 896x390x255).
+  // X * Y < 2^62 cannot wrap; the full product could (GridShape::voxels() would wrap to a
+  // small number and the grid would be allocated too small), so divide instead.
+  constexpr uint64_t kMaxVoxels3d = uint64_t{1} << 28;
+  const uint64_t xy = static_cast<uint64_t>(dims[0]) * static_cast<uint64_t>(dims[1]);
+  if (xy > kMaxVoxels3d / static_cast<uint64_t>(dims[2])) {
     return make_error(where(path, lines[i].number) + ": map " + std::to_string(dims[0]) + "x" +
-                      std::to_string(dims[1]) + "x" + std::to_string(dims[2]) + " is too large");
+                      std::to_string(dims[1]) + "x" + std::to_string(dims[2]) +
+                      " is too large (at most " + std::to_string(kMaxVoxels3d) + " voxels)");
   }
   map.occupancy.assign(map.shape.voxels(), kFree);
   static const char* const kFields[3] = {"x", "y", "z"};
