@@ -1,10 +1,11 @@
 // A* on the ESDF grid. See stages/astar.h for the contract; this file explains the layout.
 //
-// Per voxel (structure of arrays, indexed by the linear voxel index of the current shape):
+// Per voxel, indexed by the linear voxel index of the current shape, one 16-byte Node (kept
+// together because a neighbour test reads all three fields: one cache miss, not three):
 //   g        double   cost from the start (voxel units + f_dist)             8 B
 //   heap_pos uint32   position in the open heap, or kClosed                    4 B
 //   meta     uint32   generation stamp (27 bits) << 5 | parent direction (5)   4 B
-//   depth    uint32   steps from the start, only allocated when epsilon > 0    (4 B)
+// and, only when epsilon > 0, a separate depth array (uint32, steps from the start).
 // A voxel whose stamp differs from the current query's is unvisited, so nothing is reset
 // between queries: plan() touches only the voxels it reaches. The open list is a 4-ary
 // min-heap of 16-byte entries with decrease-key through heap_pos.
@@ -45,6 +46,12 @@ constexpr double kSqrt3 = 1.73205080756887729353;
 constexpr double kKeyScale = 268435456.0;  // 2^28 keys per voxel unit
 constexpr double kMaxKeyF = 3.0e10;        // < 2^63 / 2^28: larger f saturate (absurd costs only)
 constexpr double kStepLength[4] = {0.0, 1.0, kSqrt2, kSqrt3};
+
+struct Node {
+  double g;
+  uint32_t heap_pos;
+  uint32_t meta;
+};
 
 struct HeapEntry {
   int64_t key;
@@ -124,9 +131,7 @@ void prefault(T* p, std::size_t n) {
 
 struct AstarStage::Nodes {
   std::size_t capacity = 0;
-  CArray<double> g;
-  CArray<uint32_t> heap_pos;
-  CArray<uint32_t> meta;
+  CArray<Node> node;
   CArray<uint32_t> depth;  // null when epsilon == 0 (depth only feeds Pohl's weight)
   CArray<HeapEntry> heap;
   uint32_t heap_size = 0;
@@ -134,7 +139,7 @@ struct AstarStage::Nodes {
 
   void place(uint32_t i, const HeapEntry& e) noexcept {
     heap[i] = e;
-    heap_pos[e.node] = i;
+    node[e.node].heap_pos = i;
   }
   void sift_up(uint32_t i, const HeapEntry& e) noexcept {
     while (i > 0) {
@@ -217,23 +222,19 @@ Expected<AstarStage> AstarStage::create(const AstarConfig& config) {
   const std::size_t n = s.voxels();
   auto nodes = std::make_unique<Nodes>();
   nodes->capacity = n;
-  nodes->g = calloc_array<double>(n);
-  nodes->heap_pos = calloc_array<uint32_t>(n);
-  nodes->meta = calloc_array<uint32_t>(n);
+  nodes->node = calloc_array<Node>(n);
   nodes->heap = calloc_array<HeapEntry>(n);
   const bool with_depth = config.epsilon > 0.0;
   if (with_depth) nodes->depth = calloc_array<uint32_t>(n);
-  if (!nodes->g || !nodes->heap_pos || !nodes->meta || !nodes->heap ||
+  if (!nodes->node || !nodes->heap ||
       (with_depth && !nodes->depth)) {
-    const std::size_t bytes = n * (sizeof(double) + 2 * sizeof(uint32_t) + sizeof(HeapEntry) +
+    const std::size_t bytes = n * (sizeof(Node) + sizeof(HeapEntry) +
                                    (with_depth ? sizeof(uint32_t) : 0));
     return make_error("astar: cannot allocate " + std::to_string(bytes) + " bytes of node arrays for " +
                       std::to_string(n) + " voxels");
   }
   if (config.prefault) {
-    prefault(nodes->g.get(), n);
-    prefault(nodes->heap_pos.get(), n);
-    prefault(nodes->meta.get(), n);
+    prefault(nodes->node.get(), n);
     prefault(nodes->heap.get(), n);
     if (with_depth) prefault(nodes->depth.get(), n);
   }
@@ -299,9 +300,7 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
   const double eps = q.epsilon;
   const double weight = q.weight;
   const double ref = q.ref;
-  double* g = nodes.g.get();
-  uint32_t* heap_pos = nodes.heap_pos.get();
-  uint32_t* meta = nodes.meta.get();
+  Node* node = nodes.node.get();
   uint32_t* depth = nodes.depth.get();  // null when epsilon == 0
   const uint32_t stamp_hi = nodes.stamp << kDirBits;
 
@@ -319,8 +318,8 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
   };
 
   const double h_start = h_of(st.x, st.y, st.z);
-  g[q.start] = 0.0;
-  meta[q.start] = stamp_hi | kNoParent;
+  node[q.start].g = 0.0;
+  node[q.start].meta = stamp_hi | kNoParent;
   if (depth != nullptr) depth[q.start] = 0;
   nodes.push(HeapEntry{make_key(hweight(0) * h_start), static_cast<float>(h_start), q.start});
 
@@ -341,7 +340,7 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
     }
     const HeapEntry top = nodes.pop();
     const uint32_t n = top.node;
-    heap_pos[n] = kClosed;
+    node[n].heap_pos = kClosed;
     if (n == q.goal) {
       status = AstarStatus::kFound;
       target = n;
@@ -384,15 +383,16 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
       }
     }
 
-    const double gn = g[n];
+    const double gn = node[n].g;
     const uint32_t child_depth = depth != nullptr ? depth[n] + 1 : 0;
     const double hw = hweight(child_depth);
     for (int d = 0; d < kDirs; ++d) {
       const Dir& dir = kDirTable.dirs[static_cast<std::size_t>(d)];
       if ((mask & dir.box) != dir.box) continue;
       const uint32_t nb = n + off[d];
-      const bool seen = (meta[nb] & ~kDirMask) == stamp_hi;
-      if (seen && heap_pos[nb] == kClosed) continue;
+      Node& nbn = node[nb];
+      const bool seen = (nbn.meta & ~kDirMask) == stamp_hi;
+      if (seen && nbn.heap_pos == kClosed) continue;
       double cost = kStepLength[dir.kind];
       if (weight > 0.0) {
         const double clearance = static_cast<double>(esdf[nb]);
@@ -402,14 +402,14 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
         }
       }
       const double g_new = gn + cost;
-      if (seen && !(g_new < g[nb])) continue;
-      g[nb] = g_new;
-      meta[nb] = stamp_hi | static_cast<uint32_t>(d);
+      if (seen && !(g_new < nbn.g)) continue;
+      nbn.g = g_new;
+      nbn.meta = stamp_hi | static_cast<uint32_t>(d);
       if (depth != nullptr) depth[nb] = child_depth;
       const double h = h_of(x + dir.dx, y + dir.dy, z + dir.dz);
       const HeapEntry e{make_key(g_new + hw * h), static_cast<float>(h), nb};
       if (seen) {
-        nodes.update(heap_pos[nb], e);
+        nodes.update(nbn.heap_pos, e);
       } else {
         nodes.push(e);
       }
@@ -424,13 +424,13 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
   // Walk the parent directions back to the start: count first, then write start-first.
   uint32_t count = 1;
   uint32_t kinds[4] = {0, 0, 0, 0};
-  for (uint32_t cur = target; (meta[cur] & kDirMask) != kNoParent;) {
-    const uint32_t d = meta[cur] & kDirMask;
+  for (uint32_t cur = target; (node[cur].meta & kDirMask) != kNoParent;) {
+    const uint32_t d = node[cur].meta & kDirMask;
     ++kinds[kDirTable.dirs[d].kind];
     cur -= off[d];
     ++count;
   }
-  result.cost = g[target];
+  result.cost = node[target].g;
   result.length = kinds[1] + kinds[2] * kSqrt2 + kinds[3] * kSqrt3;
   if (count > path.capacity) {
     result.status = AstarStatus::kPathTooLong;
@@ -439,7 +439,7 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
   uint32_t cur = target;
   for (uint32_t i = count; i-- > 0;) {
     path.voxels[i] = s.unindex(cur);
-    if (i > 0) cur -= off[meta[cur] & kDirMask];
+    if (i > 0) cur -= off[node[cur].meta & kDirMask];
   }
   path.count = count;
   return result;
@@ -507,7 +507,7 @@ AstarResult AstarStage::plan(GridView<const float> esdf_m, double resolution_m, 
   Nodes& nodes = *nodes_;
   if (nodes.stamp == kMaxStamp) {
     // Once every 134 M queries: forget all stamps so that they can be reused.
-    std::memset(static_cast<void*>(nodes.meta.get()), 0, nodes.capacity * sizeof(uint32_t));
+    std::memset(static_cast<void*>(nodes.node.get()), 0, nodes.capacity * sizeof(Node));
     nodes.stamp = 0;
   }
   ++nodes.stamp;

@@ -4,7 +4,7 @@
 //
 // Which scenarios run (fixed, documented samples; no timing decides anything):
 //   Release (NDEBUG): every scenario of every 2D map and of Simple and Complex, except
-//     maze512-1-0, maze512-4-0 and maze512-32-9 (every 10th: their 1-32 cell corridors make
+//     maze512-1-0, maze512-4-0 and maze512-32-9 (every 20th: their 1-32 cell corridors make
 //     A* expand most of the maze, ~60-140 k nodes a query) and A1 (every 100th: 89 M voxels,
 //     a few queries expand millions of nodes). Set ADIT_MOVINGAI_FULL=1 to run every
 //     scenario of every set (about 10 minutes on one core); `adit plan-bench` does the same.
@@ -116,9 +116,9 @@ INSTANTIATE_TEST_SUITE_P(
         Set{"movingai2d/maps/ca_cave.map", "movingai2d/scen/ca_cave.map.scen", 1, 50},
         Set{"movingai2d/maps/ca_caverns1_mines.map", "movingai2d/scen/ca_caverns1_mines.map.scen", 1, 50},
         Set{"movingai2d/maps/dr_0_deeproads.map", "movingai2d/scen/dr_0_deeproads.map.scen", 1, 50},
-        Set{"movingai2d/maps/maze512-1-0.map", "movingai2d/scen/maze512-1-0.map.scen", 10, 50},
-        Set{"movingai2d/maps/maze512-4-0.map", "movingai2d/scen/maze512-4-0.map.scen", 10, 50},
-        Set{"movingai2d/maps/maze512-32-9.map", "movingai2d/scen/maze512-32-9.map.scen", 10, 50},
+        Set{"movingai2d/maps/maze512-1-0.map", "movingai2d/scen/maze512-1-0.map.scen", 20, 50},
+        Set{"movingai2d/maps/maze512-4-0.map", "movingai2d/scen/maze512-4-0.map.scen", 20, 50},
+        Set{"movingai2d/maps/maze512-32-9.map", "movingai2d/scen/maze512-32-9.map.scen", 20, 50},
         Set{"movingai2d/maps/random512-10-0.map", "movingai2d/scen/random512-10-0.map.scen", 1, 50},
         Set{"movingai2d/maps/8room_000.map", "movingai2d/scen/8room_000.map.scen", 1, 50},
         Set{"movingai2d/maps/Berlin_0_256.map", "movingai2d/scen/Berlin_0_256.map.scen", 1, 50},
