@@ -5,12 +5,16 @@
 # crash, timeout (> 2 s per input), leak, sanitizer report or out-of-memory (> 2048 MB),
 # printing where the offending input was saved.
 #
-#   tools/scripts/run_fuzzers.sh [--seconds N] [--parallel P] [--no-build] [target ...]
+#   tools/scripts/run_fuzzers.sh [--seconds N] [--parallel P] [--no-build]
+#                                [--corpus-out DIR] [target ...]
 #
-#   --seconds N   fuzzing time per target (default 30)
-#   --parallel P  targets run at the same time (default 1; the CI machine has 2 cores)
-#   --no-build    use the binaries already in build/fuzz/bin
-#   target ...    a subset of the targets (default: all)
+#   --seconds N       fuzzing time per target (default 30)
+#   --parallel P      targets run at the same time (default 1; the CI machine has 2 cores)
+#   --no-build        use the binaries already in build/fuzz/bin
+#   --corpus-out DIR  keep each target's grown corpus in DIR/<target>; to add what is new
+#                     to the committed seeds (keep them small):
+#                       build/fuzz/bin/<target> -merge=1 fuzz/corpus/<target> DIR/<target>
+#   target ...        a subset of the targets (default: all)
 #
 # Saved inputs go to build/fuzz/artifacts/<target>/. To reproduce one:
 #   build/fuzz/bin/<target> build/fuzz/artifacts/<target>/crash-...
@@ -21,6 +25,7 @@ build="$repo/build/fuzz"
 seconds=30
 parallel=1
 do_build=1
+corpus_out=""
 targets=()
 all_targets=(fuzz_npy fuzz_map_server_yaml fuzz_pgm fuzz_png fuzz_movingai_map
              fuzz_movingai_3dmap fuzz_movingai_scen fuzz_scan_file fuzz_config fuzz_carmen)
@@ -30,7 +35,8 @@ while [[ $# -gt 0 ]]; do
     --seconds) seconds="$2"; shift 2 ;;
     --parallel) parallel="$2"; shift 2 ;;
     --no-build) do_build=0; shift ;;
-    -h|--help) sed -n '2,18p' "$0"; exit 0 ;;
+    --corpus-out) corpus_out="$2"; shift 2 ;;
+    -h|--help) sed -n '2,22p' "$0"; exit 0 ;;
     -*) echo "run_fuzzers.sh: unknown option $1" >&2; exit 2 ;;
     *) targets+=("$1"); shift ;;
   esac
@@ -99,6 +105,9 @@ for t in "${targets[@]}"; do
     mkdir -p "$build/artifacts/$t"
     for f in "${found[@]}"; do cp "$dir/artifacts/$f" "$build/artifacts/$t/"; done
     cp "$dir/log" "$build/artifacts/$t/log.txt"
+  fi
+  if [[ -n "$corpus_out" ]]; then
+    mkdir -p "$corpus_out/$t" && cp -r "$dir/corpus/." "$corpus_out/$t/"
   fi
   printf '%-24s %12s %8s %10s %s\n' "$t" "${runs:-?}" "$crashes" "$seeds_in/$seeds_out" "$status"
   if [[ "$status" != ok ]]; then
