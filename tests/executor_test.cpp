@@ -4,6 +4,8 @@
 // a 40 ms deadline is a miss on any machine; on-time frames are only required to exist.
 #include <gtest/gtest.h>
 
+#include <csignal>
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -221,6 +223,33 @@ TEST(Executor, RequestStopEndsCleanly) {
   const RunSummary s = (*ex)->summary();
   expect_counts_add_up(s);
   EXPECT_GT(s.frames, 0u);
+}
+
+std::atomic<Executor*> g_signalled_executor{nullptr};
+extern "C" void stop_on_signal(int) {
+  Executor* ex = g_signalled_executor.load();
+  if (ex != nullptr) ex->request_stop();  // async-signal-safe: an atomic store
+}
+
+TEST(Executor, SigtermHandlerStopsCleanlyAndInFlightFramesFinish) {
+  TestSource source;
+  auto ex = Executor::create(test_config(10.0, 40.0), source);
+  ASSERT_TRUE(ex) << ex.error().message;
+  struct sigaction action {};
+  struct sigaction previous {};
+  action.sa_handler = stop_on_signal;
+  sigemptyset(&action.sa_mask);
+  ASSERT_EQ(sigaction(SIGTERM, &action, &previous), 0);
+  g_signalled_executor.store(ex->get());
+  ASSERT_TRUE((*ex)->start());
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  std::raise(SIGTERM);
+  (*ex)->join();
+  g_signalled_executor.store(nullptr);
+  sigaction(SIGTERM, &previous, nullptr);
+  const RunSummary s = (*ex)->summary();
+  EXPECT_GT(s.frames, 0u);
+  expect_counts_add_up(s);  // every released frame was accounted: none abandoned
 }
 
 TEST(Executor, DestructorStopsARunningPipeline) {
