@@ -238,11 +238,13 @@ Expected<GrayImage> read_png(const std::string& path) {
   const bool has_alpha = channels == 2 || channels == 4;
   const std::size_t colours = has_alpha ? channels - 1 : channels;
   if (has_alpha) image.alpha.resize(n);
+  if (colours == 3) image.rgb_sum.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const unsigned char* px = state.pixels + i * channels;
     unsigned sum = 0;
     for (std::size_t c = 0; c < colours; ++c) sum += px[c];
     image.value[i] = static_cast<uint8_t>(sum / colours);
+    if (colours == 3) image.rgb_sum[i] = static_cast<uint16_t>(sum);
     if (has_alpha) image.alpha[i] = px[colours];
   }
   std::free(state.pixels);

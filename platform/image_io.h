@@ -13,9 +13,12 @@ namespace adit {
 struct GrayImage {
   int32_t width = 0;
   int32_t height = 0;
-  // Grey value per pixel. Colour images give the average of R, G and B (integer division,
-  // as nav2's map_io), palette images their expanded colour's average; alpha is not averaged in.
+  // Grey value per pixel. Colour images give floor((R + G + B) / 3), palette images their
+  // expanded colour's; alpha is not averaged in. For exact averages use rgb_sum.
   std::vector<uint8_t> value;
+  // R + G + B per pixel for colour (RGB, RGBA, palette) images; empty for grey images. map_server
+  // averages in double precision (nav2 map_io), which floor-averaged `value` cannot reproduce.
+  std::vector<uint16_t> rgb_sum;
   // Alpha per pixel, 255 = opaque. Empty when the file has no alpha channel and no tRNS chunk.
   std::vector<uint8_t> alpha;
 };

@@ -1,15 +1,18 @@
 // ROS map_server map loading: a small reader for the flat YAML that map_server writes
 // (one `key: value` a line, flow lists, comments, quoted strings), not a general YAML parser.
 //
-// Per-pixel rules (ROS1 map_server image_loader.cpp, nav2 map_io.cpp):
-//   v = grey value (colour: channel average, alpha not averaged in; see platform/image_io.h)
+// Per-pixel rules (nav2 map_io.cpp loadMapFromFile, which keeps ROS1 map_server's behaviour):
+//   v = grey value; colour images: (R + G + B) / 3 in double precision; in trinary mode an
+//       image with alpha also averages the alpha in: (R + G + B + A) / 4 (grey + alpha:
+//       (3 g + A) / 4), "to preserve existing behavior", as nav2 does
 //   p = (255 - v) / 255, or v / 255 when negate is 1
 //   trinary (default): p > occupied_thresh -> 100, p < free_thresh -> 0, else 255 (unknown)
 //   scale: alpha < 255 -> unknown; else as trinary at both ends and
-//          round(99 (p - free) / (occ - free)) in between (0..99, nav2's rule)
-//   raw:   the value v itself, ignoring negate and alpha. map_server would pass any byte
-//          through; adit's occupancy only means 0..100 and 255, so a pixel in 101..254 is
-//          an error naming the pixel, not a silent clamp.
+//          round(99 (p - free) / (occ - free)) in between, so 0..99 (SOURCES.md's rule; nav2
+//          multiplies by 100, ROS1 uses 1 + 98 ratio)
+//   raw:   round(v), ignoring negate and alpha. nav2 turns anything outside 0..100 into
+//          unknown; adit keeps 255 as unknown but rejects 101..254 with an error naming the
+//          pixel rather than hiding bad data.
 #include "platform/map_server.h"
 
 #include <cerrno>
@@ -227,20 +230,29 @@ Expected<OccupancyMap2D> load_map_server(const std::string& yaml_path) {
   const auto w = static_cast<std::size_t>(image->width);
   const auto h = static_cast<std::size_t>(image->height);
   const bool has_alpha = !image->alpha.empty();
+  const bool has_colour = !image->rgb_sum.empty();
   for (std::size_t row = 0; row < h; ++row) {
     const std::size_t j = h - 1 - row;  // the grid's y grows upward from the bottom image row
     for (std::size_t i = 0; i < w; ++i) {
       const std::size_t px = row * w + i;
-      const uint8_t v = image->value[px];
+      // Sum of R, G and B (grey: 3 g), exact in double.
+      double sum = has_colour ? static_cast<double>(image->rgb_sum[px]) : 3.0 * image->value[px];
+      double channels = 3.0;
       uint8_t cell = 255;
       if (f.mode == MapMode::kRaw) {
+        const long v = std::lround(sum / channels);
         if (v > 100 && v != 255) {
           return make_error(image_path + ": raw mode pixel (row " + std::to_string(row) + ", column " +
                             std::to_string(i) + ") has value " + std::to_string(v) +
                             "; raw maps must hold 0..100 or 255 (unknown)");
         }
-        cell = v;
+        cell = static_cast<uint8_t>(v);
       } else {
+        if (f.mode == MapMode::kTrinary && has_alpha) {
+          sum += image->alpha[px];
+          channels = 4.0;
+        }
+        const double v = sum / channels;
         const double p = f.negate ? v / 255.0 : (255.0 - v) / 255.0;
         if (f.mode == MapMode::kScale && has_alpha && image->alpha[px] < 255) {
           cell = 255;

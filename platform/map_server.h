@@ -6,7 +6,8 @@
 // is stored with y growing upward (cell (i, j) = image row H - 1 - j), as OccupancyGrid.
 // mode scale: alpha < 255 -> unknown, in between round(99 (p - free) / (occ - free)).
 // mode raw: the grey value itself; a value in 101..254 is an error naming the pixel.
-// Colour images use the R, G, B average (platform/image_io.h). Errors name the file, the
+// Colour: the R, G, B average in double; trinary mode averages alpha in too (nav2 map_io;
+// details in map_server.cpp). Errors name the file, the
 // line and key (unknown keys are rejected), or the pixel. A non-zero origin yaw is rejected:
 // adit grids are axis-aligned. Start-up only (allocates, reads files).
 #include <string>

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "platform/image_io.h"
 #include "platform/npy.h"
 #include "tests/tests_support/test_support.h"
 
@@ -128,6 +129,28 @@ TEST_F(EsdtScipyTest, MapServerMaps) {
   check(data + "/occmaps/tb3_sandbox.yaml", "--unknown-occupied");
   check(data + "/occmaps/willow-full.yaml", "--resolution 0.25");
   check(data + "/occmaps/depot.yaml", "--threshold 100");  // nothing occupied: +inf everywhere
+  report_skips();
+}
+
+// A colour map: the grey value is the double-precision channel average, so pixels near the
+// thresholds check that both readers average the same way; negate and scale mode too.
+TEST_F(EsdtScipyTest, SyntheticColourMaps) {
+  std::mt19937 rng(42);
+  const int32_t w = 61, h = 37;
+  std::vector<uint8_t> rgb(static_cast<std::size_t>(w * h * 3));
+  for (auto& c : rgb) c = static_cast<uint8_t>(rng() % 4 == 0 ? 85 + rng() % 10 : rng() % 256);
+  ASSERT_TRUE(write_png_rgb(dir_ + "/colour.png", w, h, rgb.data()));
+  const std::string base = "image: colour.png\nresolution: 0.07\norigin: [0, 0, 0]\noccupied_thresh: 0.65\nfree_thresh: 0.3\n";
+  for (const char* extra : {"negate: 0\n", "negate: 1\n", "negate: 0\nmode: scale\n"}) {
+    const std::string yaml = dir_ + "/colour.yaml";
+    std::FILE* f = std::fopen(yaml.c_str(), "wb");
+    ASSERT_NE(f, nullptr);
+    const std::string text = base + extra;
+    std::fwrite(text.data(), 1, text.size(), f);
+    std::fclose(f);
+    check(yaml);
+    check(yaml, "--threshold 40");
+  }
   report_skips();
 }
 

@@ -116,6 +116,7 @@ TEST_F(ImageIoTest, PgmWithCommentsBetweenTokens) {
   EXPECT_EQ(r->height, 2);
   EXPECT_EQ(r->value, (std::vector<uint8_t>{0, 1, 2, 253, 254, 255}));
   EXPECT_TRUE(r->alpha.empty());
+  EXPECT_TRUE(r->rgb_sum.empty());
   // The one whitespace byte after maxval may be a space, and raster bytes may look like
   // whitespace or '#': they are data.
   const std::string q = write("b.pgm", "P5 2 1 255 " + bytes({'\n', '#'}));
@@ -161,15 +162,18 @@ TEST_F(ImageIoTest, PngColourIsChannelAverageAndAlphaIsKept) {
   Expected<GrayImage> rgb = read_png(write("rgb.png", make_png(2, 1, 8, 2, {bytes({10, 20, 31, 255, 255, 254})})));
   ASSERT_TRUE(rgb.has_value()) << rgb.error().message;
   EXPECT_EQ(rgb->value, (std::vector<uint8_t>{20, 254}));  // (10+20+31)/3 = 20, 764/3 = 254
+  EXPECT_EQ(rgb->rgb_sum, (std::vector<uint16_t>{61, 764}));
   EXPECT_TRUE(rgb->alpha.empty());
   Expected<GrayImage> rgba = read_png(write("rgba.png", make_png(2, 1, 8, 6, {bytes({0, 0, 0, 255, 90, 90, 90, 7})})));
   ASSERT_TRUE(rgba.has_value()) << rgba.error().message;
   EXPECT_EQ(rgba->value, (std::vector<uint8_t>{0, 90}));
   EXPECT_EQ(rgba->alpha, (std::vector<uint8_t>{255, 7}));
+  EXPECT_EQ(rgba->rgb_sum, (std::vector<uint16_t>{0, 270}));
   Expected<GrayImage> ga = read_png(write("ga.png", make_png(2, 1, 8, 4, {bytes({200, 0, 100, 255})})));
   ASSERT_TRUE(ga.has_value()) << ga.error().message;
   EXPECT_EQ(ga->value, (std::vector<uint8_t>{200, 100}));
   EXPECT_EQ(ga->alpha, (std::vector<uint8_t>{0, 255}));
+  EXPECT_TRUE(ga->rgb_sum.empty());  // grey + alpha is not colour
 }
 
 TEST_F(ImageIoTest, PngPaletteWithTransparency) {
@@ -180,6 +184,7 @@ TEST_F(ImageIoTest, PngPaletteWithTransparency) {
   Expected<GrayImage> r = read_png(write("p.png", make_png(4, 1, 2, 3, {bytes({0x19})}, plte, trns)));
   ASSERT_TRUE(r.has_value()) << r.error().message;
   EXPECT_EQ(r->value, (std::vector<uint8_t>{0, 60, 255, 60}));
+  EXPECT_EQ(r->rgb_sum, (std::vector<uint16_t>{0, 180, 765, 180}));
   EXPECT_EQ(r->alpha, (std::vector<uint8_t>{255, 128, 255, 128}));
 }
 

@@ -97,8 +97,8 @@ TEST(MapServerSharedData, WarehouseGeometryAndRowFlip) {
   EXPECT_EQ(mismatches, 0u);
 }
 
-// A 2 x 1 RGBA PNG, built by hand (stored deflate block, own CRC-32 and Adler-32).
-std::string rgba_png_2x1(std::initializer_list<int> px) {
+// An N x 1 RGBA PNG, built by hand (stored deflate block, own CRC-32 and Adler-32).
+std::string rgba_png_row(std::initializer_list<int> px) {
   auto be32 = [](std::string* out, uint32_t v) {
     for (int sh = 24; sh >= 0; sh -= 8) out->push_back(static_cast<char>((v >> sh) & 0xffu));
   };
@@ -118,7 +118,7 @@ std::string rgba_png_2x1(std::initializer_list<int> px) {
     be32(&png, crc(body));
   };
   std::string ihdr;
-  be32(&ihdr, 2);
+  be32(&ihdr, static_cast<uint32_t>(px.size() / 4));
   be32(&ihdr, 1);
   ihdr += std::string("\x08\x06\x00\x00\x00", 5);
   chunk("IHDR", ihdr);
@@ -217,17 +217,31 @@ TEST_F(MapServerFiles, ScaleModeAndAlphaUnknown) {
     return static_cast<uint8_t>(std::lround(99.0 * (p - 0.196) / (0.65 - 0.196)));
   };
   EXPECT_EQ(r->occupancy, (std::vector<uint8_t>{0, scaled(128), 100, 0, 100, scaled(100), scaled(205), 0}));
-  // An RGBA image: alpha < 255 is unknown in scale mode, ignored in trinary mode.
-  write("rgba.png", rgba_png_2x1({0, 0, 0, 255, 0, 0, 0, 254}));
+  // An RGBA image: alpha < 255 is unknown in scale mode. Trinary mode averages alpha in
+  // with the colour (nav2): black opaque (0+0+0+255)/4 -> p = 0.75 occupied; white fully
+  // transparent (765 + 0)/4 = 191.25 -> p = 0.25 unknown; white opaque -> free.
+  write("rgba.png", rgba_png_row({0, 0, 0, 255, 0, 0, 0, 254, 255, 255, 255, 0, 255, 255, 255, 255}));
   std::string png_body = body;
   png_body.replace(0, std::string("image: img.pgm").size(), "image: rgba.png");
   Expected<OccupancyMap2D> p = load_map_server(yaml(png_body));
   ASSERT_TRUE(p.has_value()) << p.error().message;
-  EXPECT_EQ(p->occupancy, (std::vector<uint8_t>{100, 255}));
+  EXPECT_EQ(p->occupancy, (std::vector<uint8_t>{100, 255, 255, 0}));
   png_body.replace(png_body.find("mode: scale"), 11, "mode: trinary");
   Expected<OccupancyMap2D> t = load_map_server(yaml(png_body));
   ASSERT_TRUE(t.has_value()) << t.error().message;
-  EXPECT_EQ(t->occupancy, (std::vector<uint8_t>{100, 100}));
+  EXPECT_EQ(t->occupancy, (std::vector<uint8_t>{100, 100, 255, 0}));
+}
+
+TEST_F(MapServerFiles, ColourIsAveragedInDoublePrecision) {
+  // (89 + 89 + 90) / 3 = 89.33 -> p = 0.6497, not above 0.65: unknown (a floor average of 89
+  // would give p = 0.651, occupied). (88 + 89 + 89) / 3 = 88.67 -> p = 0.652: occupied.
+  const std::vector<uint8_t> rgb = {89, 89, 90, 88, 89, 89};
+  ASSERT_TRUE(write_png_rgb(dir_ + "/rgb.png", 2, 1, rgb.data()));
+  std::string body = kBase;
+  body.replace(0, std::string("image: img.pgm").size(), "image: rgb.png");
+  Expected<OccupancyMap2D> r = load_map_server(yaml(body));
+  ASSERT_TRUE(r.has_value()) << r.error().message;
+  EXPECT_EQ(r->occupancy, (std::vector<uint8_t>{255, 100}));
 }
 
 TEST_F(MapServerFiles, RawModePassesValuesAndRejectsNonOccupancy) {

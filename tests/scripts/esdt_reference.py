@@ -64,32 +64,29 @@ def read_pgm(path):
         bad("%s: maxval %d" % (path, maxval))
     pos += 1  # exactly one whitespace byte
     raster = np.frombuffer(data, dtype=np.uint8, count=width * height, offset=pos)
-    return raster.reshape(height, width).astype(np.float64), None
+    # (sum of R, G, B; alpha or None): grey counts three times, as map_server's channel average.
+    return 3.0 * raster.reshape(height, width).astype(np.float64), None
 
 
 def read_png(path):
+    """(sum of R, G, B as float; alpha or None), values as stored (no gamma)."""
     try:
         from PIL import Image
     except ImportError:
         skip("PIL (python3-pil) is not importable; PNG map %s not checked" % path)
     img = Image.open(path)
     img.load()
-    alpha = None
-    if img.mode in ("RGBA", "LA", "PA") or (img.mode == "P" and "transparency" in img.info):
-        rgba = np.asarray(img.convert("RGBA"))
-        alpha = rgba[:, :, 3]
-        colour = rgba[:, :, :3].astype(np.int64)
-        value = colour.sum(axis=2) // 3 if img.mode != "LA" else rgba[:, :, 0].astype(np.int64)
-    elif img.mode in ("L", "1", "I;16", "I"):
+    if img.mode in ("L", "1", "I;16", "I"):
         arr = np.asarray(img)
         if img.mode == "1":
             arr = arr.astype(np.int64) * 255
         elif arr.dtype != np.uint8:
             arr = arr.astype(np.int64) >> 8
-        value = arr.astype(np.int64)
-    else:
-        value = np.asarray(img.convert("RGB")).astype(np.int64).sum(axis=2) // 3
-    return value.astype(np.float64), alpha
+        return 3.0 * arr.astype(np.float64), None
+    if img.mode in ("RGBA", "LA", "PA") or "transparency" in img.info:
+        rgba = np.asarray(img.convert("RGBA")).astype(np.float64)
+        return rgba[:, :, :3].sum(axis=2), rgba[:, :, 3]
+    return np.asarray(img.convert("RGB")).astype(np.float64).sum(axis=2), None
 
 
 def parse_yaml(path):
@@ -117,15 +114,20 @@ def load_map_server(path):
     image = os.path.join(os.path.dirname(path), str(doc["image"]))
     with open(image, "rb") as f:
         signature = f.read(8)
-    value, alpha = read_png(image) if signature.startswith(b"\x89PNG") else read_pgm(image)
+    rgb_sum, alpha = read_png(image) if signature.startswith(b"\x89PNG") else read_pgm(image)
     negate = int(doc["negate"])
     occ_t = float(doc["occupied_thresh"])
     free_t = float(doc["free_thresh"])
     mode = str(doc.get("mode", "trinary"))
+    # nav2 map_io: the channel average; trinary mode averages alpha in when there is one.
+    if mode == "trinary" and alpha is not None:
+        value = (rgb_sum + alpha) / 4.0
+    else:
+        value = rgb_sum / 3.0
     p = value / 255.0 if negate else (255.0 - value) / 255.0
     out = np.full(value.shape, 255, dtype=np.uint8)
     if mode == "raw":
-        out = value.astype(np.uint8)
+        out = np.rint(value).astype(np.uint8)
     else:
         if mode == "scale":
             mid = np.rint(99.0 * (p - free_t) / (occ_t - free_t))
