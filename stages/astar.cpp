@@ -122,6 +122,13 @@ CArray<T> calloc_array(std::size_t n) {
   return CArray<T>(static_cast<T*>(std::calloc(n, sizeof(T))));
 }
 
+// nx * ny * nz <= limit for a non-empty shape, without the wrap-around of a plain product.
+bool fits_voxels(GridShape s, std::size_t limit) noexcept {
+  const auto nx = static_cast<std::size_t>(s.nx), ny = static_cast<std::size_t>(s.ny),
+             nz = static_cast<std::size_t>(s.nz);
+  return nx <= limit && ny <= limit / nx && nx * ny <= limit / nz;
+}
+
 template <class T>
 void prefault(T* p, std::size_t n) {
   std::memset(static_cast<void*>(p), 0, n * sizeof(T));
@@ -199,9 +206,10 @@ Expected<AstarStage> AstarStage::create(const AstarConfig& config) {
                       ": every axis must be >= 1");
   }
   // Voxel indices are uint32 and kClosed is reserved.
-  if (s.voxels() >= static_cast<std::size_t>(kClosed)) {
-    return make_error("astar config: max_shape has " + std::to_string(s.voxels()) +
-                      " voxels, more than the 4294967294 a uint32 index allows");
+  if (!fits_voxels(s, static_cast<std::size_t>(kClosed) - 1)) {
+    return make_error("astar config: max_shape " + std::to_string(s.nx) + "x" +
+                      std::to_string(s.ny) + "x" + std::to_string(s.nz) +
+                      " has more than the 4294967294 voxels a uint32 index allows");
   }
   if (!std::isfinite(config.robot_radius_m) || config.robot_radius_m < 0.0) {
     return bad("robot_radius_m", config.robot_radius_m, "must be finite and >= 0");
@@ -454,7 +462,7 @@ AstarResult AstarStage::plan(GridView<const float> esdf_m, double resolution_m, 
   result.status = AstarStatus::kBadInput;
   result.goal = goal;
   const GridShape shape = esdf_m.shape;
-  if (esdf_m.data == nullptr || shape.empty() || shape.voxels() > nodes_->capacity ||
+  if (esdf_m.data == nullptr || shape.empty() || !fits_voxels(shape, nodes_->capacity) ||
       !std::isfinite(resolution_m) || resolution_m <= 0.0 ||
       (path.capacity > 0 && path.voxels == nullptr) ||
       (budget.deadline_ns != 0 && budget.now_ns == nullptr)) {
@@ -478,13 +486,13 @@ AstarResult AstarStage::plan(GridView<const float> esdf_m, double resolution_m, 
     // smallest linear index (z, then y, then x), so the choice is deterministic.
     const double r_vox = config_.goal_search_radius_m / resolution_m;
     const int r = static_cast<int>(std::min(std::floor(r_vox), 1.0e6));
-    const int rz = shape.nz == 1 ? 0 : r;
     const double r2 = r_vox * r_vox;
     int64_t best_d2 = std::numeric_limits<int64_t>::max();
     Index3 best{};
-    for (int dz = -rz; dz <= rz; ++dz) {
-      for (int dy = -r; dy <= r; ++dy) {
-        for (int dx = -r; dx <= r; ++dx) {
+    // The search box is clipped to the grid, so a huge radius costs at most one pass.
+    for (int dz = std::max(-r, -goal.z); dz <= std::min(r, shape.nz - 1 - goal.z); ++dz) {
+      for (int dy = std::max(-r, -goal.y); dy <= std::min(r, shape.ny - 1 - goal.y); ++dy) {
+        for (int dx = std::max(-r, -goal.x); dx <= std::min(r, shape.nx - 1 - goal.x); ++dx) {
           const int64_t d2 = int64_t{dx} * dx + int64_t{dy} * dy + int64_t{dz} * dz;
           if (static_cast<double>(d2) > r2 || d2 >= best_d2) continue;
           const Index3 p{goal.x + dx, goal.y + dy, goal.z + dz};

@@ -323,6 +323,13 @@ TEST_F(AstarStatusTest, BlockedGoalMovesToNearestTraversableVoxel) {
   EXPECT_EQ(r.goal, (Index3{15, 2, 0}));
   EXPECT_NEAR(check_path(o, path, {2, 2, 0}, r.goal), o.dijkstra({2, 2, 0})[o.shape.index(r.goal)],
               1e-9);
+  // A huge radius gives the same nearest voxel (and no search over the radius' cube).
+  c.goal_search_radius_m = 1.0e9;
+  AstarStage huge = make_stage(c);
+  path = buffer.view();
+  const AstarResult rh = huge.plan(view(), 0.1, {2, 2, 0}, {15, 5, 0}, {}, path);
+  EXPECT_EQ(rh.status, AstarStatus::kGoalMoved);
+  EXPECT_EQ(rh.goal, (Index3{15, 2, 0}));
   // Radius 2.5 voxels: nothing traversable in reach.
   c.goal_search_radius_m = 0.25;
   AstarStage small = make_stage(c);
@@ -419,6 +426,11 @@ TEST_F(AstarStatusTest, BadInput) {
                        path)
                 .status,
             AstarStatus::kBadInput);
+  // A shape whose voxel count wraps around in 64 bits must not pass as "small".
+  EXPECT_EQ(stage.plan(GridView<const float>{big.data(), {1 << 30, 1 << 30, 1 << 4}}, 0.1,
+                       {2, 2, 0}, {4, 4, 0}, {}, path)
+                .status,
+            AstarStatus::kBadInput);
   PathView null_path{nullptr, 10, 0};
   EXPECT_EQ(stage.plan(view(), 0.1, {2, 2, 0}, {4, 4, 0}, {}, null_path).status,
             AstarStatus::kBadInput);
@@ -447,6 +459,8 @@ TEST(AstarConfigTest, CreateRejectsBadValuesNamingTheField) {
   c = AstarConfig{};
   c.max_shape = GridShape{0, 5, 5};
   EXPECT_NE(error_of(c).find("max_shape"), std::string::npos);
+  c.max_shape = GridShape{1 << 30, 1 << 30, 1 << 4};  // 2^64 voxels: wraps to 0 in size_t
+  EXPECT_NE(error_of(c).find("uint32"), std::string::npos);
   EXPECT_EQ(error_of(AstarConfig{}), "");
 }
 
