@@ -1,0 +1,102 @@
+// ClosedLoopSim: frames come from the scan-built map (never the ground truth), the scores
+// (collisions, clearance, distance, explored fraction), every world kind builds, and the
+// run-phase calls do not allocate.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "memory/grid.h"
+#include "tools/sim/closed_loop_sim.h"
+#include "tools/sim/mine_world.h"
+
+// Malloc-based counting operator new; GCC 12 flags inlined deletes of it as mismatched
+// (a known false positive for replaced global allocators).
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace adit::sim {
+namespace {
+
+TEST(SimClosedLoop, FlyingTheRouteMapsTheTunnelWithoutCollisions) {
+  ClosedLoopConfig c;
+  c.world.kind = WorldKind::kSmallMine;
+  c.world.seed = 3;
+  auto sim = ClosedLoopSim::create(c);
+  ASSERT_TRUE(sim) << sim.error().message;
+  MineWorldConfig mc;
+  mc.seed = 3;
+  auto mine = build_mine_world(mc);
+  ASSERT_TRUE(mine);
+  std::vector<Eigen::Vector3d> path = mine->route_m;
+  for (auto& p : path) p.z() = sim->flight_height_m();
+  ASSERT_TRUE(sim->set_path(path.data(), static_cast<uint32_t>(path.size())));
+
+  Grid<uint8_t> grid(sim->frame_shape());
+  VoxelFrame frame;
+  LaserScan scan;
+  Pose pose;
+  ASSERT_TRUE(sim->sense(grid.view(), frame, scan, pose));
+  const double before = sim->explored_fraction();
+  const long allocations = g_allocations.load();
+  const double route_time = mine->route_length_m / 2.0 + 5.0;
+  for (int tick = 0; tick * 0.1 < route_time; ++tick) {
+    for (int k = 0; k < 10; ++k) sim->step(0.01);
+    ASSERT_TRUE(sim->sense(grid.view(), frame, scan, pose));
+    // The vehicle's own voxel was seen free; the frame holds map values only.
+    ASSERT_LT(grid.at(frame.voxel_of(pose.position_m)), 50);
+  }
+  EXPECT_EQ(g_allocations.load(), allocations);
+  const ClosedLoopScores& s = sim->scores();
+  EXPECT_EQ(s.collisions, 0U);
+  EXPECT_GE(s.min_clearance_m, 0.175);
+  EXPECT_NEAR(s.distance_m, mine->route_length_m, 2.0);
+  EXPECT_LT((pose.position_m - path.back()).norm(), 0.2);
+  const double after = sim->explored_fraction();
+  EXPECT_LT(before, 0.3);
+  EXPECT_GT(after, 0.8);  // the ends of the dead-end arms may stay out of range
+  EXPECT_LE(after, 1.0);
+  // The map never calls ground-truth rock free, nor free space occupied, on the route.
+  for (const auto& p : path) {
+    EXPECT_LT(sim->map().value(sim->map().cell_x(p.x()), sim->map().cell_y(p.y())), 50);
+  }
+}
+
+TEST(SimClosedLoop, EveryWorldKindBuildsWithAFlyableStart) {
+  for (WorldKind k : {WorldKind::kSmallMine, WorldKind::kOffice, WorldKind::kForest}) {
+    ClosedLoopConfig c;
+    c.world.kind = k;
+    auto sim = ClosedLoopSim::create(c);
+    ASSERT_TRUE(sim) << world_kind_name(k) << ": " << sim.error().message;
+    const Eigen::Vector3d p = sim->vehicle().state().position_m;
+    EXPECT_FALSE(sim->world().is_occupied(p.x(), p.y(), p.z())) << world_kind_name(k);
+    EXPECT_GE(sim->scores().min_clearance_m, 0.175) << world_kind_name(k);
+    Grid<uint8_t> grid(sim->frame_shape());
+    VoxelFrame frame;
+    LaserScan scan;
+    Pose pose;
+    EXPECT_TRUE(sim->sense(grid.view(), frame, scan, pose));
+    Grid<uint8_t> wrong(GridShape{10, 10, 10});
+    EXPECT_FALSE(sim->sense(wrong.view(), frame, scan, pose));
+  }
+  EXPECT_EQ(world_config_from_name("subt", 4).kind, WorldKind::kSubt);
+  EXPECT_EQ(world_config_from_name("maps/x.yaml", 4).path, "maps/x.yaml");
+  ClosedLoopConfig bad;
+  bad.world = world_config_from_name("/nonexistent/map.yaml", 1);
+  EXPECT_FALSE(ClosedLoopSim::create(bad));
+}
+
+}  // namespace
+}  // namespace adit::sim
