@@ -303,7 +303,12 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
     }
   }
   const float* esdf = q.esdf;
-  const double radius = q.radius;
+  // A float threshold with exactly the double test's outcome (e > radius): the largest
+  // float <= radius. No float lies strictly between it and radius, so e > it <=> e > radius.
+  float radius_f = static_cast<float>(q.radius);
+  if (static_cast<double>(radius_f) > q.radius) {
+    radius_f = std::nextafter(radius_f, -std::numeric_limits<float>::infinity());
+  }
   const Index3 goal = q.goal_xyz;
   const double eps = q.epsilon;
   const double weight = q.weight;
@@ -374,7 +379,7 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
     if (interior) {
       for (int bz = kZlo; bz <= kZhi; ++bz) {
         for (int b = (bz + 1) * 9; b < (bz + 2) * 9; ++b) {
-          if (static_cast<double>(esdf[n + block_off[b]]) > radius) mask |= 1u << b;
+          if (esdf[n + block_off[b]] > radius_f) mask |= 1u << b;
         }
       }
     } else {
@@ -385,7 +390,7 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
           for (int bx = -1; bx <= 1; ++bx) {
             if (x + bx < 0 || x + bx >= s.nx) continue;
             const int b = (bz + 1) * 9 + (by + 1) * 3 + (bx + 1);
-            if (static_cast<double>(esdf[n + block_off[b]]) > radius) mask |= 1u << b;
+            if (esdf[n + block_off[b]] > radius_f) mask |= 1u << b;
           }
         }
       }

@@ -20,7 +20,9 @@ struct AstarConfig {
   double robot_radius_m = 0.175;     // voxels with ESDF <= this are not traversable
   double epsilon = 0.0;              // Pohl's epsilon, >= 0
   double obstacle_weight = 0.0;      // weight of f_dist, >= 0 (0 = pure shortest path)
-  double clearance_ref_m = 1.0;      // f_dist penalty grows as clearance falls below this
+  double clearance_ref_m = 1.0;      // f_dist penalty grows as clearance falls below this:
+                                     // f_dist(d) = obstacle_weight * max(0, (ref - d) / ref)^2,
+                                     // d = ESDF (m) of the voxel entered; > 0
   double goal_search_radius_m = 0.5; // a blocked goal moves to the nearest traversable voxel
                                      // within this radius
   uint32_t max_expansions = 0;       // node budget; 0 = no limit besides the grid
