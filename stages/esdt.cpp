@@ -401,11 +401,16 @@ EsdtStatus EsdtStage::step(GridView<const uint8_t> occupied, double resolution_m
   int32_t* const cols = s.columns.get();
   float* const metres = s.metres.get();
   int32_t* const window = s.window.get();
-  pass_x(occupied.data, h, sh.nx, static_cast<std::size_t>(sh.ny) * static_cast<std::size_t>(sh.nz));
   const bool do_y = sh.ny > 1;
   const bool do_z = sh.nz > 1;
-  if (do_y) {
-    pass_axis(h, sh.nx, sh.nz, slice, sh.ny, nx, cols, window, metres, env, do_z ? nullptr : esdf_m.data, res);
+  // x then y one slice at a time, so the y pass finds the slice still in cache.
+  for (std::size_t z = 0; z < static_cast<std::size_t>(sh.nz); ++z) {
+    int32_t* const hz = h + z * slice;
+    pass_x(occupied.data + z * slice, hz, sh.nx, static_cast<std::size_t>(sh.ny));
+    if (do_y) {
+      pass_axis(hz, sh.nx, 1, slice, sh.ny, nx, cols, window, metres, env,
+                do_z ? nullptr : esdf_m.data + z * slice, res);
+    }
   }
   if (do_z) {
     pass_axis(h, sh.nx, sh.ny, nx, sh.nz, slice, cols, window, metres, env, esdf_m.data, res);

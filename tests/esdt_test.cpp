@@ -120,6 +120,19 @@ TEST(Esdt, AnisotropicShapes) {
   }
 }
 
+// Axes longer than 256 voxels take the 64-bit breakpoint arithmetic; shorter ones 32-bit.
+TEST(Esdt, LongAxesUseWideArithmetic) {
+  std::mt19937 rng(2024);
+  EsdtStage stage = make_stage({300, 300, 300});
+  const GridShape shapes[] = {{300, 3, 2}, {2, 300, 3}, {3, 2, 300}, {1, 300, 1}, {257, 5, 1}};
+  int t = 0;
+  for (const GridShape& sh : shapes) {
+    for (double d : {0.01, 0.2, 0.9}) {
+      expect_matches(stage, random_case(rng, sh, d), "long-axis case " + std::to_string(t++));
+    }
+  }
+}
+
 // A grid that is smaller than the stage's max_shape, after a larger one: nothing of the
 // previous frame may leak into the next.
 TEST(Esdt, SmallerFrameAfterLargerOne) {
