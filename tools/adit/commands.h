@@ -8,5 +8,7 @@ int esdt_main(int argc, char** argv);        // adit esdt IN OUT
 int plan_bench_main(int argc, char** argv);  // adit plan-bench MAP SCEN
 int endpoint_main(int argc, char** argv);    // adit endpoint SCANS
 int monitor_main(int argc, char** argv);     // adit monitor
+int profile_main(int argc, char** argv);     // adit profile
+int soak_main(int argc, char** argv);        // adit soak
 
 }  // namespace adit::cli

@@ -17,6 +17,8 @@ void print_usage(std::FILE* out) {
       "  plan-bench   A* on a Moving AI benchmark: adit plan-bench MAP SCEN\n"
       "  endpoint     end-point selection on a scan file: adit endpoint SCANS\n"
       "  monitor      live view of the deadline telemetry over DDS\n"
+      "  profile      latency profiling run: report directory with JSON and plots\n"
+      "  soak         long run with load and injected faults; exit 0 if nothing was lost\n"
       "\n"
       "adit <command> --help shows the options of a command.\n",
       out);
@@ -33,6 +35,8 @@ constexpr Command kCommands[] = {
     {"plan-bench", adit::cli::plan_bench_main},
     {"endpoint", adit::cli::endpoint_main},
     {"monitor", adit::cli::monitor_main},
+    {"profile", adit::cli::profile_main},
+    {"soak", adit::cli::soak_main},
 };
 
 }  // namespace
