@@ -100,7 +100,7 @@ struct Executor::Impl {
   std::array<FaultInjection, kStages> faults{};
   std::array<int64_t, kStages> fault_ns{};
 
-  int64_t t0_ns = 0;
+  int64_t t0_ns = 0;  // release thread only: time of release 0
   uint64_t max_frames = 0;
   std::atomic<bool> stop{false};
   std::atomic<int> rt_running{0};
@@ -116,6 +116,9 @@ struct Executor::Impl {
 // Release: absolute schedule, never blocks on the stages.
 void Executor::Impl::release_loop() noexcept {
   const uint64_t allocs_at_start = rt::thread_heap_allocations();
+  // The schedule starts here, once this thread is set up (its stack prefaulted and, with
+  // mlockall, locked), so that start-up does not show as jitter of the first release.
+  t0_ns = rt::now_ns() + rt::kNsPerMs;
   uint64_t seq = 0;
   for (uint64_t n = 0; max_frames == 0 || n < max_frames; ++n) {
     if (stop.load(std::memory_order_relaxed)) break;
@@ -430,7 +433,6 @@ Status Executor::start(uint64_t max_frames) {
     if (s) ++started_rt;
   }
   if (s) {
-    m.t0_ns = rt::now_ns() + rt::kNsPerMs;
     s = m.release_thread.start(t.release, [&m] { m.release_loop(); });
     if (s) ++started_rt;
   }
