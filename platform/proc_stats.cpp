@@ -106,7 +106,10 @@ ProcessSnapshot take_snapshot(int pid) {
     return s;
   }
   uint64_t ut = 0, st = 0;
-  if (!parse_status_field(status, "VmRSS", s.rss_kb)) s.rss_kb = 0;  // kernel threads have none
+  // Kernel threads have none of these: they stay 0.
+  parse_status_field(status, "VmRSS", s.rss_kb);
+  parse_status_field(status, "RssAnon", s.rss_anon_kb);
+  parse_status_field(status, "RssShmem", s.rss_shmem_kb);
   if (!parse_stat_line(stat, s.minor_faults, s.major_faults, ut, st)) {
     s.error = base + "/stat: unexpected format";
     return s;
@@ -155,6 +158,10 @@ std::string to_json(const ProcessSnapshot& start, const ProcessSnapshot& end) {
   j += ", \"rss_kb_end\": " + std::to_string(end.rss_kb);
   j += ", \"rss_growth_kb\": " +
        std::to_string(static_cast<int64_t>(end.rss_kb) - static_cast<int64_t>(start.rss_kb));
+  j += ", \"rss_anon_kb_start\": " + std::to_string(start.rss_anon_kb);
+  j += ", \"rss_anon_kb_end\": " + std::to_string(end.rss_anon_kb);
+  j += ", \"rss_shmem_kb_start\": " + std::to_string(start.rss_shmem_kb);
+  j += ", \"rss_shmem_kb_end\": " + std::to_string(end.rss_shmem_kb);
   j += ", \"minor_faults_after_start\": " + std::to_string(minus(end.minor_faults, start.minor_faults));
   j += ", \"major_faults_after_start\": " + std::to_string(minus(end.major_faults, start.major_faults));
   j += ", \"seconds_between\": " + seconds(static_cast<double>(end.taken_ns - start.taken_ns) * 1e-9);

@@ -23,6 +23,8 @@ struct ProcessSnapshot {
   int pid = 0;
   int64_t taken_ns = 0;  // CLOCK_MONOTONIC when taken
   uint64_t rss_kb = 0;   // VmRSS of /proc/PID/status (kB)
+  uint64_t rss_anon_kb = 0;   // RssAnon: private memory (heap, stacks)
+  uint64_t rss_shmem_kb = 0;  // RssShmem: shared memory mapped and touched (e.g. iceoryx)
   uint64_t minor_faults = 0;  // minflt of /proc/PID/stat (all threads of the process)
   uint64_t major_faults = 0;  // majflt
   std::vector<ThreadStats> threads;  // by tid; threads that exit while being read are left out
@@ -32,7 +34,8 @@ struct ProcessSnapshot {
 // gives ok = false with the path in `error`.
 ProcessSnapshot take_snapshot(int pid = 0);
 
-// {"rss_kb_start", "rss_kb_end", "rss_growth_kb", "minor_faults_after_start",
+// {"rss_kb_start", "rss_kb_end", "rss_growth_kb", "rss_anon_kb_start", "rss_anon_kb_end",
+//  "rss_shmem_kb_start", "rss_shmem_kb_end", "minor_faults_after_start",
 //  "major_faults_after_start", "threads": [{"name", "tid", "cpu_s", "cpu_s_after_start",
 //  "voluntary_ctxt_switches", "involuntary_ctxt_switches", "voluntary_after_start",
 //  "involuntary_after_start"}]}. Threads are those of `end`; the *_after_start figures
