@@ -165,8 +165,14 @@ TEST_F(EsdtScipyTest, MovingAi2DMaps) {
 TEST_F(EsdtScipyTest, MovingAi3DMaps) {
   const std::string data = test::shared_data_dir();
   if (data.empty()) GTEST_SKIP() << "ADIT_SHARED_DATA_DIR is not set or missing; shared maps not checked";
-  // A1.3dmap (896 x 390 x 255, 89 M voxels) is left out: scipy's EDT of it needs several GB.
   for (const char* name : {"Simple.3dmap", "Complex.3dmap"}) check(data + "/movingai3d/" + name);
+  // A1.3dmap (896 x 390 x 255, 89 M voxels) only on request: the reference needs about 3 min
+  // and 5.5 GB for it (it passed, max error 1.5e-5 voxel, on 2026-12-14).
+  if (std::getenv("ADIT_ESDT_SCIPY_LARGE") != nullptr) {
+    check(data + "/movingai3d/A1.3dmap");
+  } else {
+    std::printf("  A1.3dmap skipped (set ADIT_ESDT_SCIPY_LARGE=1 to include it)\n");
+  }
 }
 
 TEST_F(EsdtScipyTest, RandomThreeDGrids) {
