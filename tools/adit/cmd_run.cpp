@@ -18,7 +18,7 @@
 #include <thread>
 #include <vector>
 
-#include "tools/adit/process_stats.h"
+#include "platform/proc_stats.h"
 #include "platform/rt/alloc_counter.h"
 #include "runtime/executor.h"
 #include "runtime/fault_injection.h"
@@ -370,7 +370,7 @@ int run_main(int argc, char** argv) {
   }
   // Process statistics from the moment the real-time threads run.
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  const ProcSnapshotHandle process_start = take_process_snapshot();
+  const ProcessSnapshot process_start = take_snapshot();
 
   const bool tty = isatty(STDERR_FILENO) != 0;
   const auto t0 = std::chrono::steady_clock::now();
@@ -386,7 +386,7 @@ int run_main(int argc, char** argv) {
     }
   }
   (*executor)->join();
-  const ProcSnapshotHandle process_end = take_process_snapshot();
+  const ProcessSnapshot process_end = take_snapshot();
   g_executor.store(nullptr);
   if (!o.quiet) {
     print_progress((*executor)->counters(), target_frames,
@@ -416,8 +416,7 @@ int run_main(int argc, char** argv) {
 #else
   extra += ",\"transport\":\"none\"";
 #endif
-  const std::string process_json = process_snapshots_json(process_start, process_end);
-  if (!process_json.empty()) extra += ",\"process\":" + process_json;
+  extra += ",\"process\":" + to_json(process_start, process_end);
   if (trace) {
     trace->flush();
     extra += ",\"trace_lines\":" + std::to_string(trace->lines());
