@@ -8,7 +8,10 @@
 #include <new>
 
 #include "memory/grid.h"
+#include "platform/image_io.h"
+#include "tests/tests_support/test_support.h"
 #include "tools/sim/closed_loop_sim.h"
+#include "tools/sim/map_picture.h"
 #include "tools/sim/mine_world.h"
 
 // Malloc-based counting operator new; GCC 12 flags inlined deletes of it as mismatched
@@ -50,10 +53,13 @@ TEST(SimClosedLoop, FlyingTheRouteMapsTheTunnelWithoutCollisions) {
   Pose pose;
   ASSERT_TRUE(sim->sense(grid.view(), frame, scan, pose));
   const double before = sim->explored_fraction();
-  const long allocations = g_allocations.load();
   const double route_time = mine->route_length_m / 2.0 + 5.0;
+  std::vector<Eigen::Vector2d> trajectory;
+  trajectory.reserve(static_cast<std::size_t>(route_time * 10.0) + 10);
+  const long allocations = g_allocations.load();
   for (int tick = 0; tick * 0.1 < route_time; ++tick) {
     for (int k = 0; k < 10; ++k) sim->step(0.01);
+    trajectory.push_back(sim->vehicle().state().position_m.head<2>());
     ASSERT_TRUE(sim->sense(grid.view(), frame, scan, pose));
     // The vehicle's own voxel was seen free; the frame holds map values only.
     ASSERT_LT(grid.at(frame.voxel_of(pose.position_m)), 50);
@@ -68,6 +74,20 @@ TEST(SimClosedLoop, FlyingTheRouteMapsTheTunnelWithoutCollisions) {
   EXPECT_LT(before, 0.3);
   EXPECT_GT(after, 0.8);  // the ends of the dead-end arms may stay out of range
   EXPECT_LE(after, 1.0);
+  // A picture of it: a real PNG that reads back with the map's cropped size.
+  const std::string dir = adit::test::make_temp_dir();
+  PictureMarks marks;
+  marks.trajectory_m = trajectory;
+  marks.endpoints_m = {trajectory[trajectory.size() / 2]};
+  marks.dead_ends_m = {path.back().head<2>()};
+  marks.start_m = path.front().head<2>();
+  ASSERT_TRUE(write_map_picture(dir + "/map.png", sim->map(), marks));
+  auto png = read_png(dir + "/map.png");
+  ASSERT_TRUE(png) << png.error().message;
+  EXPECT_GT(png->width, 1000);  // ~130 m across at 0.05 m / pixel
+  EXPECT_GT(png->height, 500);
+  if (std::getenv("ADIT_KEEP_PICTURES") == nullptr) std::system(("rm -rf '" + dir + "'").c_str());
+  EXPECT_FALSE(write_map_picture("/nonexistent/dir/map.png", sim->map(), marks));
   // The map never calls ground-truth rock free, nor free space occupied, on the route.
   for (const auto& p : path) {
     EXPECT_LT(sim->map().value(sim->map().cell_x(p.x()), sim->map().cell_y(p.y())), 50);
