@@ -52,7 +52,8 @@ ChildProcess::~ChildProcess() {
 
 Expected<ChildProcess> ChildProcess::start(const std::vector<std::string>& argv,
                                            const std::string& stdout_path,
-                                           const std::string& stderr_path) {
+                                           const std::string& stderr_path,
+                                           const std::vector<std::string>& env) {
   if (argv.empty()) return make_error("child process: empty command");
   const int out = open_out(stdout_path);
   const int err = open_out(stderr_path);
@@ -62,6 +63,7 @@ Expected<ChildProcess> ChildProcess::start(const std::vector<std::string>& argv,
     return make_error("child process " + argv[0] + ": cannot create '" +
                       (out < 0 ? stdout_path : stderr_path) + "': " + std::strerror(errno));
   }
+  std::vector<std::string> env_copy = env;  // putenv keeps the pointers
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
@@ -89,6 +91,7 @@ Expected<ChildProcess> ChildProcess::start(const std::vector<std::string>& argv,
     ::signal(SIGINT, SIG_DFL);
     ::signal(SIGTERM, SIG_DFL);
     ::signal(SIGPIPE, SIG_DFL);
+    for (std::string& e : env_copy) putenv(e.data());
     execvp(args[0], args.data());
     const int e = errno;
     ssize_t ignored = write(report[1], &e, sizeof e);

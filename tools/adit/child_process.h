@@ -23,10 +23,12 @@ class ChildProcess {
   ~ChildProcess();
 
   // argv[0] is the program (a path, or a name looked up on PATH by execvp). stdout_path /
-  // stderr_path: files to create ("" = /dev/null). Errors name the program.
+  // stderr_path: files to create ("" = /dev/null). env: "NAME=VALUE" entries set in the
+  // child on top of this process's environment. Errors name the program.
   static Expected<ChildProcess> start(const std::vector<std::string>& argv,
                                       const std::string& stdout_path,
-                                      const std::string& stderr_path);
+                                      const std::string& stderr_path,
+                                      const std::vector<std::string>& env = {});
 
   pid_t pid() const noexcept { return pid_; }
   const std::string& name() const noexcept { return name_; }

@@ -376,6 +376,9 @@ int profile_main(int argc, char** argv) {
   SamplePercentiles lat[5];
   for (int i = 0; i < 5; ++i) lat[i] = percentiles_of(stage_ms[i]);
   const SamplePercentiles jit = percentiles_of(jitter_us);
+  // The first release pays one-off costs (first touch of the release path): shown apart.
+  const SamplePercentiles jit_steady =
+      percentiles_of(jitter_us.size() > 1 ? std::vector<double>(jitter_us.begin() + 1, jitter_us.end()) : jitter_us);
 
   CyclictestResult ct_result;
   bool have_ct = false;
@@ -420,6 +423,7 @@ int profile_main(int argc, char** argv) {
   j += "\n  },\n";
   j += "  \"latency_source\": \"trace.csv, good frames (completed or miss), nearest-rank percentiles\",\n";
   j += "  \"jitter_us\": " + pct_json(jit) + ",\n";
+  j += "  \"jitter_us_after_first_frame\": " + pct_json(jit_steady) + ",\n";
   j += "  \"summary_latency_ms\": " + member_or_null(s, "latency_ms") + ",\n";
   j += "  \"summary_jitter_us\": " + member_or_null(s, "jitter_us") + ",\n";
   j += "  \"threads\": " + member_or_null(s, "threads") + ",\n";
@@ -438,6 +442,8 @@ int profile_main(int argc, char** argv) {
       const double r99 = ctp.p99 > 0 ? jit.p99 / ctp.p99 : kNaN;
       const double r999 = ctp.p999 > 0 ? jit.p999 / ctp.p999 : kNaN;
       j += "  \"jitter_ratio\": {\"p99\": " + num(r99) + ", \"p999\": " + num(r999) +
+           ", \"p99_after_first_frame\": " + num(ctp.p99 > 0 ? jit_steady.p99 / ctp.p99 : kNaN) +
+           ", \"p999_after_first_frame\": " + num(ctp.p999 > 0 ? jit_steady.p999 / ctp.p999 : kNaN) +
            ", \"definition\": \"adit jitter_us / cyclictest latency_us\"},\n";
     } else {
       std::string quoted;
@@ -471,8 +477,9 @@ int profile_main(int argc, char** argv) {
   if (have_ct) {
     std::printf("%-10s %10.1f %10.1f %10.1f %10.1f   (us, %llu wake-ups at 1 kHz)\n", "cyclictest", ctp.p50,
                 ctp.p99, ctp.p999, ctp.max, static_cast<unsigned long long>(ctp.count));
-    std::printf("jitter ratio adit/cyclictest: p99 %.2f  p99.9 %.2f\n", ctp.p99 > 0 ? jit.p99 / ctp.p99 : kNaN,
-                ctp.p999 > 0 ? jit.p999 / ctp.p999 : kNaN);
+    std::printf("jitter ratio adit/cyclictest: p99 %.2f  p99.9 %.2f  (after the first frame: p99 %.2f  p99.9 %.2f)\n",
+                ctp.p99 > 0 ? jit.p99 / ctp.p99 : kNaN, ctp.p999 > 0 ? jit.p999 / ctp.p999 : kNaN,
+                ctp.p99 > 0 ? jit_steady.p99 / ctp.p99 : kNaN, ctp.p999 > 0 ? jit_steady.p999 / ctp.p999 : kNaN);
   }
   std::printf("frames %.0f  completed %.0f  misses %.0f  drops %.0f  bad %.0f  heap allocs after start %.0f\n",
               s.number_at("frames"), s.number_at("completed"), s.number_at("misses"), s.number_at("drops"),

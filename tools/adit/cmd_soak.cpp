@@ -1,11 +1,661 @@
-// Placeholder until adit soak lands.
-#include <cstdio>
+// adit soak: a long `adit run` (DDS on) with injected faults and, with --stress, stress-ng
+// load on both cores; exit 0 only if nothing was lost that should not have been
+// (tools/adit/soak_verdict.h). Every child is started and stopped by PID:
+//   t = 0       iox-roudi (so that adit run uses shared memory), stress-ng, adit run with
+//               --inject-overrun (one overrun that fits the deadline, one that breaks it),
+//               --inject-bad-scan, --inject-bad-map, --summary, --trace;
+//   per cycle   (one per 300 s of soak, at least one), at fractions of the cycle:
+//     0.10  a subscriber (adit monitor --json) joins;      0.30  it is SIGKILLed;
+//     0.45  RouDi is SIGKILLed;                            0.55  its stale /dev/shm segments
+//           are removed once its lock is free, and a new RouDi is started;
+//     0.65  a subscriber joins over UDP (ADIT_DDS_SHM=off); 0.85  it is SIGKILLed.
+// RouDi faults are skipped (and said so) when iox-roudi is missing, adit has no DDS, or a
+// RouDi that this soak did not start is running.
+#include <dirent.h>
+#include <pwd.h>
+#include <signal.h>
+#include <time.h>
+#include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
+#include <cinttypes>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "platform/proc_stats.h"
+#include "tools/adit/child_process.h"
 #include "tools/adit/commands.h"
+#include "tools/adit/json_value.h"
+#include "tools/adit/run_records.h"
+#include "tools/adit/soak_verdict.h"
+
+#ifdef ADIT_WITH_DDS
+#include "platform/dds/transport.h"
+#endif
 
 namespace adit::cli {
-int soak_main(int /*argc*/, char** /*argv*/) {
-  std::fprintf(stderr, "adit soak: this command is not built yet\n");
-  return 2;
+namespace {
+
+std::atomic<int> g_soak_signal{0};
+extern "C" void on_soak_signal(int signo) { g_soak_signal.store(signo); }
+
+constexpr double kPeriodS = 0.1;  // adit run's default release period
+constexpr double kDeadlineMs = 100.0;
+
+void print_usage(std::FILE* out) {
+  std::fputs(
+      "usage: adit soak --duration S [--stress] [--resolution R] [--out DIR] [--no-roudi]\n"
+      "  --duration S    soak length in seconds (>= 10)\n"
+      "  --stress        stress-ng on both cores for the whole soak: --cpu 2 --vm 1\n"
+      "                  --vm-bytes 256M --io 1\n"
+      "  --resolution R  voxel edge in metres passed to adit run\n"
+      "  --out DIR       report directory (default reports/soak-<UTC time>)\n"
+      "  --no-roudi      no iox-roudi (no shared memory, no RouDi kill/restart faults)\n"
+      "Injected: a stage overrun that fits the deadline (endpoint +20 ms), one that breaks it\n"
+      "(astar +130 ms), malformed scans and maps, a telemetry subscriber joining and being\n"
+      "SIGKILLed, RouDi SIGKILLed and restarted. Prints a progress line every 10 s and a\n"
+      "summary; writes DIR/soak.json. Exit 0 when every miss/drop/bad frame is explained by the\n"
+      "injection, no heap allocation after start, RSS growth < 1 MB, adit run exited 0 and\n"
+      "every fault was survived; 1 otherwise (with the reasons); 2 on bad options.\n",
+      out);
 }
+
+struct Options {
+  double duration_s = 0.0;
+  bool stress = false;
+  bool roudi = true;
+  std::string resolution;
+  std::string out_dir;
+};
+
+int parse(int argc, char** argv, Options& o) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") return 1;
+    if (a == "--stress") {
+      o.stress = true;
+      continue;
+    }
+    if (a == "--no-roudi") {
+      o.roudi = false;
+      continue;
+    }
+    if (a != "--duration" && a != "--resolution" && a != "--out") {
+      std::fprintf(stderr, "adit soak: unknown option '%s' (see adit soak --help)\n", a.c_str());
+      return 2;
+    }
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "adit soak: %s needs a value\n", a.c_str());
+      return 2;
+    }
+    const char* v = argv[++i];
+    if (a == "--out") {
+      o.out_dir = v;
+      continue;
+    }
+    char* end = nullptr;
+    const double d = std::strtod(v, &end);
+    if (a == "--duration") {
+      if (end == v || *end != '\0' || !(d >= 10.0 && d <= 1e6)) {
+        std::fprintf(stderr, "adit soak: --duration '%s': expected seconds, 10 or more\n", v);
+        return 2;
+      }
+      o.duration_s = d;
+    } else {
+      if (end == v || *end != '\0' || !(d > 0.0 && d <= 10.0)) {
+        std::fprintf(stderr, "adit soak: --resolution '%s': expected metres > 0\n", v);
+        return 2;
+      }
+      o.resolution = v;
+    }
+  }
+  if (o.duration_s <= 0.0) {
+    std::fprintf(stderr, "adit soak: --duration S is required\n");
+    return 2;
+  }
+  return 0;
+}
+
+std::string utc_stamp() {
+  const time_t now = time(nullptr);
+  tm t{};
+  gmtime_r(&now, &t);
+  char buf[32];
+  strftime(buf, sizeof buf, "%Y%m%dT%H%M%SZ", &t);
+  return buf;
+}
+
+double mono_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string quoted(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) >= 0x20) out += c;
+  }
+  return out + "\"";
+}
+
+// The last progress line of adit run ("adit run: ... frame N ... misses M drops D bad B").
+struct Progress {
+  uint64_t frames = 0, misses = 0, drops = 0, bad = 0;
+  bool seen = false;
+};
+Progress last_progress(const std::string& log) {
+  Progress p;
+  std::size_t pos = log.rfind("  frame ");
+  if (pos == std::string::npos) return p;
+  const std::size_t line_end = log.find('\n', pos);
+  const std::string line = log.substr(pos, line_end == std::string::npos ? std::string::npos : line_end - pos);
+  const auto field = [&](const char* key, uint64_t& out) {
+    const std::size_t k = line.find(key);
+    if (k != std::string::npos) out = std::strtoull(line.c_str() + k + std::strlen(key), nullptr, 10);
+  };
+  field("frame ", p.frames);
+  field("misses ", p.misses);
+  field("drops ", p.drops);
+  field("bad ", p.bad);
+  p.seen = true;
+  return p;
+}
+
+uint64_t count_lines_with(const std::string& text, const char* needle) {
+  uint64_t n = 0;
+  for (std::size_t pos = text.find(needle); pos != std::string::npos; pos = text.find(needle, pos + 1)) ++n;
+  return n;
+}
+
+#ifdef ADIT_WITH_DDS
+// A RouDi this soak owns: started with a config that fits adit's samples, SIGKILLed on
+// schedule, its stale segments removed only once nobody holds its lock.
+class OwnedRoudi {
+ public:
+  explicit OwnedRoudi(std::string dir) : dir_(std::move(dir)) {}
+  ~OwnedRoudi() { stop(); }
+
+  bool start(std::string& why) {
+    const std::string toml = dir_ + "/roudi.toml";
+    {
+      // Pools for every adit sample (Plan_ is 3.1 KB: a chunk needs the sample + 64 B).
+      std::ofstream out(toml);
+      out << "[general]\nversion = 1\n[[segment]]\nmempool = [ { size = 256, count = 1024 }, "
+             "{ size = 4096, count = 256 }, { size = 16384, count = 32 } ]\n";
+    }
+    ++starts_;
+    const std::string log = dir_ + "/roudi-" + std::to_string(starts_) + ".log";
+    Expected<ChildProcess> c = ChildProcess::start({"iox-roudi", "-c", toml}, log, log);
+    if (!c) {
+      why = c.error().message;
+      return false;
+    }
+    child_ = std::move(*c);
+    for (int i = 0; i < 150; ++i) {
+      if (read_text_file(log).find("RouDi is ready for clients") != std::string::npos) return true;
+      if (!child_->running()) break;
+      usleep(100000);
+    }
+    why = "iox-roudi did not get ready: " + read_text_file(log).substr(0, 300);
+    child_->stop(SIGKILL, 2.0);
+    cleanup_after_kill();
+    return false;
+  }
+
+  void kill_hard() {
+    if (child_ && child_->running()) {
+      child_->signal(SIGKILL);
+      child_->wait(5.0);
+      cleanup_after_kill();
+    }
+  }
+
+  void stop() {
+    if (child_ && child_->running()) {
+      child_->stop(SIGTERM, 15.0);
+      if (child_->killed_by_signal() && child_->exit_code() == 128 + SIGKILL) cleanup_after_kill();
+    }
+  }
+
+  bool running() { return child_ && child_->running(); }
+  pid_t pid() const { return child_ ? child_->pid() : -1; }
+
+ private:
+  // A SIGKILLed RouDi leaves /dev/shm/iceoryx_mgmt and /dev/shm/<user> behind; remove only
+  // those, and only once its unique lock is free (no RouDi alive).
+  void cleanup_after_kill() {
+    for (int i = 0; i < 50 && dds::roudi_alive(); ++i) usleep(100000);
+    if (dds::roudi_alive()) return;
+    std::remove("/dev/shm/iceoryx_mgmt");
+    if (const passwd* pw = getpwuid(geteuid())) std::remove(("/dev/shm/" + std::string(pw->pw_name)).c_str());
+  }
+
+  std::string dir_;
+  std::optional<ChildProcess> child_;
+  int starts_ = 0;
+};
+#endif
+
+// iceoryx leaves /tmp/iceoryx_rt_<pid>_<n> and its .lock behind for a process that ended
+// without tearing down (SIGKILL, or RouDi gone at its exit). Removes those of one dead PID.
+void remove_iceoryx_files_of(pid_t pid) {
+  if (pid <= 0 || kill(pid, 0) == 0) return;  // still there (or reused): leave them
+  const std::string prefix = "iceoryx_rt_" + std::to_string(pid) + "_";
+  if (DIR* d = opendir("/tmp")) {
+    std::vector<std::string> names;
+    while (const dirent* e = readdir(d)) {
+      if (std::strncmp(e->d_name, prefix.c_str(), prefix.size()) == 0) names.push_back(e->d_name);
+    }
+    closedir(d);
+    for (const std::string& n : names) std::remove(("/tmp/" + n).c_str());
+  }
+}
+
+// Frames so far from the newest deadline_stats line of a monitor's JSON output.
+uint64_t frames_from_monitor(const std::string& jsonl) {
+  const std::size_t pos = jsonl.rfind("\"type\":\"deadline_stats\"");
+  if (pos == std::string::npos) return 0;
+  const std::size_t k = jsonl.find("\"frames\":", pos);
+  return k == std::string::npos ? 0 : std::strtoull(jsonl.c_str() + k + 9, nullptr, 10);
+}
+
+struct Event {
+  double at_s;
+  enum Kind { kMonitorJoin, kMonitorKill, kRoudiKill, kRoudiRestart } kind;
+  bool udp = false;  // monitor over UDP (ADIT_DDS_SHM=off)
+  bool done = false;
+};
+
+}  // namespace
+
+int soak_main(int argc, char** argv) {
+  Options o;
+  const int parsed = parse(argc, argv, o);
+  if (parsed == 1) {
+    print_usage(stdout);
+    return 0;
+  }
+  if (parsed != 0) return 2;
+  if (o.stress && !program_on_path("stress-ng")) {
+    std::fprintf(stderr, "adit soak: --stress: stress-ng is not on PATH (Debian package stress-ng)\n");
+    return 2;
+  }
+  const std::string dir = o.out_dir.empty() ? "reports/soak-" + utc_stamp() : o.out_dir;
+  if (Status made = make_dirs(dir); !made) {
+    std::fprintf(stderr, "adit soak: --out: %s\n", made.error().message.c_str());
+    return 2;
+  }
+  struct sigaction sa {};
+  sa.sa_handler = on_soak_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  signal(SIGPIPE, SIG_IGN);
+
+  // ---- the injection plan ----------------------------------------------------------------
+  const uint64_t frames = static_cast<uint64_t>(std::llround(o.duration_s / kPeriodS));
+  SoakPlan plan;
+  plan.min_frames = frames > 2 ? frames - 2 : 0;
+  // About 8 of each in any soak, never more often than the primes below.
+  const auto every = [&](uint64_t floor_every, uint64_t offset) {
+    return static_cast<uint32_t>(std::max<uint64_t>(floor_every, frames / 8 + offset));
+  };
+  plan.bad_scan_every = every(23, 1);
+  plan.bad_map_every = every(31, 3);
+  OverrunInjection fits, breaks;
+  fits.fault = FaultInjection{StageId::kEndpoint, every(29, 5), 20.0};  // 20 ms: over its 5 ms budget, within 100 ms
+  fits.breaks_deadline = false;
+  breaks.fault = FaultInjection{StageId::kAstar, every(37, 7), 130.0};  // 130 ms > the 100 ms deadline
+  breaks.breaks_deadline = breaks.fault.extra_ms > kDeadlineMs;
+  plan.overruns = {fits, breaks};
+  const auto spec = [](const FaultInjection& f) {
+    return std::string(stage_name(f.stage)) + ":" + std::to_string(f.every) + ":" + num(f.extra_ms);
+  };
+
+  std::vector<FaultRecord> faults;
+  const double t_begin = mono_s();
+  const auto now_s = [&] { return mono_s() - t_begin; };
+
+  // ---- RouDi ------------------------------------------------------------------------------
+  bool roudi_faults = false;
+#ifdef ADIT_WITH_DDS
+  OwnedRoudi roudi(dir);
+  if (!o.roudi) {
+    std::fprintf(stderr, "adit soak: --no-roudi: no shared memory, no RouDi faults\n");
+  } else if (!program_on_path("iox-roudi")) {
+    std::fprintf(stderr, "adit soak: iox-roudi not on PATH (Debian package iceoryx): no RouDi faults\n");
+  } else if (dds::roudi_alive()) {
+    std::fprintf(stderr, "adit soak: a RouDi this soak did not start is running: no RouDi faults (it is left alone)\n");
+  } else {
+    std::string why;
+    if (roudi.start(why)) {
+      roudi_faults = true;
+    } else {
+      std::fprintf(stderr, "adit soak: %s: no RouDi faults\n", why.c_str());
+    }
+  }
+#else
+  std::fprintf(stderr, "adit soak: adit built without DDS: no telemetry or RouDi faults\n");
+#endif
+
+  // ---- stress-ng ----------------------------------------------------------------------------
+  std::optional<ChildProcess> stress;
+  if (o.stress) {
+    const std::string t = std::to_string(static_cast<long>(std::ceil(o.duration_s)) + 30) + "s";
+    Expected<ChildProcess> s = ChildProcess::start(
+        {"stress-ng", "--cpu", "2", "--vm", "1", "--vm-bytes", "256M", "--io", "1", "--timeout", t},
+        dir + "/stress-ng.log", dir + "/stress-ng.log");
+    if (!s) {
+      std::fprintf(stderr, "adit soak: %s\n", s.error().message.c_str());
+      return 1;
+    }
+    stress = std::move(*s);
+  }
+
+  // ---- adit run -----------------------------------------------------------------------------
+  std::vector<std::string> run_argv = {self_exe(), "run", "--duration", num(o.duration_s),
+                                       "--summary", dir + "/run_summary.json", "--trace", dir + "/trace.csv",
+                                       "--inject-bad-scan", std::to_string(plan.bad_scan_every),
+                                       "--inject-bad-map", std::to_string(plan.bad_map_every)};
+  for (const OverrunInjection& ov : plan.overruns) run_argv.insert(run_argv.end(), {"--inject-overrun", spec(ov.fault)});
+  if (!o.resolution.empty()) run_argv.insert(run_argv.end(), {"--resolution", o.resolution});
+  std::remove((dir + "/run_summary.json").c_str());
+  Expected<ChildProcess> run = ChildProcess::start(run_argv, dir + "/run.out", dir + "/run.log");
+  if (!run) {
+    std::fprintf(stderr, "adit soak: %s\n", run.error().message.c_str());
+    if (stress) stress->stop(SIGINT, 10.0);
+    return 1;
+  }
+  const double t_run = now_s();
+  std::string cmd;
+  for (std::size_t i = 1; i < run_argv.size(); ++i) cmd += " " + run_argv[i];
+  std::fprintf(stderr, "adit soak: %.0f s%s; adit%s\nadit soak: report in %s\n", o.duration_s,
+               o.stress ? " under stress-ng" : "", cmd.c_str(), dir.c_str());
+
+  // ---- the fault schedule -------------------------------------------------------------------
+  std::vector<Event> events;
+  const int cycles = std::max(1, static_cast<int>(o.duration_s / 300.0));
+  const double cycle_s = o.duration_s / cycles;
+  for (int c = 0; c < cycles; ++c) {
+    const double t0 = t_run + c * cycle_s;
+#ifdef ADIT_WITH_DDS
+    events.push_back({t0 + 0.10 * cycle_s, Event::kMonitorJoin, false});
+    events.push_back({t0 + 0.30 * cycle_s, Event::kMonitorKill, false});
+    if (roudi_faults) {
+      events.push_back({t0 + 0.45 * cycle_s, Event::kRoudiKill, false});
+      events.push_back({t0 + 0.55 * cycle_s, Event::kRoudiRestart, false});
+    }
+    events.push_back({t0 + 0.65 * cycle_s, Event::kMonitorJoin, true});
+    events.push_back({t0 + 0.85 * cycle_s, Event::kMonitorKill, true});
+#else
+    (void)t0;
+#endif
+  }
+
+  std::optional<ChildProcess> monitor;
+  std::vector<pid_t> dead_children;  // whose iceoryx files are removed at the end
+  std::string monitor_out;
+  double monitor_joined_at = 0.0;
+  int monitors = 0;
+  int64_t rss_first = -1, rss_last = -1, anon_first = -1, anon_last = -1;
+  double next_progress = t_run + 10.0, next_sample = t_run + 3.0;
+  bool interrupted = false;
+  const double limit = t_run + o.duration_s + 120.0;
+
+  while (run->running()) {
+    const double t = now_s();
+    if (g_soak_signal.load() != 0 && !interrupted) {
+      interrupted = true;
+      std::fprintf(stderr, "adit soak: signal %d: stopping adit run and every child\n", g_soak_signal.load());
+      run->signal(SIGINT);
+    }
+    if (t > limit) {
+      std::fprintf(stderr, "adit soak: adit run still running %.0f s after its end: stopping it\n", t - t_run - o.duration_s);
+      run->stop(SIGINT, 10.0);
+      break;
+    }
+    for (Event& e : events) {
+      if (e.done || t < e.at_s || interrupted) continue;
+      e.done = true;
+      switch (e.kind) {
+        case Event::kMonitorJoin: {
+          ++monitors;
+          monitor_out = dir + "/monitor-" + std::to_string(monitors) + ".jsonl";
+          std::vector<std::string> env;
+          if (e.udp) env.push_back("ADIT_DDS_SHM=off");
+          Expected<ChildProcess> m = ChildProcess::start(
+              {self_exe(), "monitor", "--json", "--duration", num(o.duration_s + 60.0)}, monitor_out,
+              dir + "/monitor-" + std::to_string(monitors) + ".log", env);
+          FaultRecord r{std::string("telemetry subscriber joined") + (e.udp ? " (UDP)" : " (SHM if RouDi)"), t, false, ""};
+          if (m) {
+            monitor = std::move(*m);
+            monitor_joined_at = t;
+            r.survived = true;  // settled at the kill: adit still running then
+          } else {
+            r.detail = m.error().message;
+          }
+          faults.push_back(r);
+          break;
+        }
+        case Event::kMonitorKill: {
+          FaultRecord r{"telemetry subscriber SIGKILLed", t, false, ""};
+          if (monitor) {
+            const bool was_running = monitor->running();
+            monitor->signal(SIGKILL);
+            monitor->wait(5.0);
+            const std::string out = read_text_file(monitor_out);
+            const uint64_t stats = count_lines_with(out, "\"deadline_stats\"");
+            r.detail = "it received " + std::to_string(stats) + " deadline_stats samples in " +
+                       num(t - monitor_joined_at) + " s";
+            if (!was_running) r.detail += "; it had exited by itself (status " + std::to_string(monitor->exit_code()) + ")";
+            r.survived = run->running();
+            if (!r.survived) r.detail += "; adit run was gone";
+            dead_children.push_back(monitor->pid());
+            monitor.reset();
+          } else {
+            r.detail = "no subscriber to kill";
+          }
+          faults.push_back(r);
+          break;
+        }
+        case Event::kRoudiKill: {
+#ifdef ADIT_WITH_DDS
+          FaultRecord r{"RouDi SIGKILLed", t, false, ""};
+          roudi.kill_hard();
+          usleep(500000);
+          r.survived = run->running();
+          r.detail = r.survived ? "adit run kept running" : "adit run was gone";
+          faults.push_back(r);
+#endif
+          break;
+        }
+        case Event::kRoudiRestart: {
+#ifdef ADIT_WITH_DDS
+          FaultRecord r{"RouDi restarted", t, false, ""};
+          std::string why;
+          if (roudi.start(why)) {
+            r.survived = run->running();
+            r.detail = "ready; adit run " + std::string(r.survived ? "kept running" : "was gone");
+          } else {
+            r.detail = why;
+          }
+          faults.push_back(r);
+#endif
+          break;
+        }
+      }
+    }
+    if (t >= next_sample) {
+      next_sample = t + 1.0;
+      const ProcessSnapshot snap = take_snapshot(run->pid());
+      if (snap.ok) {
+        if (rss_first < 0) {
+          rss_first = static_cast<int64_t>(snap.rss_kb);
+          anon_first = static_cast<int64_t>(snap.rss_anon_kb);
+        }
+        rss_last = static_cast<int64_t>(snap.rss_kb);
+        anon_last = static_cast<int64_t>(snap.rss_anon_kb);
+      }
+    }
+    if (t >= next_progress) {
+      next_progress += 10.0;
+      // adit run prints its progress every 10 s (it may be up to 10 s old); a subscriber's
+      // deadline_stats, when one is up, are at most 1 s old.
+      Progress p = last_progress(read_text_file(dir + "/run.log"));
+      if (monitor) p.frames = std::max(p.frames, frames_from_monitor(read_text_file(monitor_out)));
+      std::printf("soak: %6.0f s / %.0f s  frames %" PRIu64 "  misses %" PRIu64 "  drops %" PRIu64 "  bad %" PRIu64
+                  "  faults injected %zu  RouDi %s  subscriber %s  rss %" PRId64 " kB\n",
+                  t - t_run, o.duration_s, p.frames, p.misses, p.drops, p.bad, faults.size(),
+#ifdef ADIT_WITH_DDS
+                  roudi_faults ? (roudi.running() ? "up" : "down") : "-",
+#else
+                  "-",
+#endif
+                  monitor && monitor->running() ? "up" : "-", rss_last);
+      std::fflush(stdout);
+    }
+    usleep(50000);
+  }
+
+  // ---- stop everything, by PID --------------------------------------------------------------
+  if (monitor) {
+    monitor->stop(SIGINT, 5.0);
+    dead_children.push_back(monitor->pid());
+    monitor.reset();
+  }
+  dead_children.push_back(run->pid());
+  if (stress) stress->stop(SIGINT, 15.0);
+#ifdef ADIT_WITH_DDS
+  roudi.stop();
+#endif
+  for (pid_t pid : dead_children) remove_iceoryx_files_of(pid);
+
+  // ---- collect the facts --------------------------------------------------------------------
+  SoakFacts f;
+  f.child_started = true;
+  f.child_exit_code = run->exit_code();
+  f.faults = faults;
+  Expected<JsonValue> summary = read_json_file(dir + "/run_summary.json");
+  JsonValue s;
+  if (summary) {
+    s = *summary;
+    f.summary_read = true;
+    f.frames = static_cast<uint64_t>(s.number_at("frames"));
+    f.completed = static_cast<uint64_t>(s.number_at("completed"));
+    f.misses = static_cast<uint64_t>(s.number_at("misses"));
+    f.drops = static_cast<uint64_t>(s.number_at("drops"));
+    f.bad = static_cast<uint64_t>(s.number_at("bad"));
+    f.heap_allocs_after_start = static_cast<uint64_t>(s.number_at("heap_allocs_after_start"));
+    const JsonValue* ac = s.find("alloc_counting");
+    f.alloc_counting = ac != nullptr && ac->boolean;
+  } else {
+    std::fprintf(stderr, "adit soak: %s\n", summary.error().message.c_str());
+  }
+  std::string rss_source = "none";
+  if (const JsonValue* p = s.find("process"); p != nullptr && p->find("rss_kb_start") != nullptr) {
+    f.rss_known = true;
+    f.rss_kb_start = static_cast<int64_t>(p->number_at("rss_kb_start"));
+    f.rss_kb_end = static_cast<int64_t>(p->number_at("rss_kb_end"));
+    rss_source = "adit run summary";
+  } else if (rss_first >= 0) {
+    f.rss_known = true;
+    f.rss_kb_start = rss_first;
+    f.rss_kb_end = rss_last;
+    rss_source = "sampled by the soak from /proc (3 s after start, last second)";
+  }
+  Expected<std::vector<TraceRow>> trace = read_trace(dir + "/trace.csv");
+  if (trace) {
+    f.trace_read = true;
+    for (const TraceRow& r : *trace) {
+      if (r.outcome == FrameOutcome::kMiss) f.miss_frames.push_back(r.frame);
+      if (r.outcome == FrameOutcome::kDrop) f.drop_frames.push_back(r.frame);
+      if (r.outcome == FrameOutcome::kBad) f.bad_frames.push_back(r.frame);
+    }
+  } else {
+    std::fprintf(stderr, "adit soak: %s (judging by the summary's counts)\n", trace.error().message.c_str());
+  }
+  // The overruns and malformed frames are faults too: survived when accounted exactly.
+  const std::vector<uint64_t> want_bad = expected_bad_frames(plan, f.frames);
+  const std::vector<uint64_t> want_miss = expected_miss_frames(plan, f.frames);
+  uint64_t fit_hits = 0;
+  for (uint64_t fr = 0; fr < f.frames; ++fr) fit_hits += plan.overruns[0].fault.hits(fr) ? 1u : 0u;
+  const uint64_t endpoint_overruns = static_cast<uint64_t>(s.number_at("overruns.endpoint"));
+  faults.push_back({"stage overrun within the deadline (" + spec(plan.overruns[0].fault) + "), " +
+                        std::to_string(fit_hits) + " frames",
+                    0.0, f.summary_read && endpoint_overruns >= fit_hits,
+                    "endpoint overruns counted " + std::to_string(endpoint_overruns)});
+  faults.push_back({"stage overrun breaking the deadline (" + spec(plan.overruns[1].fault) + "), " +
+                        std::to_string(want_miss.size()) + " good frames",
+                    0.0, f.summary_read && f.misses == want_miss.size(),
+                    "misses counted " + std::to_string(f.misses)});
+  faults.push_back({"malformed scans (every " + std::to_string(plan.bad_scan_every) + ") and maps (every " +
+                        std::to_string(plan.bad_map_every) + "), " + std::to_string(want_bad.size()) + " frames",
+                    0.0, f.summary_read && f.bad == want_bad.size(), "bad counted " + std::to_string(f.bad)});
+  f.faults = faults;
+  SoakVerdict v = judge_soak(plan, f);
+  if (interrupted) {
+    v.pass = false;
+    v.reasons.insert(v.reasons.begin(), "interrupted by signal " + std::to_string(g_soak_signal.load()));
+  }
+
+  // ---- report -------------------------------------------------------------------------------
+  std::printf("\nsoak summary (%s)\n", dir.c_str());
+  std::printf("  frames %" PRIu64 "  completed %" PRIu64 "  misses %" PRIu64 " (injected %" PRIu64
+              ", unexplained %" PRIu64 ")  drops %" PRIu64 "  bad %" PRIu64 " (injected %" PRIu64 ")\n",
+              f.frames, f.completed, f.misses, v.expected_misses, v.unexplained_misses, f.drops, f.bad, v.expected_bad);
+  std::printf("  faults injected %zu, survived %" PRIu64 "\n", f.faults.size(), v.faults_survived);
+  for (const FaultRecord& r : f.faults) {
+    std::printf("    %-8s %s%s%s\n", r.survived ? "ok" : "FAILED", r.what.c_str(), r.detail.empty() ? "" : ": ",
+                r.detail.c_str());
+  }
+  std::printf("  RSS start %" PRId64 " kB, end %" PRId64 " kB (growth %" PRId64 " kB; %s)\n", f.rss_kb_start,
+              f.rss_kb_end, f.rss_kb_end - f.rss_kb_start, rss_source.c_str());
+  if (anon_first >= 0) {
+    std::printf("  sampled by the soak: RSS %" PRId64 " -> %" PRId64 " kB, of it private (RssAnon) %" PRId64
+                " -> %" PRId64 " kB\n", rss_first, rss_last, anon_first, anon_last);
+  }
+  std::printf("  heap allocations after start %" PRIu64 "%s; adit run exit status %d\n", f.heap_allocs_after_start,
+              f.alloc_counting ? "" : " (not counted)", f.child_exit_code);
+  std::printf("  verdict: %s\n", v.pass ? "PASS" : "FAIL");
+  for (const std::string& r : v.reasons) std::printf("    - %s\n", r.c_str());
+
+  std::string j = "{\n  \"duration_s\": " + num(o.duration_s) + ",\n  \"stress\": " + (o.stress ? "true" : "false") +
+                  ",\n  \"pass\": " + (v.pass ? "true" : "false") + ",\n  \"reasons\": [";
+  for (std::size_t i = 0; i < v.reasons.size(); ++i) j += (i ? ", " : "") + quoted(v.reasons[i]);
+  j += "],\n  \"frames\": " + std::to_string(f.frames) + ", \"completed\": " + std::to_string(f.completed) +
+       ", \"misses\": " + std::to_string(f.misses) + ", \"drops\": " + std::to_string(f.drops) +
+       ", \"bad\": " + std::to_string(f.bad) + ",\n  \"expected_misses\": " + std::to_string(v.expected_misses) +
+       ", \"unexplained_misses\": " + std::to_string(v.unexplained_misses) +
+       ", \"expected_bad\": " + std::to_string(v.expected_bad) +
+       ",\n  \"heap_allocs_after_start\": " + std::to_string(f.heap_allocs_after_start) +
+       ",\n  \"rss_kb_start\": " + std::to_string(f.rss_kb_start) + ", \"rss_kb_end\": " + std::to_string(f.rss_kb_end) +
+       ", \"rss_source\": " + quoted(rss_source) + ",\n  \"child_exit_code\": " + std::to_string(f.child_exit_code) +
+       ",\n  \"adit_run\": " + quoted(cmd) + ",\n  \"faults\": [";
+  for (std::size_t i = 0; i < f.faults.size(); ++i) {
+    const FaultRecord& r = f.faults[i];
+    j += std::string(i ? ",\n    " : "\n    ") + "{\"what\": " + quoted(r.what) + ", \"at_s\": " + num(r.at_s) +
+         ", \"survived\": " + (r.survived ? "true" : "false") + ", \"detail\": " + quoted(r.detail) + "}";
+  }
+  j += "\n  ],\n  \"transport\": " + (s.find("transport") ? to_json_text(*s.find("transport")) : "null") +
+       ",\n  \"telemetry\": " + (s.find("telemetry") ? to_json_text(*s.find("telemetry")) : "null") + "\n}\n";
+  std::ofstream(dir + "/soak.json") << j;
+  return v.pass ? 0 : 1;
+}
+
 }  // namespace adit::cli

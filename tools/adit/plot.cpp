@@ -106,7 +106,7 @@ void resolve_range(Axis& a, const std::vector<Series>& series, bool is_x) {
   }
   if (a.log) {
     lo = std::pow(10.0, std::floor(std::log10(lo)));
-    hi = std::pow(10.0, std::ceil(std::log10(hi) + 1e-9));
+    hi = std::pow(10.0, std::ceil(std::log10(hi * 1.3)));  // headroom for labels
     if (hi <= lo) hi = lo * 10.0;
   } else {
     if (!is_x && lo > 0.0) lo = 0.0;  // value axes start at 0
