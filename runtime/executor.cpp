@@ -149,6 +149,7 @@ void Executor::Impl::release_loop() noexcept {
     slot.endpoint = EndpointResult{};
     slot.astar = AstarResult{};
     slot.path.count = 0;
+    slot.goal_override = false;
     slot.stage_start_ns.fill(0);
     slot.stage_end_ns.fill(0);
     slot.stage_status.fill(0);
@@ -206,13 +207,15 @@ void Executor::Impl::run_stage(StageId stage, FrameSlot& slot) noexcept {
     case StageId::kAstar: {
       if (slot.bad()) break;
       slot.path.count = 0;
-      if (slot.endpoint.status != EndpointStatus::kOk) {
+      if (slot.endpoint.status != EndpointStatus::kOk && !slot.goal_override) {
         // Dead end: no end-point, so nothing to plan to. The frame still completes.
         slot.astar = AstarResult{};
         slot.astar.status = AstarStatus::kGoalBlocked;
       } else {
-        const GoalProjection goal =
-            project_goal(slot.frame, slot.pose.position_m, slot.endpoint.filtered_m);
+        const Eigen::Vector2d target = slot.goal_override
+                                           ? Eigen::Vector2d(slot.goal_override_m.head<2>())
+                                           : slot.endpoint.filtered_m;
+        const GoalProjection goal = project_goal(slot.frame, slot.pose.position_m, target);
         if (goal.status == GoalProjectionStatus::kInside ||
             goal.status == GoalProjectionStatus::kProjected) {
           slot.start = slot.frame.voxel_of(slot.pose.position_m);
@@ -353,7 +356,10 @@ void Executor::Impl::stage_loop(StageId stage) noexcept {
       e.budget_ns = budget_ns[i];
       push(cursor, e);
     }
-    if (stage == StageId::kAstar) finish_frame(slot);
+    if (stage == StageId::kAstar) {
+      finish_frame(slot);
+      if (!slot.bad()) source.on_plan(slot);
+    }
     ring.publish(cursor, seq);
   }
   ring.close(cursor);

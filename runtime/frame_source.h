@@ -20,6 +20,12 @@ class FrameSource {
   // Returns false for a bad frame (counted and skipped by the executor).
   // Must be noexcept, allocation-free and lock-free: it runs on a real-time thread.
   virtual bool fill(FrameSlot& slot, int64_t release_ns, uint64_t frame) noexcept = 0;
+
+  // Called on the A* thread once a good frame has been planned (slot.astar, slot.path and
+  // slot.endpoint are final), in frame order: the closed loop hands the plan to the
+  // vehicle here. Same rules as fill(): noexcept, allocation-free, lock-free. The slot is
+  // read-only and must not be kept. Default: nothing.
+  virtual void on_plan(const FrameSlot& /*slot*/) noexcept {}
 };
 
 }  // namespace adit
