@@ -5,7 +5,8 @@
 // queue element) and publishes; the woken consumer records now_ns() - stamp.
 //
 // Paced: one hand-off every 200 us, so the consumer has gone to sleep each time (the
-// pipeline's case: a stage sleeps between frames). Arg 0: consumer on the producer's CPU,
+// pipeline's case: a stage sleeps between frames). Both threads SCHED_FIFO 60 when
+// permitted. Arg 0: consumer on the producer's CPU,
 // arg 1: on the other CPU. Counters are hand-off latency percentiles in microseconds.
 //   adit_bench --benchmark_filter=Handoff
 #include <benchmark/benchmark.h>
@@ -29,10 +30,24 @@ namespace {
 constexpr uint64_t kHandoffs = 5000;
 constexpr int64_t kPaceNs = 200'000;
 
+// Pins the calling thread and, when permitted, makes it SCHED_FIFO 60 so the figures
+// show the hand-off mechanism rather than the normal scheduler's queueing (both threads
+// sleep most of the time, so this steals nothing from the machine). Restored by unpin().
 void pin(int cpu) {
   cpu_set_t set;
   CPU_ZERO(&set);
   CPU_SET(static_cast<std::size_t>(cpu), &set);
+  pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
+  sched_param param{};
+  param.sched_priority = 60;
+  pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);  // best effort
+}
+void unpin() {
+  sched_param param{};
+  pthread_setschedparam(pthread_self(), SCHED_OTHER, &param);
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  for (int i = 0; i < CPU_SETSIZE; ++i) CPU_SET(static_cast<std::size_t>(i), &set);
   pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
 }
 
@@ -74,6 +89,7 @@ void BM_HandoffFrameRing(benchmark::State& state) {
     }
     ring.close(0);
     consumer.join();
+    unpin();
   }
   report(state, h);
 }
@@ -144,6 +160,7 @@ void BM_HandoffBoostSpsc(benchmark::State& state) {
     done.store(true, std::memory_order_seq_cst);
     notifier.notify();
     consumer.join();
+    unpin();
   }
   report(state, h);
 }
