@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "platform/proc_stats.h"
 #include "tools/adit/child_process.h"
 #include "tools/adit/commands.h"
 #include "tools/adit/json_value.h"
@@ -329,7 +330,25 @@ int profile_main(int argc, char** argv) {
   // cyclictest prints its histogram).
   const double limit_s = run_s + 120.0;
   bool forwarded = false;
-  for (double waited = 0.0; run->running(); waited += 0.1) {
+  // The child's threads sampled from /proc once a second while its real-time threads run:
+  // the first and the last sample give CPU time and context switches per thread over the
+  // run (the summary's end snapshot may be taken after those threads have been joined).
+  ProcessSnapshot first_sample, last_sample;
+  const auto has_rt_threads = [](const ProcessSnapshot& snap) {
+    for (const ThreadStats& t : snap.threads) {
+      if (t.name == "adit-release") return true;
+    }
+    return false;
+  };
+  for (double waited = 0.0, next_sample = 0.0; run->running(); waited += 0.1) {
+    if (waited >= next_sample) {
+      next_sample += 1.0;
+      ProcessSnapshot snap = take_snapshot(run->pid());
+      if (snap.ok && has_rt_threads(snap)) {
+        if (!first_sample.ok) first_sample = snap;
+        else last_sample = std::move(snap);
+      }
+    }
     if (g_profile_signal.load() != 0 && !forwarded) {
       run->signal(SIGINT);
       if (ct) ct->signal(SIGINT);
@@ -428,6 +447,10 @@ int profile_main(int argc, char** argv) {
   j += "  \"summary_jitter_us\": " + member_or_null(s, "jitter_us") + ",\n";
   j += "  \"threads\": " + member_or_null(s, "threads") + ",\n";
   j += "  \"process\": " + member_or_null(s, "process") + ",\n";
+  j += "  \"process_sampled\": " +
+       (first_sample.ok && last_sample.ok ? to_json(first_sample, last_sample) : std::string("null")) + ",\n";
+  j += "  \"process_sampled_note\": \"the child's /proc figures sampled by adit profile: first and last "
+       "1-s sample in which adit-release existed\",\n";
   if (o.cyclictest) {
     j += "  \"cyclictest\": ";
     if (have_ct) {
@@ -488,6 +511,21 @@ int profile_main(int argc, char** argv) {
     std::printf("RSS %.0f -> %.0f kB  page faults after start: minor %.0f major %.0f\n", p->number_at("rss_kb_start"),
                 p->number_at("rss_kb_end"), p->number_at("minor_faults_after_start"),
                 p->number_at("major_faults_after_start"));
+  }
+  if (first_sample.ok && last_sample.ok) {
+    std::printf("thread          cpu s   vol cs  invol cs   (sampled over %.0f s)\n",
+                static_cast<double>(last_sample.taken_ns - first_sample.taken_ns) * 1e-9);
+    for (const ThreadStats& t : last_sample.threads) {
+      if (t.name.rfind("adit-", 0) != 0) continue;
+      const ThreadStats* b = nullptr;
+      for (const ThreadStats& x : first_sample.threads) {
+        if (x.tid == t.tid) b = &x;
+      }
+      if (b == nullptr) continue;
+      std::printf("%-15s %6.2f %8llu %9llu\n", t.name.c_str(), t.cpu_s - b->cpu_s,
+                  static_cast<unsigned long long>(t.voluntary_ctxt_switches - b->voluntary_ctxt_switches),
+                  static_cast<unsigned long long>(t.involuntary_ctxt_switches - b->involuntary_ctxt_switches));
+    }
   }
   std::printf("report: %s\n", dir.c_str());
   return plot_errors.empty() && (!o.cyclictest || have_ct) ? 0 : 1;

@@ -569,10 +569,13 @@ int soak_main(int argc, char** argv) {
   }
   std::string rss_source = "none";
   if (const JsonValue* p = s.find("process"); p != nullptr && p->find("rss_kb_start") != nullptr) {
+    // Start: adit run's own snapshot once its executor runs. End: the larger of its end
+    // snapshot and the soak's last sample while it ran (its end snapshot can come after the
+    // real-time threads and their stacks are gone, which would hide growth).
     f.rss_known = true;
     f.rss_kb_start = static_cast<int64_t>(p->number_at("rss_kb_start"));
-    f.rss_kb_end = static_cast<int64_t>(p->number_at("rss_kb_end"));
-    rss_source = "adit run summary";
+    f.rss_kb_end = std::max(static_cast<int64_t>(p->number_at("rss_kb_end")), rss_last);
+    rss_source = "start: adit run summary; end: max(summary, last sample while running)";
   } else if (rss_first >= 0) {
     f.rss_known = true;
     f.rss_kb_start = rss_first;

@@ -320,8 +320,12 @@ std::vector<double> ticks(double min, double max, bool log) {
 
 std::string tick_label(double v) {
   // The shortest exact %g form ("100" rather than "1e+02"); 6 digits when none is exact.
-  std::string best;
   char buf[32];
+  if (std::fabs(v) >= 1.0 && std::fabs(v) < 1e6 && v == std::floor(v)) {
+    std::snprintf(buf, sizeof buf, "%.0f", v);  // whole numbers as such: "10000", not "1e+04"
+    return buf;
+  }
+  std::string best;
   for (int digits = 1; digits <= 6; ++digits) {
     std::snprintf(buf, sizeof buf, "%.*g", digits, v);
     const bool exact = std::fabs(std::strtod(buf, nullptr) - v) <= 1e-9 * std::max(1.0, std::fabs(v));
