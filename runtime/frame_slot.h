@@ -38,16 +38,15 @@ struct FrameSlot {
   VoxelFrame frame{};           // where the grids sit in the world
   Grid<uint8_t> occupancy;      // 0-100, 255 unknown
   LaserScan scan{};
+  // Exploration (issue 5): when set, A* plans to goal_override_m (world, metres; projected
+  // onto the frame like an end-point) instead of the end-point stage's point.
+  bool goal_override = false;
+  Eigen::Vector3d goal_override_m = Eigen::Vector3d::Zero();
 
   // Stage outputs.
   Grid<uint8_t> occupied;       // threshold
   Grid<float> esdf_m;           // ESDT
   EndpointResult endpoint{};    // end-point
-  // Written by the FrameSource: plan to this world point instead of the end-point stage's
-  // (an exploration behaviour returning to a junction, flying home). z is ignored: the
-  // goal is taken at the vehicle's height, like the end-point.
-  bool goal_override = false;
-  Eigen::Vector3d goal_override_m = Eigen::Vector3d::Zero();
   Index3 start{};               // A* start (vehicle voxel) and goal (projected end-point)
   Index3 goal{};
   std::unique_ptr<Index3[]> path_storage;
