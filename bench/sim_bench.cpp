@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "memory/grid.h"
+#include "tools/sim/closed_loop_sim.h"
 #include "tools/sim/frame_cutter.h"
 #include "tools/sim/mine_world.h"
 #include "tools/sim/occupancy_mapper.h"
@@ -115,5 +116,32 @@ void BM_MapFrameCut(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_MapFrameCut)->Arg(50)->Arg(100)->Unit(benchmark::kMicrosecond);
+
+// One closed-loop sensing tick on the small mine: scan, integrate into the map, cut the
+// frame from the map (what issue 5's frame source does every 100 ms), while flying the route.
+void BM_ClosedLoopSense(benchmark::State& state) {
+  ClosedLoopConfig c;
+  c.frame_resolution_m = 5.0 / static_cast<double>(state.range(0));
+  auto sim = ClosedLoopSim::create(c);
+  std::vector<Eigen::Vector3d> path = bench_world().route_m;
+  for (auto& p : path) p.z() = sim->flight_height_m();
+  Grid<uint8_t> grid(sim->frame_shape());
+  VoxelFrame frame;
+  LaserScan scan;
+  Pose pose;
+  for (auto _ : state) {
+    state.PauseTiming();
+    if (sim->vehicle().path_size() == 0 ||
+        (sim->vehicle().state().position_m - path.back()).norm() < 0.5) {
+      sim = ClosedLoopSim::create(c);
+      sim->set_path(path.data(), static_cast<uint32_t>(path.size()));
+    }
+    for (int k = 0; k < 10; ++k) sim->step(0.01);
+    state.ResumeTiming();
+    sim->sense(grid.view(), frame, scan, pose);
+    benchmark::DoNotOptimize(grid.data());
+  }
+}
+BENCHMARK(BM_ClosedLoopSense)->Arg(50)->Arg(100)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
