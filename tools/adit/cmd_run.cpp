@@ -1,7 +1,11 @@
-// adit run: the main job. The built-in seeded mine world and a vehicle flying its tunnel
-// centreline feed the real-time pipeline (runtime/executor.h) every period; telemetry
-// goes out over Cyclone DDS unless --no-dds. Prints a progress line, a per-stage table at
-// the end, and writes the summary JSON.
+// adit run: the main job. A simulated vehicle explores an unknown seeded world: every
+// period the release thread cuts the local frame out of the vehicle's own scan-built map,
+// the real-time pipeline (runtime/executor.h) plans, and the plan flies the vehicle
+// (closed loop). --fast runs the same loop in simulated time as fast as the CPU goes;
+// --scripted replaces the closed loop by a vehicle flying the tunnel centreline of the
+// ground truth (the steady load of profiling and soak runs). Telemetry goes out over
+// Cyclone DDS unless --no-dds. Prints a progress line, a per-stage table at the end, and
+// writes the summary JSON.
 #include <signal.h>
 #include <unistd.h>
 
@@ -23,11 +27,14 @@
 #include "runtime/executor.h"
 #include "runtime/fault_injection.h"
 #include "tools/adit/cli_args.h"
+#include "tools/adit/closed_loop.h"
+#include "tools/adit/closed_loop_source.h"
 #include "tools/adit/commands.h"
 #include "tools/adit/pipeline_config_file.h"
 #include "tools/adit/sim_frame_source.h"
 #include "tools/adit/trace_sink.h"
 #include "tools/sim/scripted_source.h"
+#include "tools/sim/sim_world.h"
 
 #ifdef ADIT_WITH_DDS
 #include "platform/dds/dds_telemetry_sink.h"
@@ -39,8 +46,15 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: adit run [options]\n"
-    "  Flies the built-in seeded mine world through the real-time planner.\n"
-    "  --frames N               stop after N releases (default: one pass of the route)\n"
+    "  A simulated drone explores an unknown world with the real-time planner in the loop.\n"
+    "  --world small|subt|office|forest|FILE   the world (default small; FILE: map_server\n"
+    "                           .yaml or Moving AI .map)\n"
+    "  --fast                   simulated time as fast as the CPU goes (serial stages)\n"
+    "  --scripted               fly the tunnel centreline instead of the plans (small|subt)\n"
+    "  --picture PATH.png       draw the map, trajectory, end-points and dead ends\n"
+    "  --max-time S             closed loop: give up exploring after S simulated s (900)\n"
+    "  --frames N               stop after N releases (default: when exploration is done;\n"
+    "                           --scripted: one pass of the route)\n"
     "  --duration S             stop after S seconds (instead of --frames)\n"
     "  --resolution R           voxel edge in metres: 0.1 (50^3, default) or 0.05 (100^3)\n"
     "  --config FILE            pipeline config (see --print-config for every key)\n"
@@ -48,7 +62,6 @@ constexpr const char* kUsage =
     "  --summary PATH           write the run summary as JSON\n"
     "  --trace PATH             write one CSV line per frame (stage times, latency, outcome)\n"
     "  --seed S                 world seed (default 1)\n"
-    "  --world small|subt       built-in mine (default small, ~220 m of tunnels)\n"
     "  --inject-overrun STAGE:EVERY:MS   make STAGE take MS longer every EVERY-th frame\n"
     "  --inject-bad-scan EVERY  corrupt the scan of every EVERY-th frame (counted as bad)\n"
     "  --inject-bad-map EVERY   corrupt the map of every EVERY-th frame (counted as bad)\n"
@@ -63,7 +76,11 @@ struct RunOptions {
   std::string summary_path;
   std::string trace_path;
   uint64_t seed = 1;
-  sim::MineKind world = sim::MineKind::kSmall;
+  std::string world = "small";
+  bool fast = false;
+  bool scripted = false;
+  std::string picture_path;
+  double max_time_s = 900.0;
   std::vector<FaultInjection> overruns;
   FrameCorruption corruption;
   bool no_dds = false;
@@ -99,6 +116,7 @@ void install_signal_handlers() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
+#ifdef ADIT_WITH_DDS
 // The pid of a running iox-roudi, or 0 (read from /proc at start-up).
 pid_t find_roudi_pid() {
   for (pid_t pid = 1; pid < 4194304; ++pid) {
@@ -116,6 +134,7 @@ pid_t find_roudi_pid() {
   }
   return 0;
 }
+#endif
 
 Expected<RunOptions> parse_options(int argc, char** argv) {
   RunOptions o;
@@ -155,13 +174,19 @@ Expected<RunOptions> parse_options(int argc, char** argv) {
     } else if (args.is("--world")) {
       auto v = args.string_value();
       if (!v) return v.error();
-      if (*v == "small") {
-        o.world = sim::MineKind::kSmall;
-      } else if (*v == "subt") {
-        o.world = sim::MineKind::kSubt;
-      } else {
-        return make_error("adit run: --world '" + *v + "': expected small or subt");
-      }
+      o.world = *v;
+    } else if (args.is("--fast")) {
+      o.fast = true;
+    } else if (args.is("--scripted")) {
+      o.scripted = true;
+    } else if (args.is("--picture")) {
+      auto v = args.string_value();
+      if (!v) return v.error();
+      o.picture_path = *v;
+    } else if (args.is("--max-time")) {
+      auto v = args.double_value(1.0, 1e6);
+      if (!v) return v.error();
+      o.max_time_s = *v;
     } else if (args.is("--inject-overrun")) {
       auto v = args.string_value();
       if (!v) return v.error();
@@ -188,6 +213,18 @@ Expected<RunOptions> parse_options(int argc, char** argv) {
   }
   if (o.frames != 0 && o.duration_s != 0.0) {
     return make_error("adit run: --frames and --duration exclude each other");
+  }
+  if (o.fast && o.scripted) return make_error("adit run: --fast and --scripted exclude each other");
+  if (o.scripted && o.world != "small" && o.world != "subt") {
+    return make_error("adit run: --scripted flies a mine centreline: --world must be small or subt, not '" +
+                      o.world + "'");
+  }
+  if (o.scripted && !o.picture_path.empty()) {
+    return make_error("adit run: --picture needs the closed loop (drop --scripted)");
+  }
+  if (o.fast && (!o.trace_path.empty() || !o.overruns.empty() || o.corruption.bad_map_every != 0 ||
+                 o.corruption.bad_scan_every != 0)) {
+    return make_error("adit run: --trace and --inject-* need the real-time pipeline (drop --fast)");
   }
   return o;
 }
@@ -259,6 +296,57 @@ std::string json_string(const std::string& s) {
   return out + "\"";
 }
 
+// The closed loop's driver for --world/--seed, frames at the pipeline's resolution.
+Expected<std::unique_ptr<ClosedLoopDriver>> make_driver(const RunOptions& o, const PipelineConfig& config) {
+  sim::ClosedLoopConfig loop;
+  loop.world = sim::world_config_from_name(o.world, o.seed);
+  loop.frame_resolution_m = config.resolution_m;
+  loop.frame_size_m = config.local_map_size_m;
+  return ClosedLoopDriver::create(loop, ExplorerConfig{}, config, o.max_time_s);
+}
+
+void print_closed_loop(const ClosedLoopResult& r) {
+  std::printf("\nexploration: %.1f s, %.1f m at %.2f m/s, explored %.1f%%, collisions %llu, "
+              "min clearance %.2f m, dead ends %u, returned home %s\n",
+              r.exploration_time_s, r.distance_m, r.avg_speed_mps, 100.0 * r.explored_fraction,
+              static_cast<unsigned long long>(r.collisions), r.min_clearance_m, r.dead_ends,
+              r.returned_home ? "yes" : "no");
+}
+
+int write_summary(const std::string& path, const std::string& json) {
+  if (path.empty()) return 0;
+  std::ofstream out(path);
+  out << json << "\n";
+  if (!out) {
+    std::fprintf(stderr, "adit run: cannot write summary '%s'\n", path.c_str());
+    return 2;
+  }
+  return 0;
+}
+
+// --fast: the closed loop in simulated time, the stages called in order on one thread.
+int run_fast_mode(const RunOptions& o, const PipelineConfig& config) {
+  FastRunOptions fast;
+  fast.world = o.world;
+  fast.seed = o.seed;
+  fast.resolution_m = config.resolution_m;
+  fast.max_time_s = o.frames > 0 ? static_cast<double>(o.frames) * config.period_ms / 1000.0
+                    : o.duration_s > 0.0 ? o.duration_s
+                                         : o.max_time_s;
+  fast.picture = o.picture_path;
+  fast.quiet = o.quiet;
+  fast.pipeline = config;
+  auto result = run_fast(fast);
+  if (!result) {
+    std::fprintf(stderr, "adit run: %s\n", result.error().message.c_str());
+    return 2;
+  }
+  print_closed_loop(*result);
+  return write_summary(o.summary_path, "{\"world\":" + json_string(o.world) + ",\"seed\":" +
+                                           std::to_string(o.seed) + ",\"mode\":\"fast\"," +
+                                           result->to_json_fields() + "}");
+}
+
 }  // namespace
 
 int run_main(int argc, char** argv) {
@@ -269,7 +357,9 @@ int run_main(int argc, char** argv) {
   }
   RunOptions& o = *parsed;
 
-  PipelineConfig config;
+  // The closed loop's A* keeps a margin beyond the vehicle radius (see closed_loop.h); the
+  // scripted source flies the centreline, so it plans with the plain defaults.
+  PipelineConfig config = o.scripted ? PipelineConfig{} : closed_loop_pipeline_config();
   if (!o.config_path.empty()) {
     Status loaded = load_pipeline_config(o.config_path, config);
     if (!loaded) {
@@ -287,24 +377,45 @@ int run_main(int argc, char** argv) {
     std::fprintf(stderr, "adit run: %s\n", valid.error().message.c_str());
     return 2;
   }
+  if (o.fast) return run_fast_mode(o, config);
 
-  sim::ScriptedSourceConfig world_config;
-  world_config.resolution_m = config.resolution_m;
-  world_config.frame_size_m = config.local_map_size_m;
-  world_config.seed = o.seed;
-  world_config.world = o.world;
-  auto world = sim::ScriptedSource::create(world_config);
-  if (!world) {
-    std::fprintf(stderr, "adit run: world: %s\n", world.error().message.c_str());
-    return 2;
-  }
   const double period_s = config.period_ms / 1000.0;
   uint64_t target_frames = o.frames;
   if (o.duration_s > 0.0) target_frames = static_cast<uint64_t>(std::llround(o.duration_s / period_s));
-  if (target_frames == 0) target_frames = static_cast<uint64_t>(std::ceil(world->duration_s() / period_s));
-  if (target_frames == 0) target_frames = 1;
 
-  SimFrameSource source(*world, period_s, o.corruption);
+  // The frame source: the closed loop (default) or the scripted centreline.
+  std::unique_ptr<sim::ScriptedSource> scripted;
+  std::unique_ptr<SimFrameSource> scripted_source;
+  std::unique_ptr<ClosedLoopDriver> driver;
+  std::unique_ptr<ClosedLoopSource> loop_source;
+  FrameSource* source = nullptr;
+  if (o.scripted) {
+    sim::ScriptedSourceConfig world_config;
+    world_config.resolution_m = config.resolution_m;
+    world_config.frame_size_m = config.local_map_size_m;
+    world_config.seed = o.seed;
+    world_config.world = o.world == "subt" ? sim::MineKind::kSubt : sim::MineKind::kSmall;
+    auto world = sim::ScriptedSource::create(world_config);
+    if (!world) {
+      std::fprintf(stderr, "adit run: world: %s\n", world.error().message.c_str());
+      return 2;
+    }
+    scripted = std::make_unique<sim::ScriptedSource>(std::move(*world));
+    scripted_source = std::make_unique<SimFrameSource>(*scripted, period_s);
+    source = scripted_source.get();
+    if (target_frames == 0) target_frames = static_cast<uint64_t>(std::ceil(scripted->duration_s() / period_s));
+  } else {
+    auto created = make_driver(o, config);
+    if (!created) {
+      std::fprintf(stderr, "adit run: %s\n", created.error().message.c_str());
+      return 2;
+    }
+    driver = std::move(*created);
+    loop_source = std::make_unique<ClosedLoopSource>(*driver, period_s);
+    source = loop_source.get();
+  }
+  CorruptingSource corrupting(*source, o.corruption);
+  if (o.corruption.any()) source = &corrupting;
 
   // Sinks on the executor's telemetry thread: the CSV trace and the DDS publisher.
   FanoutSink sinks;
@@ -342,7 +453,7 @@ int run_main(int argc, char** argv) {
   if (!o.no_dds) std::fprintf(stderr, "adit run: built without DDS; running without telemetry\n");
 #endif
 
-  auto executor = Executor::create(config, source, sinks.empty() ? nullptr : &sinks);
+  auto executor = Executor::create(config, *source, sinks.empty() ? nullptr : &sinks);
   if (!executor) {
     std::fprintf(stderr, "adit run: %s\n", executor.error().message.c_str());
     return 2;
@@ -358,10 +469,11 @@ int run_main(int argc, char** argv) {
   }
 #endif
   if (!o.quiet) {
-    std::fprintf(stderr, "adit run: %s world seed %llu, %.3g m voxels (%d^3), %llu frames at %.0f ms, telemetry %s\n",
-                 o.world == sim::MineKind::kSmall ? "small" : "subt",
+    std::fprintf(stderr, "adit run: %s world '%s' seed %llu, %.3g m voxels (%d^3), %s at %.0f ms, telemetry %s\n",
+                 o.scripted ? "scripted flight through" : "exploring", o.world.c_str(),
                  static_cast<unsigned long long>(o.seed), config.resolution_m,
-                 config.voxels_per_edge(), static_cast<unsigned long long>(target_frames),
+                 config.voxels_per_edge(),
+                 target_frames > 0 ? (std::to_string(target_frames) + " frames").c_str() : "until done",
                  config.period_ms, transport.c_str());
   }
   if (Status started = (*executor)->start(target_frames); !started) {
@@ -376,8 +488,14 @@ int run_main(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   auto last_print = t0;
   const auto print_every = tty ? std::chrono::milliseconds(500) : std::chrono::seconds(10);
+  bool stopped_when_done = false;
   while ((*executor)->running()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    // Without --frames/--duration the closed loop ends when the exploration is done.
+    if (loop_source && target_frames == 0 && !stopped_when_done && loop_source->finished()) {
+      stopped_when_done = true;
+      (*executor)->request_stop();
+    }
     const auto now = std::chrono::steady_clock::now();
     if (!o.quiet && now - last_print >= print_every) {
       last_print = now;
@@ -394,10 +512,24 @@ int run_main(int argc, char** argv) {
     if (tty) std::fputc('\n', stderr);
   }
 
-  std::string extra = "\"world\":" + json_string(o.world == sim::MineKind::kSmall ? "small" : "subt") +
-                      ",\"seed\":" + std::to_string(o.seed) +
+  const RunSummary summary = (*executor)->summary();
+  std::string extra = "\"world\":" + json_string(o.world) + ",\"seed\":" + std::to_string(o.seed) +
+                      ",\"mode\":" + json_string(o.scripted ? "scripted" : "closed_loop") +
                       ",\"stop_signal\":" + std::to_string(g_stop_signal.load()) +
-                      ",\"expected_bad\":" + std::to_string(o.corruption.expected_bad(target_frames));
+                      ",\"expected_bad\":" + std::to_string(o.corruption.expected_bad(summary.frames));
+  if (driver) {
+    ClosedLoopResult result = driver->result();
+    result.world = o.world;
+    result.seed = o.seed;
+    extra += "," + result.to_json_fields();
+    print_closed_loop(result);
+    if (!o.picture_path.empty()) {
+      if (Status drawn = driver->write_picture(o.picture_path); !drawn) {
+        std::fprintf(stderr, "adit run: %s\n", drawn.error().message.c_str());
+        return 2;
+      }
+    }
+  }
 #ifdef ADIT_WITH_DDS
   if (publisher) {
     publisher->stop();
@@ -422,17 +554,8 @@ int run_main(int argc, char** argv) {
     extra += ",\"trace_lines\":" + std::to_string(trace->lines());
   }
 
-  const RunSummary summary = (*executor)->summary();
   print_table(summary);
-  if (!o.summary_path.empty()) {
-    std::ofstream out(o.summary_path);
-    out << with_extra_fields(to_json(summary), extra) << "\n";
-    if (!out) {
-      std::fprintf(stderr, "adit run: cannot write summary '%s'\n", o.summary_path.c_str());
-      return 2;
-    }
-  }
-  return 0;
+  return write_summary(o.summary_path, with_extra_fields(to_json(summary), extra));
 }
 
 }  // namespace adit::cli
