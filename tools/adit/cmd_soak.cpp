@@ -157,6 +157,7 @@ std::string quoted(const std::string& s) {
 // The last progress line of adit run ("adit run: ... frame N ... misses M drops D bad B").
 struct Progress {
   uint64_t frames = 0, misses = 0, drops = 0, bad = 0;
+  double at_s = 0.0;  // adit run's own elapsed time on that line
   bool seen = false;
 };
 Progress last_progress(const std::string& log) {
@@ -169,6 +170,9 @@ Progress last_progress(const std::string& log) {
     const std::size_t k = line.find(key);
     if (k != std::string::npos) out = std::strtoull(line.c_str() + k + std::strlen(key), nullptr, 10);
   };
+  const std::size_t line_start = log.rfind('\n', pos);
+  const std::size_t colon = log.find("adit run: ", line_start == std::string::npos ? 0 : line_start);
+  if (colon != std::string::npos && colon < pos) p.at_s = std::strtod(log.c_str() + colon + 10, nullptr);
   field("frame ", p.frames);
   field("misses ", p.misses);
   field("drops ", p.drops);
@@ -503,8 +507,11 @@ int soak_main(int argc, char** argv) {
     }
     if (t >= next_sample) {
       next_sample = t + 1.0;
+      // Only while the real-time threads exist: not during start-up or teardown.
       const ProcessSnapshot snap = take_snapshot(run->pid());
-      if (snap.ok) {
+      bool rt_alive = false;
+      for (const ThreadStats& th : snap.threads) rt_alive = rt_alive || th.name == "adit-release";
+      if (snap.ok && rt_alive) {
         if (rss_first < 0) {
           rss_first = static_cast<int64_t>(snap.rss_kb);
           anon_first = static_cast<int64_t>(snap.rss_anon_kb);
@@ -517,11 +524,14 @@ int soak_main(int argc, char** argv) {
       next_progress += 10.0;
       // adit run prints its progress every 10 s (it may be up to 10 s old); a subscriber's
       // deadline_stats, when one is up, are at most 1 s old.
-      Progress p = last_progress(read_text_file(dir + "/run.log"));
-      if (monitor) p.frames = std::max(p.frames, frames_from_monitor(read_text_file(monitor_out)));
-      std::printf("soak: %6.0f s / %.0f s  frames %" PRIu64 "  misses %" PRIu64 "  drops %" PRIu64 "  bad %" PRIu64
-                  "  faults injected %zu  RouDi %s  subscriber %s  rss %" PRId64 " kB\n",
-                  t - t_run, o.duration_s, p.frames, p.misses, p.drops, p.bad, faults.size(),
+      const Progress p = last_progress(read_text_file(dir + "/run.log"));
+      const uint64_t monitor_frames = monitor ? frames_from_monitor(read_text_file(monitor_out)) : 0;
+      std::printf("soak: %6.0f s / %.0f s  frames %" PRIu64 " (%s)  misses %" PRIu64 "  drops %" PRIu64
+                  "  bad %" PRIu64 "  faults injected %zu  RouDi %s  subscriber %s  rss %" PRId64 " kB\n",
+                  t - t_run, o.duration_s, std::max(p.frames, monitor_frames),
+                  monitor_frames > p.frames ? "from the subscriber"
+                                            : (p.seen ? ("adit's line at " + num(p.at_s) + " s").c_str() : "no line yet"),
+                  p.misses, p.drops, p.bad, faults.size(),
 #ifdef ADIT_WITH_DDS
                   roudi_faults ? (roudi.running() ? "up" : "down") : "-",
 #else
