@@ -1,0 +1,388 @@
+#include "stages/exploration.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace adit {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double wrap(double a) noexcept {
+  while (a > kPi) a -= 2.0 * kPi;
+  while (a < -kPi) a += 2.0 * kPi;
+  return a;
+}
+
+double angle_of(const Eigen::Vector2d& d) noexcept { return std::atan2(d.y(), d.x()); }
+
+bool plan_ok(AstarStatus s) noexcept {
+  return s == AstarStatus::kFound || s == AstarStatus::kGoalMoved || s == AstarStatus::kPartial;
+}
+
+Error field_error(const char* field, double value, const char* rule) {
+  return make_error(std::string("explorer.") + field + " = " + std::to_string(value) + ": " + rule);
+}
+
+}  // namespace
+
+const char* explorer_mode_name(ExplorerMode mode) noexcept {
+  switch (mode) {
+    case ExplorerMode::kExplore: return "explore";
+    case ExplorerMode::kReturn: return "return";
+    case ExplorerMode::kHome: return "home";
+    case ExplorerMode::kDone: return "done";
+  }
+  return "?";
+}
+
+Expected<Explorer> Explorer::create(const ExplorerConfig& c) {
+  struct Positive {
+    const char* name;
+    double value;
+  };
+  const Positive positive[] = {
+      {"horizon_m", c.horizon_m},           {"max_range_m", c.max_range_m},
+      {"breadcrumb_spacing_m", c.breadcrumb_spacing_m},
+      {"dead_end_time_s", c.dead_end_time_s}, {"junction_merge_m", c.junction_merge_m},
+      {"branch_merge_rad", c.branch_merge_rad}, {"back_exclusion_rad", c.back_exclusion_rad},
+      {"branch_goal_m", c.branch_goal_m},   {"branch_visit_m", c.branch_visit_m},
+      {"arrive_m", c.arrive_m},             {"commit_time_s", c.commit_time_s},
+      {"flip_distance_m", c.flip_distance_m}, {"flip_window_s", c.flip_window_s},
+      {"no_progress_time_s", c.no_progress_time_s}, {"no_progress_m", c.no_progress_m},
+      {"no_frontier_time_s", c.no_frontier_time_s}, {"frontier_ray_m", c.frontier_ray_m},
+  };
+  for (const Positive& p : positive) {
+    if (!(std::isfinite(p.value) && p.value > 0.0)) return field_error(p.name, p.value, "must be finite and > 0");
+  }
+  if (c.horizon_m < 1.0) return field_error("horizon_m", c.horizon_m, "must be >= 1 (l - 1 is the candidate range)");
+  if (c.samples < 1 || c.samples > kMaxScanBeams) return field_error("samples", c.samples, "must be in 1..4096");
+  if (c.max_breadcrumbs < 2) return field_error("max_breadcrumbs", c.max_breadcrumbs, "must be >= 2");
+  if (c.max_junctions < 1) return field_error("max_junctions", c.max_junctions, "must be >= 1");
+  if (c.max_flips < 1) return field_error("max_flips", c.max_flips, "must be >= 1");
+  if (c.max_path_points < 2) return field_error("max_path_points", c.max_path_points, "must be >= 2");
+  Explorer e(c);
+  e.crumbs_.resize(c.max_breadcrumbs);
+  e.junctions_.resize(c.max_junctions);
+  e.path_.resize(c.max_path_points);
+  e.flip_times_.assign(c.max_flips + 1, -1e300);
+  return e;
+}
+
+void Explorer::reset_timers(double t, const Eigen::Vector2d& p) noexcept {
+  bad_since_s_ = -1.0;
+  no_frontier_since_s_ = -1.0;
+  anchor_time_s_ = t;
+  anchor_m_ = p;
+  has_previous_endpoint_ = false;
+  std::fill(flip_times_.begin(), flip_times_.end(), -1e300);
+}
+
+// Openings of this scan (runs of candidate samples); >= 2 of them besides the way back
+// make (or extend) a junction here.
+void Explorer::observe_openings(const ExplorerInput& in) noexcept {
+  const LaserScan* scan = in.scan;
+  if (scan == nullptr || scan->count < config_.samples || scan->count > kMaxScanBeams ||
+      !std::isfinite(scan->angle_min_rad) || !std::isfinite(scan->angle_increment_rad)) {
+    return;
+  }
+  const Eigen::Vector2d p = in.pose.position_m.head<2>();
+  // The way back: towards the trail ~2 m behind, else straight behind the heading.
+  double back = wrap(in.pose.yaw_rad + kPi);
+  const uint32_t behind = static_cast<uint32_t>(std::ceil(2.0 / config_.breadcrumb_spacing_m));
+  if (crumb_count_ > behind) {
+    const Eigen::Vector2d d = crumbs_[crumb_count_ - 1 - behind].head<2>() - p;
+    if (d.norm() > 0.5) back = angle_of(d);
+  }
+  const uint32_t stride = scan->count / config_.samples;
+  const double l1 = config_.horizon_m - 1.0;
+  Eigen::Vector2d dirs[kMaxBranches];
+  uint32_t n = 0;
+  uint32_t k = 0;
+  while (k < config_.samples && n < kMaxBranches) {
+    auto candidate = [&](uint32_t s) {
+      const double r = static_cast<double>(scan->ranges_m[s * stride]);
+      return r > 0.0 && r >= l1;  // NaN and invalid fail; +inf passes
+    };
+    if (!candidate(k)) {
+      ++k;
+      continue;
+    }
+    const uint32_t first = k;
+    while (k < config_.samples && candidate(k)) ++k;
+    const uint32_t mid_beam = ((first + k - 1) / 2) * stride;
+    const double a = in.pose.yaw_rad + scan->angle_min_rad +
+                     static_cast<double>(mid_beam) * scan->angle_increment_rad;
+    if (std::fabs(wrap(a - back)) < config_.back_exclusion_rad) continue;
+    dirs[n++] = Eigen::Vector2d(std::cos(a), std::sin(a));
+  }
+  if (n < 2) return;
+  ExplorerJunction* j = nullptr;
+  for (uint32_t i = 0; i < junction_count_; ++i) {
+    if (junctions_[i].crumb < crumb_count_ &&
+        (junctions_[i].position_m - p).norm() < config_.junction_merge_m) {
+      j = &junctions_[i];
+      break;
+    }
+  }
+  if (j == nullptr) {
+    if (junction_count_ >= config_.max_junctions) return;
+    j = &junctions_[junction_count_++];
+    *j = ExplorerJunction{};
+    j->position_m = p;
+    j->crumb = crumb_count_ > 0 ? crumb_count_ - 1 : 0;
+  }
+  for (uint32_t i = 0; i < n; ++i) {
+    // Directions are re-expressed from the junction's own position.
+    Eigen::Vector2d d = p + l1 * dirs[i] - j->position_m;
+    if (d.norm() < 1e-6) continue;
+    d.normalize();
+    bool known = false;
+    for (uint32_t b = 0; b < j->branch_count; ++b) {
+      if (std::fabs(wrap(angle_of(d) - angle_of(j->branches[b].dir))) < config_.branch_merge_rad) {
+        known = true;
+        break;
+      }
+    }
+    if (!known && j->branch_count < kMaxBranches) {
+      j->branches[j->branch_count++] = ExplorerBranch{d, false};
+    }
+  }
+}
+
+void Explorer::update_taken(const Eigen::Vector2d& p) noexcept {
+  for (uint32_t i = 0; i < junction_count_; ++i) {
+    ExplorerJunction& j = junctions_[i];
+    for (uint32_t b = 0; b < j.branch_count; ++b) {
+      if (j.branches[b].taken) continue;
+      const Eigen::Vector2d goal = j.position_m + config_.branch_goal_m * j.branches[b].dir;
+      if ((goal - p).norm() < config_.branch_visit_m) j.branches[b].taken = true;
+    }
+  }
+}
+
+// A ray through the map reaches unknown space (not just the unknown behind a wall cell)
+// before a wall, within frontier_ray_m.
+bool Explorer::frontier_along(const Eigen::Vector2d& from, const Eigen::Vector2d& dir,
+                              const ExplorerMap& map) const noexcept {
+  const double step = 0.5 * map.resolution_m;
+  const double r = map.resolution_m;
+  for (double s = step; s < config_.frontier_ray_m; s += step) {
+    const Eigen::Vector2d q = from + s * dir;
+    const uint8_t v = map.value_at(map.context, q.x(), q.y());
+    if (v == 255) {
+      // Unknown right behind a wall is the wall's inside, not a frontier.
+      const uint8_t n[4] = {map.value_at(map.context, q.x() + r, q.y()),
+                            map.value_at(map.context, q.x() - r, q.y()),
+                            map.value_at(map.context, q.x(), q.y() + r),
+                            map.value_at(map.context, q.x(), q.y() - r)};
+      for (uint8_t w : n) {
+        if (w != 255 && w >= 50) return false;
+      }
+      return true;
+    }
+    if (v >= 50) return false;
+  }
+  return false;
+}
+
+bool Explorer::branch_unexplored(const ExplorerJunction& j, const ExplorerBranch& b,
+                                 const ExplorerMap& map) const noexcept {
+  if (b.taken) return false;
+  if (!map.valid()) return true;
+  // Three rays around the branch direction; two must find unknown space.
+  int found = 0;
+  const double a = angle_of(b.dir);
+  for (double da : {-0.15, 0.0, 0.15}) {
+    if (frontier_along(j.position_m, Eigen::Vector2d(std::cos(a + da), std::sin(a + da)), map)) ++found;
+  }
+  return found >= 2;
+}
+
+bool Explorer::frontier_ahead(const ExplorerInput& in) const noexcept {
+  const LaserScan* scan = in.scan;
+  if (scan == nullptr || scan->count < config_.samples || scan->count > kMaxScanBeams) return true;
+  const uint32_t stride = scan->count / config_.samples;
+  const double l1 = config_.horizon_m - 1.0;
+  const Eigen::Vector2d p = in.pose.position_m.head<2>();
+  for (uint32_t k = 0; k < config_.samples; ++k) {
+    const double r = static_cast<double>(scan->ranges_m[k * stride]);
+    if (!(r > 0.0 && r >= l1)) continue;
+    const double a = in.pose.yaw_rad + scan->angle_min_rad +
+                     static_cast<double>(k * stride) * scan->angle_increment_rad;
+    if (frontier_along(p, Eigen::Vector2d(std::cos(a), std::sin(a)), in.map)) return true;
+  }
+  return false;
+}
+
+void Explorer::start_return(const ExplorerInput& in) noexcept {
+  committed_ = false;
+  target_junction_ = -1;
+  uint32_t best_crumb = 0;
+  for (uint32_t i = 0; i < junction_count_; ++i) {
+    ExplorerJunction& j = junctions_[i];
+    if (j.crumb >= crumb_count_) continue;  // on a part of the trail already given up
+    bool open = false;
+    for (uint32_t b = 0; b < j.branch_count; ++b) {
+      if (branch_unexplored(j, j.branches[b], in.map)) {
+        open = true;
+      } else {
+        j.branches[b].taken = true;  // seen through already: never come back for it
+      }
+    }
+    if (open && (target_junction_ < 0 || j.crumb >= best_crumb)) {
+      target_junction_ = static_cast<int32_t>(i);
+      best_crumb = j.crumb;
+    }
+  }
+  if (target_junction_ >= 0) {
+    mode_ = ExplorerMode::kReturn;
+    target_crumb_ = best_crumb;
+  } else {
+    mode_ = ExplorerMode::kHome;
+    target_crumb_ = 0;
+  }
+}
+
+// Trail points from the newest back to the target, capped at the scratch size.
+uint32_t Explorer::fill_path() noexcept {
+  uint32_t n = 0;
+  for (uint32_t i = crumb_count_; i-- > target_crumb_ && n < config_.max_path_points;) {
+    path_[n++] = crumbs_[i];
+  }
+  return n;
+}
+
+ExplorerDecision Explorer::step(const ExplorerInput& in) noexcept {
+  ExplorerDecision d;
+  d.mode = mode_;
+  if (!in.pose.position_m.allFinite() || !std::isfinite(in.pose.yaw_rad) || !std::isfinite(in.time_s)) {
+    return d;
+  }
+  const double t = in.time_s;
+  const Eigen::Vector2d p = in.pose.position_m.head<2>();
+  if (crumb_count_ == 0) {
+    crumbs_[crumb_count_++] = in.pose.position_m;
+    reset_timers(t, p);
+  }
+  update_taken(p);
+
+  if (mode_ == ExplorerMode::kExplore) {
+    if ((crumbs_[crumb_count_ - 1].head<2>() - p).norm() >= config_.breadcrumb_spacing_m &&
+        crumb_count_ < config_.max_breadcrumbs) {
+      crumbs_[crumb_count_++] = in.pose.position_m;
+    }
+    observe_openings(in);
+    if (committed_ && (t >= commit_until_s_ || (commit_goal_m_ - p).norm() < config_.branch_visit_m)) {
+      committed_ = false;
+      reset_timers(t, p);
+    }
+    // Dead-end evidence.
+    const bool bad = in.endpoint.status != EndpointStatus::kOk ||
+                     (in.has_plan && !plan_ok(in.plan_status));
+    if (!bad) {
+      bad_since_s_ = -1.0;
+    } else if (bad_since_s_ < 0.0) {
+      bad_since_s_ = t;
+    }
+    if (in.map.valid() && !committed_) {
+      if (frontier_ahead(in)) {
+        no_frontier_since_s_ = -1.0;
+      } else if (no_frontier_since_s_ < 0.0) {
+        no_frontier_since_s_ = t;
+      }
+    }
+    if ((p - anchor_m_).norm() > config_.no_progress_m) {
+      anchor_m_ = p;
+      anchor_time_s_ = t;
+    }
+    const bool dead_end =
+        (bad_since_s_ >= 0.0 && t - bad_since_s_ > config_.dead_end_time_s) ||
+        (no_frontier_since_s_ >= 0.0 && t - no_frontier_since_s_ > config_.no_frontier_time_s) ||
+        (t - anchor_time_s_ > config_.no_progress_time_s);
+    if (dead_end) {
+      ++dead_ends_;
+      d.dead_end = true;
+      start_return(in);
+      reset_timers(t, p);
+    } else if (!committed_ && in.endpoint.status == EndpointStatus::kOk) {
+      // Oscillation: count large jumps of the end-point; too many in the window -> commit.
+      const Eigen::Vector2d e = in.endpoint.filtered_m;
+      if (has_previous_endpoint_ && (e - previous_endpoint_m_).norm() > config_.flip_distance_m) {
+        flip_times_[flip_next_] = t;
+        flip_next_ = (flip_next_ + 1) % static_cast<uint32_t>(flip_times_.size());
+        ++flip_total_;
+        // The oldest of the last max_flips + 1 flips is the slot about to be overwritten.
+        if (t - flip_times_[flip_next_] <= config_.flip_window_s) {
+          committed_ = true;
+          commit_until_s_ = t + config_.commit_time_s;
+          commit_goal_m_ = e;
+          ++oscillations_;
+          d.oscillation = true;
+          std::fill(flip_times_.begin(), flip_times_.end(), -1e300);
+        }
+      }
+      has_previous_endpoint_ = true;
+      previous_endpoint_m_ = e;
+    }
+  }
+
+  if (mode_ == ExplorerMode::kReturn || mode_ == ExplorerMode::kHome) {
+    bool popped = false;
+    while (crumb_count_ - 1 > target_crumb_ &&
+           (crumbs_[crumb_count_ - 1].head<2>() - p).norm() < config_.arrive_m) {
+      --crumb_count_;  // the trail is a stack: what is flown back is given up
+      popped = true;
+    }
+    if (popped) {
+      // Junctions on the given-up part of the trail go with it (their indices get reused).
+      for (uint32_t i = 0; i < junction_count_; ++i) {
+        if (junctions_[i].crumb >= crumb_count_) junctions_[i].crumb = UINT32_MAX;
+      }
+    }
+    const bool arrived = crumb_count_ - 1 == target_crumb_ &&
+                         (crumbs_[target_crumb_].head<2>() - p).norm() < config_.arrive_m;
+    if (arrived && mode_ == ExplorerMode::kHome) {
+      mode_ = ExplorerMode::kDone;
+    } else if (arrived) {
+      ExplorerJunction& j = junctions_[static_cast<std::size_t>(target_junction_)];
+      int32_t chosen = -1;
+      for (uint32_t b = 0; b < j.branch_count; ++b) {
+        if (branch_unexplored(j, j.branches[b], in.map)) {
+          chosen = static_cast<int32_t>(b);
+          break;
+        }
+      }
+      if (chosen < 0) {
+        start_return(in);  // explored meanwhile: the next junction, or home
+      } else {
+        ExplorerBranch& b = j.branches[static_cast<std::size_t>(chosen)];
+        b.taken = true;
+        mode_ = ExplorerMode::kExplore;
+        committed_ = true;
+        commit_until_s_ = t + config_.commit_time_s;
+        commit_goal_m_ = j.position_m + config_.branch_goal_m * b.dir;
+        reset_timers(t, p);
+      }
+    }
+  }
+
+  d.mode = mode_;
+  if (mode_ == ExplorerMode::kExplore) {
+    if (committed_) {
+      d.goal_override = true;
+      d.goal_m = commit_goal_m_;
+    }
+  } else if (mode_ == ExplorerMode::kDone) {
+    path_[0] = crumbs_[0];
+    d.path_m = path_.data();
+    d.path_count = 1;
+  } else {
+    d.path_m = path_.data();
+    d.path_count = fill_path();
+  }
+  return d;
+}
+
+}  // namespace adit

@@ -1,0 +1,173 @@
+#pragma once
+// Explorer: the exploration behaviour around the paper's end-point rule (issue 5).
+//
+// EXPLORE: the end-point stage drives (no override). Meanwhile the explorer keeps
+//   - a breadcrumb trail of its own positions (one every breadcrumb_spacing_m), which is
+//     the way back: a stack from the start to here, cut back when a dead end is left;
+//   - junctions: places where the scan shows >= 2 openings besides the way back. An
+//     opening is a contiguous run of samples with S_k >= l - 1 (Eq. 1, the candidates of
+//     the end-point rule); its branch direction is the run's middle sample. A branch is
+//     taken once the vehicle comes within branch_visit_m of the point branch_goal_m out
+//     along it; with a map, a branch whose rays meet a wall (or see far) before unknown
+//     space is explored already.
+// Dead end: no candidate, or the plan failing (status not kFound/kGoalMoved/kPartial), for
+// more than dead_end_time_s; or, with a map, no opening leading to unknown space for
+// no_frontier_time_s; or no progress (< no_progress_m in no_progress_time_s).
+// RETURN: a direct path back along the breadcrumbs to the last junction with an
+//   unexplored branch; there a goal override branch_goal_m out along that branch, held
+//   until reached or commit_time_s, then EXPLORE again.
+// HOME: no junction left with an unexplored branch: breadcrumbs back to the start.
+// DONE: at home; the direct path is the home point (hover).
+// Oscillation: the end-point jumping by more than flip_distance_m more than max_flips
+// times within flip_window_s is broken by committing to the current end-point (a goal
+// override) for commit_time_s.
+//
+// Thread-safety: one thread. step() is noexcept and allocation-free; create() allocates
+// the trail, the junction table and the path scratch.
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "memory/expected.h"
+#include "memory/laser_scan.h"
+#include "memory/pose.h"
+#include "stages/astar.h"
+#include "stages/endpoint.h"
+
+namespace adit {
+
+struct ExplorerConfig {
+  // The end-point rule's parameters (keep them equal to EndpointConfig's).
+  uint32_t samples = 48;                 // K
+  double horizon_m = 5.0;                // l
+  double max_range_m = 15.0;             // l_max
+  double breadcrumb_spacing_m = 0.5;
+  uint32_t max_breadcrumbs = 16384;      // 8 km of trail at 0.5 m
+  uint32_t max_junctions = 512;
+  double dead_end_time_s = 1.0;
+  double junction_merge_m = 3.0;         // an observation this close joins a junction
+  double branch_merge_rad = 0.6;         // branches closer in direction are one
+  double back_exclusion_rad = 0.9;       // an opening this close to the way back is it
+  double branch_goal_m = 4.0;            // goal override distance along a branch
+  double branch_visit_m = 1.5;           // branch taken within this of its goal point
+  double arrive_m = 0.7;                 // a breadcrumb / home is reached within this
+  double commit_time_s = 6.0;            // how long a branch or oscillation commit holds
+  double flip_distance_m = 2.0;          // an end-point jump this large is a flip
+  uint32_t max_flips = 4;                // more flips than this within flip_window_s
+  double flip_window_s = 4.0;
+  double no_progress_time_s = 8.0;
+  double no_progress_m = 1.0;
+  double no_frontier_time_s = 3.0;       // with a map only
+  double frontier_ray_m = 25.0;          // with a map: how far rays look for unknown space
+  uint32_t max_path_points = 1024;       // direct path scratch (512 m at 0.5 m)
+};
+
+enum class ExplorerMode : uint8_t { kExplore, kReturn, kHome, kDone };
+const char* explorer_mode_name(ExplorerMode mode) noexcept;
+
+// Optional global 2D map (the vehicle's own, built from its scans): value 0-100, 255
+// unknown, at a world point. A plain function pointer so that stages stay free of the
+// mapper's type.
+struct ExplorerMap {
+  const void* context = nullptr;
+  uint8_t (*value_at)(const void* context, double x_m, double y_m) noexcept = nullptr;
+  double resolution_m = 0.05;
+  bool valid() const noexcept { return value_at != nullptr && resolution_m > 0.0; }
+};
+
+struct ExplorerInput {
+  double time_s = 0.0;
+  Pose pose{};
+  const LaserScan* scan = nullptr;     // may be null (no openings this step)
+  EndpointResult endpoint{};           // the latest end-point stage result
+  bool has_plan = false;               // false before the first plan
+  AstarStatus plan_status = AstarStatus::kNoPath;  // the latest plan's status
+  ExplorerMap map{};
+};
+
+struct ExplorerDecision {
+  ExplorerMode mode = ExplorerMode::kExplore;
+  bool goal_override = false;          // plan to goal_m instead of the end-point
+  Eigen::Vector2d goal_m = Eigen::Vector2d::Zero();
+  // RETURN/HOME/DONE: fly these world points directly (no planning); count 0 otherwise.
+  const Eigen::Vector3d* path_m = nullptr;
+  uint32_t path_count = 0;
+  bool dead_end = false;               // a dead end was declared on this step
+  bool oscillation = false;            // an oscillation was broken on this step
+};
+
+struct ExplorerBranch {
+  Eigen::Vector2d dir = Eigen::Vector2d::UnitX();  // unit, world frame
+  bool taken = false;
+};
+
+inline constexpr uint32_t kMaxBranches = 6;
+
+struct ExplorerJunction {
+  Eigen::Vector2d position_m = Eigen::Vector2d::Zero();
+  uint32_t crumb = 0;                  // trail index at the junction
+  uint32_t branch_count = 0;
+  ExplorerBranch branches[kMaxBranches];
+};
+
+class Explorer {
+ public:
+  // Errors name the field and value (non-finite, non-positive, zero capacities).
+  static Expected<Explorer> create(const ExplorerConfig& config);
+
+  // One decision per frame. A non-finite pose or time changes nothing (mode kept, no
+  // override, no path).
+  ExplorerDecision step(const ExplorerInput& in) noexcept;
+
+  ExplorerMode mode() const noexcept { return mode_; }
+  uint32_t junction_count() const noexcept { return junction_count_; }
+  const ExplorerJunction& junction(uint32_t i) const noexcept { return junctions_[i]; }
+  uint32_t breadcrumb_count() const noexcept { return crumb_count_; }
+  const Eigen::Vector3d& breadcrumb(uint32_t i) const noexcept { return crumbs_[i]; }
+  uint32_t dead_ends() const noexcept { return dead_ends_; }
+  uint32_t oscillations_broken() const noexcept { return oscillations_; }
+  bool has_home() const noexcept { return crumb_count_ > 0; }
+  Eigen::Vector3d home_m() const noexcept { return crumb_count_ > 0 ? crumbs_[0] : Eigen::Vector3d::Zero(); }
+  const ExplorerConfig& config() const noexcept { return config_; }
+
+ private:
+  explicit Explorer(const ExplorerConfig& c) : config_(c) {}
+  void observe_openings(const ExplorerInput& in) noexcept;
+  void update_taken(const Eigen::Vector2d& p) noexcept;
+  bool branch_unexplored(const ExplorerJunction& j, const ExplorerBranch& b,
+                         const ExplorerMap& map) const noexcept;
+  bool frontier_along(const Eigen::Vector2d& from, const Eigen::Vector2d& dir,
+                      const ExplorerMap& map) const noexcept;
+  bool frontier_ahead(const ExplorerInput& in) const noexcept;
+  void start_return(const ExplorerInput& in) noexcept;
+  void reset_timers(double t, const Eigen::Vector2d& p) noexcept;
+  uint32_t fill_path() noexcept;
+
+  ExplorerConfig config_;
+  std::vector<Eigen::Vector3d> crumbs_;
+  uint32_t crumb_count_ = 0;
+  std::vector<ExplorerJunction> junctions_;
+  uint32_t junction_count_ = 0;
+  std::vector<Eigen::Vector3d> path_;
+  std::vector<double> flip_times_;     // ring of max_flips + 1
+  uint32_t flip_next_ = 0;
+  uint32_t flip_total_ = 0;
+
+  ExplorerMode mode_ = ExplorerMode::kExplore;
+  uint32_t target_crumb_ = 0;
+  int32_t target_junction_ = -1;
+  bool committed_ = false;
+  double commit_until_s_ = 0.0;
+  Eigen::Vector2d commit_goal_m_ = Eigen::Vector2d::Zero();
+  double bad_since_s_ = -1.0;
+  double no_frontier_since_s_ = -1.0;
+  double anchor_time_s_ = 0.0;
+  Eigen::Vector2d anchor_m_ = Eigen::Vector2d::Zero();
+  bool has_previous_endpoint_ = false;
+  Eigen::Vector2d previous_endpoint_m_ = Eigen::Vector2d::Zero();
+  uint32_t dead_ends_ = 0;
+  uint32_t oscillations_ = 0;
+};
+
+}  // namespace adit

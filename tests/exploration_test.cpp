@@ -1,0 +1,286 @@
+// Explorer with synthetic scans and poses: junction bookkeeping, dead-end detection and
+// the return to the junction's other branch, home and done, oscillation breaking, no
+// progress, config errors, and no heap use in step().
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <new>
+
+#include "stages/exploration.h"
+
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace adit {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+// 1440 beams over 240 degrees; range(a) gets the body-frame angle in degrees.
+LaserScan make_scan(const std::function<float(double)>& range) {
+  LaserScan s;
+  s.count = 1440;
+  s.angle_min_rad = -120.0 * kDeg;
+  s.angle_increment_rad = 240.0 / 1440.0 * kDeg;
+  for (uint32_t i = 0; i < s.count; ++i) {
+    s.ranges_m[i] = range(-120.0 + 240.0 / 1440.0 * i);
+  }
+  return s;
+}
+
+bool near_angle(double a, double b, double tol) { return std::fabs(a - b) < tol; }
+
+// A tunnel along the heading: open within 15 degrees of straight ahead only.
+LaserScan tunnel_scan() {
+  return make_scan([](double a) { return std::fabs(a) < 15.0 ? INFINITY : 1.0F; });
+}
+// A four-way junction ahead: open to the left, ahead and right.
+LaserScan junction_scan() {
+  return make_scan([](double a) {
+    return (std::fabs(a) < 15.0 || std::fabs(a - 90.0) < 15.0 || std::fabs(a + 90.0) < 15.0)
+               ? INFINITY
+               : 1.0F;
+  });
+}
+LaserScan closed_scan() { return make_scan([](double) { return 1.0F; }); }
+
+struct Driver {
+  Explorer explorer;
+  double t = 0.0;
+  ExplorerDecision step(const Eigen::Vector2d& p, double yaw, const LaserScan& scan,
+                        EndpointStatus ep = EndpointStatus::kOk,
+                        Eigen::Vector2d ep_point = Eigen::Vector2d::Zero()) {
+    ExplorerInput in;
+    in.time_s = t;
+    in.pose.position_m = Eigen::Vector3d(p.x(), p.y(), 0.5);
+    in.pose.yaw_rad = yaw;
+    in.scan = &scan;
+    in.endpoint.status = ep;
+    in.endpoint.filtered_m = ep_point == Eigen::Vector2d::Zero() ? p + Eigen::Vector2d(4.0 * std::cos(yaw), 4.0 * std::sin(yaw)) : ep_point;
+    in.has_plan = true;
+    in.plan_status = AstarStatus::kFound;
+    t += 0.1;
+    return explorer.step(in);
+  }
+  // Flies along x from x0 to x1 at 2 m/s (0.2 m per step) in a tunnel.
+  void fly_x(double x0, double x1) {
+    const LaserScan s = tunnel_scan();
+    for (double x = x0; x <= x1 + 1e-9; x += 0.2) step({x, 0.0}, 0.0, s);
+  }
+};
+
+Driver make_driver(ExplorerConfig c = {}) {
+  auto e = Explorer::create(c);
+  EXPECT_TRUE(e) << e.error().message;
+  return Driver{std::move(*e)};
+}
+
+TEST(Explorer, ATunnelMakesNoJunctionAndLaysBreadcrumbs) {
+  Driver d = make_driver();
+  d.fly_x(0.0, 10.0);
+  EXPECT_EQ(d.explorer.junction_count(), 0U);
+  EXPECT_EQ(d.explorer.mode(), ExplorerMode::kExplore);
+  EXPECT_GE(d.explorer.breadcrumb_count(), 16U);  // every 0.6 m at 0.2 m steps
+  EXPECT_LE(d.explorer.breadcrumb_count(), 21U);
+  EXPECT_NEAR(d.explorer.home_m().x(), 0.0, 1e-9);
+}
+
+TEST(Explorer, JunctionRemembersItsBranchesAndWhichOneWasTaken) {
+  Driver d = make_driver();
+  d.fly_x(0.0, 10.0);
+  d.step({10.0, 0.0}, 0.0, junction_scan());
+  ASSERT_EQ(d.explorer.junction_count(), 1U);
+  const ExplorerJunction& j = d.explorer.junction(0);
+  ASSERT_EQ(j.branch_count, 3U);
+  bool left = false, ahead = false, right = false;
+  for (uint32_t b = 0; b < j.branch_count; ++b) {
+    const double a = std::atan2(j.branches[b].dir.y(), j.branches[b].dir.x()) / kDeg;
+    left = left || near_angle(a, 90.0, 10.0);
+    ahead = ahead || near_angle(a, 0.0, 10.0);
+    right = right || near_angle(a, -90.0, 10.0);
+    EXPECT_FALSE(j.branches[b].taken);
+  }
+  EXPECT_TRUE(left && ahead && right);
+  // Seeing it again from close by adds nothing.
+  d.step({10.5, 0.0}, 0.0, junction_scan());
+  EXPECT_EQ(d.explorer.junction_count(), 1U);
+  EXPECT_EQ(d.explorer.junction(0).branch_count, 3U);
+  // Flying up the left arm takes that branch only.
+  const LaserScan up = tunnel_scan();
+  for (double y = 0.0; y <= 5.0; y += 0.2) d.step({10.0, y}, 90.0 * kDeg, up);
+  int taken = 0;
+  for (uint32_t b = 0; b < j.branch_count; ++b) {
+    if (j.branches[b].taken) {
+      ++taken;
+      EXPECT_GT(j.branches[b].dir.y(), 0.9);
+    }
+  }
+  EXPECT_EQ(taken, 1);
+}
+
+TEST(Explorer, DeadEndReturnsToTheJunctionAndTakesAnotherBranch) {
+  ExplorerConfig c;
+  c.dead_end_time_s = 1.0;
+  Driver d = make_driver(c);
+  d.fly_x(0.0, 10.0);
+  d.step({10.0, 0.0}, 0.0, junction_scan());
+  const LaserScan up = tunnel_scan();
+  for (double y = 0.2; y <= 8.0; y += 0.2) d.step({10.0, y}, 90.0 * kDeg, up);
+  // Dead end at (10, 8): no candidate for a while.
+  const LaserScan closed = closed_scan();
+  ExplorerDecision dec;
+  int steps = 0;
+  do {
+    dec = d.step({10.0, 8.0}, 90.0 * kDeg, closed, EndpointStatus::kNoCandidate);
+    ++steps;
+  } while (!dec.dead_end && steps < 50);
+  ASSERT_TRUE(dec.dead_end);
+  EXPECT_GE(steps, 10);  // more than dead_end_time_s = 1 s at 10 Hz
+  EXPECT_LE(steps, 13);
+  EXPECT_EQ(dec.mode, ExplorerMode::kReturn);
+  EXPECT_EQ(d.explorer.dead_ends(), 1U);
+  ASSERT_GT(dec.path_count, 10U);
+  // The direct path runs from here back down the arm to the junction.
+  EXPECT_NEAR(dec.path_m[0].y(), 8.0, 1.0);  // crumbs within arrive_m are passed
+  EXPECT_NEAR(dec.path_m[dec.path_count - 1].x(), 10.0, 0.6);
+  EXPECT_NEAR(dec.path_m[dec.path_count - 1].y(), 0.0, 0.6);
+  // Fly it back: at the junction the explorer commits to an untaken branch.
+  for (double y = 8.0; y >= -0.01; y -= 0.2) {
+    dec = d.step({10.0, y}, -90.0 * kDeg, closed, EndpointStatus::kNoCandidate);
+    if (dec.mode == ExplorerMode::kExplore) break;
+  }
+  ASSERT_EQ(dec.mode, ExplorerMode::kExplore);
+  ASSERT_TRUE(dec.goal_override);
+  const Eigen::Vector2d to = dec.goal_m - Eigen::Vector2d(10.0, 0.0);
+  EXPECT_LT(to.y(), 0.5);  // ahead (+x) or right (-y), never the dead-end arm again
+  EXPECT_NEAR(to.norm(), c.branch_goal_m, 0.7);
+  // The trail was cut back to the junction: home is still the start.
+  EXPECT_LE(d.explorer.breadcrumb_count(), 23U);
+  EXPECT_NEAR(d.explorer.home_m().x(), 0.0, 1e-9);
+}
+
+TEST(Explorer, NothingLeftGoesHomeAndThenHovers) {
+  Driver d = make_driver();
+  d.fly_x(0.0, 12.0);
+  const LaserScan closed = closed_scan();
+  ExplorerDecision dec;
+  for (int i = 0; i < 30 && !dec.dead_end; ++i) {
+    dec = d.step({12.0, 0.0}, 0.0, closed, EndpointStatus::kNoCandidate);
+  }
+  ASSERT_TRUE(dec.dead_end);
+  EXPECT_EQ(dec.mode, ExplorerMode::kHome);
+  ASSERT_GT(dec.path_count, 0U);
+  EXPECT_NEAR(dec.path_m[dec.path_count - 1].x(), 0.0, 1e-9);
+  for (double x = 12.0; x >= -0.01; x -= 0.2) {
+    dec = d.step({x, 0.0}, kDeg * 180.0, closed, EndpointStatus::kNoCandidate);
+  }
+  dec = d.step({0.0, 0.0}, kDeg * 180.0, closed, EndpointStatus::kNoCandidate);
+  EXPECT_EQ(dec.mode, ExplorerMode::kDone);
+  ASSERT_EQ(dec.path_count, 1U);
+  EXPECT_NEAR(dec.path_m[0].x(), 0.0, 1e-9);
+}
+
+TEST(Explorer, UnreachableEndPointCountsAsADeadEnd) {
+  Driver d = make_driver();
+  d.fly_x(0.0, 5.0);
+  const LaserScan s = tunnel_scan();
+  ExplorerDecision dec;
+  int steps = 0;
+  for (; steps < 40 && !dec.dead_end; ++steps) {
+    ExplorerInput in;
+    in.time_s = d.t;
+    in.pose.position_m = Eigen::Vector3d(5.0, 0.0, 0.5);
+    in.scan = &s;
+    in.endpoint.status = EndpointStatus::kOk;
+    in.endpoint.filtered_m = Eigen::Vector2d(9.0, 0.0);
+    in.has_plan = true;
+    in.plan_status = AstarStatus::kNoPath;
+    d.t += 0.1;
+    dec = d.explorer.step(in);
+  }
+  EXPECT_TRUE(dec.dead_end);
+  EXPECT_LE(steps, 13);
+}
+
+TEST(Explorer, FlippingEndPointIsBrokenByCommitting) {
+  Driver d = make_driver();
+  d.fly_x(0.0, 3.0);
+  const LaserScan s = tunnel_scan();
+  ExplorerDecision dec;
+  int steps = 0;
+  double x = 3.0;
+  for (; steps < 40 && !dec.oscillation; ++steps) {
+    x += 0.1;
+    const Eigen::Vector2d e = steps % 2 == 0 ? Eigen::Vector2d(x + 4.0, 3.0) : Eigen::Vector2d(x + 4.0, -3.0);
+    dec = d.step({x, 0.0}, 0.0, s, EndpointStatus::kOk, e);
+  }
+  ASSERT_TRUE(dec.oscillation);
+  EXPECT_EQ(d.explorer.oscillations_broken(), 1U);
+  EXPECT_TRUE(dec.goal_override);
+  const Eigen::Vector2d held = dec.goal_m;
+  // The commitment holds while the end-point keeps flipping.
+  for (int i = 0; i < 10; ++i) {
+    x += 0.1;
+    dec = d.step({x, 0.0}, 0.0, s, EndpointStatus::kOk,
+                 i % 2 == 0 ? Eigen::Vector2d(x + 4.0, 3.0) : Eigen::Vector2d(x + 4.0, -3.0));
+    ASSERT_TRUE(dec.goal_override);
+    EXPECT_EQ(dec.goal_m, held);
+  }
+}
+
+TEST(Explorer, NoProgressCountsAsADeadEnd) {
+  ExplorerConfig c;
+  c.no_progress_time_s = 3.0;
+  Driver d = make_driver(c);
+  const LaserScan s = tunnel_scan();
+  ExplorerDecision dec;
+  int steps = 0;
+  for (; steps < 100 && !dec.dead_end; ++steps) dec = d.step({0.01 * (steps % 3), 0.0}, 0.0, s);
+  EXPECT_TRUE(dec.dead_end);
+  EXPECT_GE(steps, 30);
+  EXPECT_LE(steps, 33);
+}
+
+TEST(Explorer, BadConfigNamesTheField) {
+  ExplorerConfig c;
+  c.dead_end_time_s = -1.0;
+  auto e = Explorer::create(c);
+  ASSERT_FALSE(e);
+  EXPECT_NE(e.error().message.find("dead_end_time_s"), std::string::npos);
+  c = ExplorerConfig{};
+  c.max_breadcrumbs = 0;
+  EXPECT_FALSE(Explorer::create(c));
+  c = ExplorerConfig{};
+  c.horizon_m = std::nan("");
+  EXPECT_FALSE(Explorer::create(c));
+}
+
+TEST(Explorer, StepDoesNotAllocateAndIgnoresBadPoses) {
+  Driver d = make_driver();
+  const LaserScan s = junction_scan();
+  const LaserScan closed = closed_scan();
+  const long before = g_allocations.load();
+  for (int i = 0; i < 200; ++i) d.step({0.2 * i, 0.0}, 0.0, i % 50 == 0 ? s : closed,
+                                       i > 100 ? EndpointStatus::kNoCandidate : EndpointStatus::kOk);
+  ExplorerDecision dec = d.step({std::nan(""), 0.0}, 0.0, s);
+  EXPECT_EQ(dec.path_count, 0U);
+  EXPECT_FALSE(dec.goal_override);
+  EXPECT_EQ(g_allocations.load(), before);
+}
+
+}  // namespace
+}  // namespace adit
