@@ -77,19 +77,40 @@ struct Envelope {
 };
 
 // Row pass along x: distance to the nearest voxel of the other class along the row.
-void pass_x(const uint8_t* occ, int32_t* h, int32_t nx, std::size_t rows) noexcept {
+// First index >= i whose class differs from `occupied`, or n. 16 voxels per step: the run
+// scan was the x pass's main cost, one compare and branch per voxel.
+int32_t run_end(const uint8_t* p, int32_t i, int32_t n, bool occupied) noexcept {
+#if defined(__SSE2__)
+  const __m128i zero = _mm_setzero_si128();
+  const int flip = occupied ? 0 : 0xFFFF;
+  for (; i + 16 <= n; i += 16) {
+    const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + i));
+    const int differs = _mm_movemask_epi8(_mm_cmpeq_epi8(v, zero)) ^ flip;  // bit set: free ^ flip
+    if (differs != 0) return i + __builtin_ctz(static_cast<unsigned>(differs));
+  }
+#endif
+  while (i < n && (p[i] != 0) == occupied) ++i;
+  return i;
+}
+
+// Returns true when every voxel of these rows has the same class (then every value is
+// +-kInf, which the y pass would leave as it is: solid rock above and below a tunnel).
+bool pass_x(const uint8_t* occ, int32_t* h, int32_t nx, std::size_t rows) noexcept {
+  bool uniform = true;
+  const bool first_occupied = occ[0] != 0;
   for (std::size_t r = 0; r < rows; ++r) {
     const uint8_t* p = occ + r * static_cast<std::size_t>(nx);
     int32_t* o = h + r * static_cast<std::size_t>(nx);
     int32_t a = 0;
     while (a < nx) {
       const bool occupied = p[a] != 0;
-      int32_t b = a;
-      while (b + 1 < nx && (p[b + 1] != 0) == occupied) ++b;
+      const int32_t b = run_end(p, a + 1, nx, occupied) - 1;
       const int32_t sign = occupied ? -1 : 1;
       if (a == 0 && b == nx - 1) {
+        uniform = uniform && occupied == first_occupied;
         for (int32_t x = a; x <= b; ++x) o[x] = sign * kInf;
       } else if (a == 0) {
+        uniform = false;
         for (int32_t x = a; x <= b; ++x) o[x] = sign * (b + 1 - x) * (b + 1 - x);
       } else if (b == nx - 1) {
         for (int32_t x = a; x <= b; ++x) o[x] = sign * (x - a + 1) * (x - a + 1);
@@ -102,6 +123,7 @@ void pass_x(const uint8_t* occ, int32_t* h, int32_t nx, std::size_t rows) noexce
       a = b + 1;
     }
   }
+  return uniform;
 }
 
 // Lower envelope of the parabolas of one run: sites are added left to right, queries follow.
@@ -406,10 +428,13 @@ EsdtStatus EsdtStage::step(GridView<const uint8_t> occupied, double resolution_m
   // x then y one slice at a time, so the y pass finds the slice still in cache.
   for (std::size_t z = 0; z < static_cast<std::size_t>(sh.nz); ++z) {
     int32_t* const hz = h + z * slice;
-    pass_x(occupied.data + z * slice, hz, sh.nx, static_cast<std::size_t>(sh.ny));
-    if (do_y) {
+    const bool uniform =
+        pass_x(occupied.data + z * slice, hz, sh.nx, static_cast<std::size_t>(sh.ny));
+    if (do_y && !uniform) {
       pass_axis(hz, sh.nx, 1, slice, sh.ny, nx, cols, window, metres, env,
                 do_z ? nullptr : esdf_m.data + z * slice, res);
+    } else if (do_y && !do_z) {
+      to_metres(hz, esdf_m.data + z * slice, slice, res);
     }
   }
   if (do_z) {
