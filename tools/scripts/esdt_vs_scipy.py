@@ -10,6 +10,7 @@ adit defines it: edt(free) on free voxels, minus edt(occupied) on occupied voxel
 sampling = resolution. Both timings are medians over --repeat runs of the transform alone
 (adit's `--repeat` line times threshold + signed EDT, no file I/O). The outputs are compared
 once (max abs difference, metres). Exit code 0 when every size ran and agreed, 1 otherwise.
+With --json PATH the rows are also written to PATH as a JSON list (for tools/scripts/ratios.sh).
 """
 import argparse
 import json
@@ -80,6 +81,7 @@ def main():
     ap.add_argument("--adit", required=True, help="path of the adit program")
     ap.add_argument("--sizes", type=int, nargs="+", default=[50, 100], help="frame edge in voxels")
     ap.add_argument("--repeat", type=int, default=11, help="runs per timing (median)")
+    ap.add_argument("--json", metavar="PATH", help="also write the rows to PATH as JSON")
     args = ap.parse_args()
     if args.repeat < 1:
         ap.error(f"--repeat must be >= 1, got {args.repeat}")
@@ -126,6 +128,16 @@ def main():
         ratio_text = f"{scipy_ms / adit_ms:6.1f}x" if adit_ms else f"{'-':>7}"
         diff_text = f"{diff:12.3g}" if diff is not None else f"{'-':>12}"
         print(f"{n:>6} {voxels:>9} {occ:5.2f} {scipy_ms:10.2f} {adit_text} {ratio_text} {diff_text}")
+    if args.json:
+        doc = [{"size": n, "voxels": voxels, "occupied_fraction": occ, "scipy_ms": scipy_ms,
+                "adit_ms": adit_ms, "ratio": (scipy_ms / adit_ms) if adit_ms else None,
+                "max_abs_diff_m": diff} for n, voxels, occ, scipy_ms, adit_ms, diff in rows]
+        try:
+            with open(args.json, "w") as f:
+                json.dump({"ok": ok, "repeat": args.repeat, "rows": doc}, f, indent=1)
+        except OSError as e:
+            print(f"esdt_vs_scipy: --json {args.json}: {e}", file=sys.stderr)
+            return 1
     return 0 if ok else 1
 
 

@@ -1,0 +1,232 @@
+#!/bin/bash
+# The side-by-side ratio table (issue 6): every pair timed in the same run, one table.
+#
+#   tools/scripts/ratios.sh [--build DIR] [--quick] [--duration S] [--markdown PATH] [--keep DIR]
+#
+# Needs an existing Release build with the targets adit and adit_bench (it builds nothing):
+#   cmake -S . -B build/release -DCMAKE_BUILD_TYPE=Release && cmake --build build/release -j2 \
+#     --target adit adit_bench
+# and /usr/bin/python3 with numpy + scipy, cyclictest (rt-tests), the Moving AI data under
+# $ADIT_SHARED_DATA_DIR (or adit_bench's compiled-in default ../shared/data).
+#
+# Runs, one after the other:
+#   1. tools/scripts/esdt_vs_scipy.py at 50^3 and 100^3: signed EDT vs scipy.ndimage
+#      distance_transform_edt (medians over --repeat runs; the outputs are compared).
+#   2. adit_bench --benchmark_filter='AstarVsBgl|Handoff' --benchmark_format=json:
+#      AstarStage vs boost::astar_search on the same Moving AI queries (path lengths must be
+#      identical), FrameRing vs boost::lockfree::spsc_queue hand-off latency.
+#   3. adit profile --cyclictest --duration S (default 60 s, --quick 15 s): release jitter
+#      vs cyclictest on the same core and priority at the same time.
+# Then prints one table: pair, adit, reference, ratio, target, met; with --markdown the same
+# table as Markdown. Ratios: speed rows are reference/adit (bigger is better), the jitter
+# row is adit/cyclictest (smaller is better). Exit 0 when every step ran and every target
+# was met, 1 when a target was missed or a step failed, 2 on usage errors.
+set -u
+
+usage() {
+  sed -n '2,23p' "$0" | sed 's/^# \{0,1\}//'
+}
+
+here="$(cd "$(dirname "$0")" && pwd)"
+root="$(cd "$here/../.." && pwd)"
+build="$root/build/release"
+quick=0
+duration=""
+markdown=""
+keep=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    -h|--help) usage; exit 0 ;;
+    --quick) quick=1; shift ;;
+    --build|--duration|--markdown|--keep)
+      if [ $# -lt 2 ]; then echo "ratios.sh: $1 needs a value (see --help)" >&2; exit 2; fi
+      case "$1" in
+        --build) build="$2" ;;
+        --duration) duration="$2" ;;
+        --markdown) markdown="$2" ;;
+        --keep) keep="$2" ;;
+      esac
+      shift 2 ;;
+    *) echo "ratios.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+if [ -z "$duration" ]; then
+  if [ "$quick" = 1 ]; then duration=15; else duration=60; fi
+fi
+case "$duration" in
+  ''|*[!0-9.]*|*.*.*|.) echo "ratios.sh: --duration '$duration': expected seconds > 0" >&2; exit 2 ;;
+esac
+adit="$build/bin/adit"
+bench="$build/bin/adit_bench"
+py=/usr/bin/python3
+for f in "$adit" "$bench"; do
+  if [ ! -x "$f" ]; then
+    echo "ratios.sh: $f: not built. Build the release tree first:" >&2
+    echo "  cmake -S $root -B $build -DCMAKE_BUILD_TYPE=Release && cmake --build $build -j2 --target adit adit_bench" >&2
+    exit 2
+  fi
+done
+if [ ! -x "$py" ]; then echo "ratios.sh: $py not found (needs numpy and scipy)" >&2; exit 2; fi
+if [ -n "$markdown" ] && ! touch "$markdown" 2>/dev/null; then
+  echo "ratios.sh: --markdown $markdown: cannot write" >&2; exit 2
+fi
+
+if [ -n "$keep" ]; then
+  work="$keep"
+  mkdir -p "$work" || { echo "ratios.sh: --keep $work: cannot create" >&2; exit 2; }
+else
+  work="$(mktemp -d "${TMPDIR:-/tmp}/adit_ratios.XXXXXX")" || exit 2
+fi
+if [ "$quick" = 1 ]; then repeat=5; min_time=0.2; else repeat=11; min_time=1; fi
+load_before="$(cut -d' ' -f1-3 /proc/loadavg)"
+status=0
+
+echo "== 1/3 signed EDT vs scipy (repeat $repeat)" >&2
+"$py" "$here/esdt_vs_scipy.py" --adit "$adit" --sizes 50 100 --repeat "$repeat" \
+  --json "$work/esdt.json" >&2 || status=1
+
+echo "== 2/3 adit_bench: A* vs Boost Graph, hand-off vs boost spsc_queue" >&2
+"$bench" --benchmark_filter='AstarVsBgl|Handoff' --benchmark_format=json \
+  --benchmark_min_time="$min_time" > "$work/bench.json" 2> "$work/bench.err" || status=1
+grep -v '^\*\*\*WARNING\*\*\*' "$work/bench.err" >&2
+
+echo "== 3/3 adit profile --cyclictest --duration $duration" >&2
+"$adit" profile --cyclictest --duration "$duration" --out "$work/profile" >&2 || status=1
+load_after="$(cut -d' ' -f1-3 /proc/loadavg)"
+
+"$py" - "$work" "$markdown" "$load_before" "$load_after" "$duration" <<'EOF' || status=1
+import json, math, os, sys
+
+work, markdown, load_before, load_after, duration = sys.argv[1:6]
+rows = []  # (pair, adit, reference, ratio, target, met)
+problems = []
+
+
+def load(name):
+    path = os.path.join(work, name)
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except (OSError, ValueError) as e:
+        problems.append(f"{path}: {e}")
+        return None
+
+
+def fmt_ratio(r):
+    return "-" if r is None or not math.isfinite(r) else f"{r:.2f}x"
+
+
+# 1. signed EDT vs scipy
+esdt = load("esdt.json")
+for r in (esdt or {}).get("rows", []):
+    ratio = r["ratio"]
+    agree = r["max_abs_diff_m"] is not None and r["max_abs_diff_m"] <= 5e-5
+    rows.append((f"signed EDT {r['size']}^3 vs scipy edt (median of {esdt['repeat']})",
+                 f"{r['adit_ms']:.2f} ms" if r["adit_ms"] else "failed",
+                 f"{r['scipy_ms']:.2f} ms", fmt_ratio(ratio), ">= 25x",
+                 "yes" if ratio is not None and ratio >= 25 and agree else
+                 ("no (outputs differ)" if not agree else "no")))
+
+# 2. adit_bench pairs
+bench = load("bench.json")
+runs = {}
+for b in (bench or {}).get("benchmarks", []):
+    if b.get("run_type", "iteration") != "iteration":
+        continue
+    runs[b["name"]] = b
+
+
+def err(b):
+    return b is None or b.get("error_occurred")
+
+
+tot_adit = tot_bgl = 0.0
+all_same = True
+astar_rows = 0
+for name, b in sorted(runs.items()):
+    if not name.startswith("BM_AstarVsBgl_Adit/"):
+        continue
+    arg = name.split("/", 1)[1]
+    g = runs.get("BM_AstarVsBgl_Boost/" + arg)
+    if err(b) or err(g):
+        msg = (b or {}).get("error_message") or (g or {}).get("error_message") or "missing"
+        rows.append((f"A* vs BGL astar_search (map {arg})", "skipped", "skipped", "-", ">= 3x",
+                     f"no ({msg})"))
+        continue
+    astar_rows += 1
+    # cpu_time: the machine is shared; the thread's own CPU time is the fairer measure.
+    a_ms, g_ms = b["cpu_time"], g["cpu_time"]
+    q = int(b.get("queries", 0))
+    mism = int(b.get("length_mismatches", 0))
+    same = mism == 0
+    all_same &= same
+    tot_adit += a_ms
+    tot_bgl += g_ms
+    ratio = g_ms / a_ms if a_ms > 0 else None
+    rows.append((f"A* vs BGL astar_search, {b.get('label', arg)} ({q} q, "
+                 f"{mism} length mismatches, max|d| {b.get('max_abs_diff', 0):.1e})",
+                 f"{b.get('us_per_query', 0):.1f} us/q", f"{g.get('us_per_query', 0):.1f} us/q",
+                 fmt_ratio(ratio), ">= 3x, same lengths",
+                 "yes" if ratio is not None and ratio >= 3 and same else "no"))
+if astar_rows > 1:
+    ratio = tot_bgl / tot_adit if tot_adit > 0 else None
+    rows.append(("A* vs BGL astar_search, all maps (total time)", f"{tot_adit:.1f} ms",
+                 f"{tot_bgl:.1f} ms", fmt_ratio(ratio), ">= 3x, same lengths",
+                 "yes" if ratio is not None and ratio >= 3 and all_same else "no"))
+if not astar_rows and bench is not None:
+    problems.append("no A* vs BGL results in bench.json")
+
+for arg, where in (("0", "same CPU"), ("1", "other CPU")):
+    f = runs.get("BM_HandoffFrameRing/" + arg + "/iterations:1/real_time")
+    s = runs.get("BM_HandoffBoostSpsc/" + arg + "/iterations:1/real_time")
+    if err(f) or err(s):
+        rows.append((f"hand-off vs boost spsc_queue ({where})", "missing", "missing", "-",
+                     ">= 1x", "no"))
+        continue
+    for pct in ("p50_us", "p99_us"):
+        ratio = s[pct] / f[pct] if f[pct] > 0 else None
+        rows.append((f"hand-off vs boost spsc_queue, {where}, {pct[:-3]} latency",
+                     f"{f[pct]:.2f} us", f"{s[pct]:.2f} us", fmt_ratio(ratio), ">= 1x",
+                     "yes" if ratio is not None and ratio >= 1 else "no"))
+
+# 3. jitter vs cyclictest
+prof = load(os.path.join("profile", "profile.json"))
+if prof is not None:
+    ct = prof.get("cyclictest") or {}
+    jr = prof.get("jitter_ratio") or {}
+    if "latency_us" not in ct:
+        rows.append(("release jitter p99.9 vs cyclictest", "-", "-", "-", "<= 1.2x",
+                     f"no ({ct.get('error', 'no cyclictest result')})"))
+    else:
+        for key, jkey, what in (("p999", "jitter_us", "all wake-ups"),
+                                ("p999_after_first_frame", "jitter_us_after_first_frame",
+                                 "after the first frame")):
+            ratio = jr.get(key)
+            ratio = ratio if isinstance(ratio, (int, float)) else None
+            rows.append((f"release jitter p99.9 vs cyclictest ({what}, {duration} s)",
+                         f"{prof[jkey]['p999']:.1f} us", f"{ct['latency_us']['p999']:.1f} us",
+                         fmt_ratio(ratio), "<= 1.2x",
+                         "yes" if ratio is not None and ratio <= 1.2 else "no"))
+
+head = ("pair", "adit", "reference", "ratio", "target", "met")
+widths = [max(len(str(r[i])) for r in rows + [head]) for i in range(6)]
+line = lambda r: "  ".join(str(c).ljust(w) for c, w in zip(r, widths)).rstrip()
+print(line(head))
+print("  ".join("-" * w for w in widths))
+for r in rows:
+    print(line(r))
+note = (f"load average (1/5/15 min) before {load_before}, after {load_after}; "
+        f"speed ratios = reference/adit, jitter ratio = adit/cyclictest; raw results in {work}")
+print(note)
+for p in problems:
+    print("problem:", p, file=sys.stderr)
+if markdown:
+    with open(markdown, "w") as f:
+        f.write("| " + " | ".join(head) + " |\n|" + "---|" * 6 + "\n")
+        for r in rows:
+            f.write("| " + " | ".join(str(c).replace("|", "/") for c in r) + " |\n")
+        f.write("\n" + note + "\n")
+met = rows and all(r[5] == "yes" for r in rows)
+sys.exit(0 if met and not problems else 1)
+EOF
+exit $status
