@@ -149,6 +149,23 @@ ProcessSnapshot take_snapshot(int pid) {
   return s;
 }
 
+double cpu_steal_s(int cpu) {
+  std::string text;
+  if (!read_text("/proc/stat", text)) return -1.0;
+  const std::string key = cpu < 0 ? "cpu " : "cpu" + std::to_string(cpu) + " ";
+  std::size_t pos = 0;
+  while ((pos = text.find(key, pos)) != std::string::npos && pos != 0 && text[pos - 1] != '\n') ++pos;
+  if (pos == std::string::npos) return -1.0;
+  // cpuN user nice system idle iowait irq softirq steal ...
+  std::istringstream in(text.substr(pos + key.size(), 200));
+  uint64_t v[8] = {};
+  for (uint64_t& x : v) {
+    if (!(in >> x)) return -1.0;
+  }
+  const long hz = sysconf(_SC_CLK_TCK);
+  return static_cast<double>(v[7]) / static_cast<double>(hz > 0 ? hz : 100);
+}
+
 std::string to_json(const ProcessSnapshot& start, const ProcessSnapshot& end) {
   if (!start.ok || !end.ok) {
     return "{\"error\": " + quoted(!start.ok ? start.error : end.error) + "}";

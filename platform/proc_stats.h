@@ -43,6 +43,12 @@ ProcessSnapshot take_snapshot(int pid = 0);
 // Counter differences never go below 0. A snapshot with ok = false gives {"error": ...}.
 std::string to_json(const ProcessSnapshot& start, const ProcessSnapshot& end);
 
+// Steal time of one CPU (or all with cpu < 0) from /proc/stat, in seconds since boot: time
+// the hypervisor ran something else while this virtual CPU wanted to run. No scheduler
+// setting inside the guest avoids it, so profiles and soaks report it next to jitter.
+// -1 when /proc/stat has no such CPU line.
+double cpu_steal_s(int cpu);
+
 // Parsers, exposed for the tests. Return false on text that does not have the field.
 // /proc/PID/stat: fields after the last ')' (the name may hold spaces and parentheses).
 bool parse_stat_line(const std::string& text, uint64_t& minflt, uint64_t& majflt,

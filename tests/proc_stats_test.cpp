@@ -91,6 +91,12 @@ TEST(ProcStats, SelfSnapshotSeesNamedThreadAndFaults) {
   }
 }
 
+TEST(ProcStats, StealTimeOfCpus) {
+  EXPECT_GE(cpu_steal_s(-1), 0.0);
+  EXPECT_GE(cpu_steal_s(0), 0.0);
+  EXPECT_EQ(cpu_steal_s(100000), -1.0);
+}
+
 TEST(ProcStats, MissingProcessIsAnErrorNotACrash) {
   // PIDs above pid_max (at most 2^22) never exist.
   const ProcessSnapshot s = take_snapshot(1 << 23);

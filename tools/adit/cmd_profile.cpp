@@ -307,6 +307,7 @@ int profile_main(int argc, char** argv) {
   sigaction(SIGTERM, &sa, nullptr);
 
   std::remove((dir + "/run_summary.json").c_str());
+  const double steal_start_s = cpu_steal_s(kReleaseCpu);
   Expected<ChildProcess> run = ChildProcess::start(run_argv, dir + "/run.out", dir + "/run.log");
   if (!run) {
     std::fprintf(stderr, "adit profile: %s\n", run.error().message.c_str());
@@ -365,6 +366,8 @@ int profile_main(int argc, char** argv) {
     if (!ct->wait(10.0)) ct->stop(SIGINT, 5.0);
   }
 
+  const double steal_end_s = cpu_steal_s(kReleaseCpu);
+  const double steal_ms = steal_start_s >= 0.0 && steal_end_s >= 0.0 ? (steal_end_s - steal_start_s) * 1e3 : kNaN;
   const int run_code = run->exit_code();
   if (run_code != 0) {
     std::fprintf(stderr, "adit profile: adit run exited with status %d; its log: %s/run.log\n%s", run_code,
@@ -446,6 +449,9 @@ int profile_main(int argc, char** argv) {
   j += "  \"summary_latency_ms\": " + member_or_null(s, "latency_ms") + ",\n";
   j += "  \"summary_jitter_us\": " + member_or_null(s, "jitter_us") + ",\n";
   j += "  \"threads\": " + member_or_null(s, "threads") + ",\n";
+  j += "  \"release_cpu_steal_ms\": " + num(steal_ms) +
+       ",\n  \"release_cpu_steal_note\": \"steal time of cpu " + std::to_string(kReleaseCpu) +
+       " from /proc/stat over the run: the hypervisor ran something else while it wanted to run\",\n";
   j += "  \"process\": " + member_or_null(s, "process") + ",\n";
   j += "  \"process_sampled\": " +
        (first_sample.ok && last_sample.ok ? to_json(first_sample, last_sample) : std::string("null")) + ",\n";
@@ -527,6 +533,7 @@ int profile_main(int argc, char** argv) {
                   static_cast<unsigned long long>(t.involuntary_ctxt_switches - b->involuntary_ctxt_switches));
     }
   }
+  std::printf("cpu %d steal time during the run: %.0f ms\n", kReleaseCpu, steal_ms);
   std::printf("report: %s\n", dir.c_str());
   return plot_errors.empty() && (!o.cyclictest || have_ct) ? 0 : 1;
 }

@@ -418,6 +418,8 @@ int soak_main(int argc, char** argv) {
   double monitor_joined_at = 0.0;
   int monitors = 0;
   int64_t rss_first = -1, rss_last = -1, anon_first = -1, anon_last = -1;
+  // Steal time of the release core (cpu 1), sampled once a second: (CLOCK_MONOTONIC s, steal s).
+  std::vector<std::pair<double, double>> steal;
   double next_progress = t_run + 10.0, next_sample = t_run + 3.0;
   bool interrupted = false;
   const double limit = t_run + o.duration_s + 120.0;
@@ -507,6 +509,7 @@ int soak_main(int argc, char** argv) {
     }
     if (t >= next_sample) {
       next_sample = t + 1.0;
+      if (const double st = cpu_steal_s(1); st >= 0.0) steal.emplace_back(mono_s(), st);
       // Only while the real-time threads exist: not during start-up or teardown.
       const ProcessSnapshot snap = take_snapshot(run->pid());
       bool rt_alive = false;
@@ -645,6 +648,36 @@ int soak_main(int argc, char** argv) {
   }
   std::printf("  heap allocations after start %" PRIu64 "%s; adit run exit status %d\n", f.heap_allocs_after_start,
               f.alloc_counting ? "" : " (not counted)", f.child_exit_code);
+  double steal_total_ms = 0.0, steal_worst_ms = 0.0, steal_worst_at = 0.0;
+  for (std::size_t i = 1; i < steal.size(); ++i) {
+    const double d = (steal[i].second - steal[i - 1].second) * 1e3;
+    steal_total_ms += d;
+    if (d > steal_worst_ms) {
+      steal_worst_ms = d;
+      steal_worst_at = steal[i].first - t_begin - t_run;
+    }
+  }
+  std::printf("  cpu1 steal time (hypervisor) %.0f ms in all, worst 1-s sample %.0f ms at %.0f s\n", steal_total_ms,
+              steal_worst_ms, steal_worst_at);
+  if (trace) {
+    // Each miss/drop the injection does not explain, with the steal time around its release.
+    const std::vector<uint64_t> explained = want_miss;
+    for (const TraceRow& r : *trace) {
+      if (r.outcome != FrameOutcome::kMiss && r.outcome != FrameOutcome::kDrop) continue;
+      if (r.outcome == FrameOutcome::kMiss && std::binary_search(explained.begin(), explained.end(), r.frame)) continue;
+      const double at = static_cast<double>(r.release_ns) * 1e-9;
+      double around = -1.0;
+      for (std::size_t i = 1; i < steal.size(); ++i) {
+        if (steal[i - 1].first <= at + 1.0 && steal[i].first >= at) {
+          around = std::max(around, (steal[i].second - steal[i - 1].second) * 1e3);
+        }
+      }
+      std::printf("  unexplained %s at frame %" PRIu64 ": release jitter %.1f ms, latency %.1f ms, cpu1 steal in the "
+                  "1-s samples around it %.0f ms\n",
+                  r.outcome == FrameOutcome::kMiss ? "miss" : "drop", r.frame, static_cast<double>(r.jitter_ns) * 1e-6,
+                  static_cast<double>(r.latency_ns) * 1e-6, around);
+    }
+  }
   std::printf("  verdict: %s\n", v.pass ? "PASS" : "FAIL");
   for (const std::string& r : v.reasons) std::printf("    - %s\n", r.c_str());
 
@@ -659,6 +692,7 @@ int soak_main(int argc, char** argv) {
        ",\n  \"heap_allocs_after_start\": " + std::to_string(f.heap_allocs_after_start) +
        ",\n  \"rss_kb_start\": " + std::to_string(f.rss_kb_start) + ", \"rss_kb_end\": " + std::to_string(f.rss_kb_end) +
        ", \"rss_source\": " + quoted(rss_source) + ",\n  \"child_exit_code\": " + std::to_string(f.child_exit_code) +
+       ",\n  \"cpu1_steal_ms\": " + num(steal_total_ms) + ", \"cpu1_steal_worst_1s_ms\": " + num(steal_worst_ms) +
        ",\n  \"adit_run\": " + quoted(cmd) + ",\n  \"faults\": [";
   for (std::size_t i = 0; i < f.faults.size(); ++i) {
     const FaultRecord& r = f.faults[i];
