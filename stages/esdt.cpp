@@ -15,7 +15,7 @@
 // a-1 and b+1 are targets at distance 0 along this axis, so no site beyond them can win
 // (its parabola is at least the boundary's there). Each run thus gets its own envelope of
 // sites {a-1 (value 0), the run's own voxels, b+1 (value 0)}, queried only at the run.
-// Breakpoints between parabolas are kept as exact rationals (num/den), so no division.
+// Each parabola keeps the first integer where it is the minimum (one division per site).
 //
 // Columns along y and z are strided; they are copied a block of kBlock adjacent columns
 // at a time into contiguous scratch (reads and writes then go a cache line at a time),
@@ -59,11 +59,10 @@ struct EsdtStage::Scratch {
   std::unique_ptr<float[]> metres;     // the same block converted to metres (last pass)
   std::unique_ptr<int32_t[]> window;   // one column: the window shortcut's result
   // One envelope (the run plus its two boundary sites): site position, site value, and the
-  // breakpoint where the site starts to be the minimum, as the rational za / zb (zb > 0).
+  // first integer where the site is the minimum.
   std::unique_ptr<int32_t[]> v;
   std::unique_ptr<int32_t[]> g;
-  std::unique_ptr<int64_t[]> za;
-  std::unique_ptr<int32_t[]> zb;
+  std::unique_ptr<int32_t[]> t;
 };
 
 namespace {
@@ -72,8 +71,7 @@ namespace {
 struct Envelope {
   int32_t* v;
   int32_t* g;
-  int64_t* za;
-  int32_t* zb;
+  int32_t* t;
 };
 
 // Row pass along x: distance to the nearest voxel of the other class along the row.
@@ -126,12 +124,14 @@ bool pass_x(const uint8_t* occ, int32_t* h, int32_t nx, std::size_t rows) noexce
   return uniform;
 }
 
-// Lower envelope of the parabolas of one run: sites are added left to right, queries follow.
-// Entry 0 never pops (its breakpoint is -infinity); the entry above the top is a sentinel
-// at +infinity so the query walk needs no bounds check.
+// Lower envelope of the parabolas of one run on the integers: sites are added left to right,
+// queries follow. Entry j is the minimum on the integers [t[j], t[j+1]); an entry that would
+// own no integer is dropped at once, and the integer starts need one division per push
+// and no multiplication per query. Entry 0 starts at -infinity; the entry above the top is
+// a sentinel at +infinity, so the query walk needs no bounds check.
 class RunEnvelope {
  public:
-  explicit RunEnvelope(const Envelope& e) noexcept : e_(e) {}
+  RunEnvelope(const Envelope& e, int32_t n) noexcept : e_(e), last_(n - 1) {}
   void clear() noexcept { k_ = -1; }
   bool empty() const noexcept { return k_ < 0; }
 
@@ -139,27 +139,31 @@ class RunEnvelope {
   void push(int32_t q, int32_t gq) noexcept {
     int32_t* const v = e_.v;
     int32_t* const g = e_.g;
-    int64_t* const za = e_.za;
-    int32_t* const zb = e_.zb;
-    const int64_t fq = int64_t{gq} + int64_t{q} * q;
+    int32_t* const t = e_.t;
+    // Every f = g + q^2 is in [0, 2^30], so differences fit int32 (see kMaxAxis).
+    const int32_t fq = gq + q * q;
     int32_t k = k_;
-    int64_t num = 0;
+    int32_t num = 0;
     int32_t den = 1;
     while (k >= 0) {
-      num = fq - (int64_t{g[k]} + int64_t{v[k]} * v[k]);
+      num = fq - (g[k] + v[k] * v[k]);
       den = 2 * (q - v[k]);
-      // The new parabola is lower for x > num/den; the top one is the minimum only from
-      // za/zb on, so it is hidden when num/den <= za/zb. Entry 0's za is -infinity.
-      if (num * zb[k] > za[k] * den) break;
+      // The new parabola is lower for x > num/den, so from the integer ceil(num/den) on;
+      // the top entry is hidden when that is <= its own start t[k], i.e. num <= t[k] * den.
+      if (k == 0 || int64_t{num} > int64_t{t[k]} * den) break;
       --k;
+    }
+    int32_t start = kMinusInfinity;
+    if (k >= 0) {
+      const int32_t quotient = num / den;  // rounds toward zero; den > 0
+      start = quotient + (num - quotient * den > 0 ? 1 : 0);
+      if (start > last_) return;  // the minimum nowhere in the column
     }
     ++k;
     v[k] = q;
     g[k] = gq;
-    za[k] = k == 0 ? kMinusInfinityNum : num;
-    zb[k] = k == 0 ? 1 : den;
-    za[k + 1] = kPlusInfinityNum;
-    zb[k + 1] = 1;
+    t[k] = start;
+    t[k + 1] = kPlusInfinity;
     k_ = k;
   }
 
@@ -168,22 +172,20 @@ class RunEnvelope {
   void query(C c, int32_t a, int32_t b, int32_t sign) const noexcept {
     const int32_t* const v = e_.v;
     const int32_t* const g = e_.g;
-    const int64_t* const za = e_.za;
-    const int32_t* const zb = e_.zb;
+    const int32_t* const t = e_.t;
     int32_t j = 0;
     for (int32_t u = a; u <= b; ++u) {
-      while (za[j + 1] <= int64_t{u} * zb[j + 1]) ++j;
+      while (t[j + 1] <= u) ++j;
       const int32_t d = u - v[j];
       c[u] = sign * (g[j] + d * d);
     }
   }
 
  private:
-  // Breakpoint numerators (over 1) for -/+ infinity: beyond any |num| (< 2^31) and any u,
-  // and small enough that times den (< 2^16) they still fit int64.
-  static constexpr int64_t kMinusInfinityNum = -(int64_t{1} << 40);
-  static constexpr int64_t kPlusInfinityNum = int64_t{1} << 40;
+  static constexpr int32_t kMinusInfinity = std::numeric_limits<int32_t>::min();
+  static constexpr int32_t kPlusInfinity = std::numeric_limits<int32_t>::max();
   Envelope e_;
+  int32_t last_;
   int32_t k_ = -1;
 };
 
@@ -192,7 +194,7 @@ class RunEnvelope {
 // (if finite), and the voxels just outside it are sites at 0.
 template <class C>
 void column_pass(C c, int32_t n, const Envelope& e) noexcept {
-  RunEnvelope env(e);
+  RunEnvelope env(e, n);
   env.clear();
   int32_t a = 0;
   bool occupied = c[0] < 0;
@@ -398,10 +400,8 @@ Expected<EsdtStage> EsdtStage::create(const EsdtConfig& config) {
   scratch->window = allocate<int32_t>(axis);
   scratch->v = allocate<int32_t>(axis + 3);
   scratch->g = allocate<int32_t>(axis + 3);
-  scratch->za = allocate<int64_t>(axis + 3);
-  scratch->zb = allocate<int32_t>(axis + 3);
-  if (!scratch->h || !scratch->columns || !scratch->metres || !scratch->window || !scratch->v || !scratch->g || !scratch->za ||
-      !scratch->zb) {
+  scratch->t = allocate<int32_t>(axis + 3);
+  if (!scratch->h || !scratch->columns || !scratch->metres || !scratch->window || !scratch->v || !scratch->g || !scratch->t) {
     return make_error("esdt: cannot allocate scratch for max_shape " + shape_text);
   }
   return EsdtStage(config, std::move(scratch));
@@ -419,7 +419,7 @@ EsdtStatus EsdtStage::step(GridView<const uint8_t> occupied, double resolution_m
   const std::size_t nx = static_cast<std::size_t>(sh.nx);
   const std::size_t slice = nx * static_cast<std::size_t>(sh.ny);
 
-  const Envelope env{s.v.get(), s.g.get(), s.za.get(), s.zb.get()};
+  const Envelope env{s.v.get(), s.g.get(), s.t.get()};
   int32_t* const cols = s.columns.get();
   float* const metres = s.metres.get();
   int32_t* const window = s.window.get();
