@@ -19,7 +19,7 @@ struct EsdtConfig {
 
 enum class EsdtStatus : uint8_t {
   kOk,
-  kShapeTooLarge,   // input shape does not fit max_shape
+  kShapeTooLarge,   // input shape does not fit max_shape (or has an axis < 1)
   kShapeMismatch,   // input and output shapes differ
   kBadResolution,   // resolution_m not finite or <= 0
 };

@@ -120,8 +120,8 @@ TEST(Esdt, AnisotropicShapes) {
   }
 }
 
-// Axes longer than 256 voxels take the 64-bit breakpoint arithmetic; shorter ones 32-bit.
-TEST(Esdt, LongAxesUseWideArithmetic) {
+// Long thin grids: long envelopes and long runs along each axis in turn.
+TEST(Esdt, LongAxes) {
   std::mt19937 rng(2024);
   EsdtStage stage = make_stage({300, 300, 300});
   const GridShape shapes[] = {{300, 3, 2}, {2, 300, 3}, {3, 2, 300}, {1, 300, 1}, {257, 5, 1}};
@@ -130,6 +130,40 @@ TEST(Esdt, LongAxesUseWideArithmetic) {
     for (double d : {0.01, 0.2, 0.9}) {
       expect_matches(stage, random_case(rng, sh, d), "long-axis case " + std::to_string(t++));
     }
+  }
+}
+
+// Structured frames like the real ones: solid rock with a tunnel, a side branch and rough
+// walls, at a few sizes; and a frame that is half clutter, half open space, so the window
+// shortcut and the envelope (and the switching between them) both run within one pass.
+TEST(Esdt, TunnelAndMixedFrames) {
+  std::mt19937 rng(31);
+  EsdtStage stage = make_stage({20, 20, 20});
+  std::bernoulli_distribution rough(0.15);
+  for (int n : {9, 14, 20}) {
+    Case c;
+    c.shape = {n, n, n};
+    c.occ.assign(c.shape.voxels(), 1);
+    for (std::size_t i = 0; i < c.occ.size(); ++i) {
+      const Index3 p = c.shape.unindex(i);
+      const bool in_height = p.z > n / 4 && p.z < 3 * n / 4;
+      const bool tunnel = p.y > n / 3 && p.y < 2 * n / 3;
+      const bool branch = p.x > n / 2 && p.x < 3 * n / 4 && p.y >= n / 3;
+      if (in_height && (tunnel || branch) && !rough(rng)) c.occ[i] = 0;
+    }
+    c.res = 0.1;
+    expect_matches(stage, c, "tunnel " + std::to_string(n));
+  }
+  for (int n : {12, 20}) {
+    Case c = random_case(rng, {n, n, n}, 0.3);
+    for (std::size_t i = 0; i < c.occ.size(); ++i) {
+      if (c.shape.unindex(i).x >= n / 2) c.occ[i] = 0;  // open half
+    }
+    expect_matches(stage, c, "half clutter " + std::to_string(n));
+    for (std::size_t i = 0; i < c.occ.size(); ++i) {
+      if (c.shape.unindex(i).y % 7 == 3) c.occ[i] = 1;  // walls across both halves
+    }
+    expect_matches(stage, c, "half clutter with walls " + std::to_string(n));
   }
 }
 
