@@ -5,4 +5,8 @@ if(bench_sources)
   target_link_libraries(adit_bench PRIVATE adit::runtime adit::stages adit::platform_io
     adit::platform_rt adit::sim benchmark::benchmark benchmark::benchmark_main)
   adit_set_warnings(adit_bench)
+  # Where the Moving AI data is when ADIT_SHARED_DATA_DIR is unset (astar_vs_bgl_bench):
+  # the team's shared data next to the source tree.
+  target_compile_definitions(adit_bench PRIVATE
+    ADIT_DEFAULT_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 endif()
