@@ -15,6 +15,7 @@ packages=(
   libpng-dev                          # map images and pictures
   python3 python3-numpy python3-scipy python3-pil  # reference distance transforms in tests
   rt-tests stress-ng                  # cyclictest and load for profiling and soak runs
+  clang libclang-rt-14-dev            # libFuzzer targets (tools/scripts/run_fuzzers.sh)
 )
 
 missing=()
