@@ -16,10 +16,17 @@
 // (its parabola is at least the boundary's there). Each run thus gets its own envelope of
 // sites {a-1 (value 0), the run's own voxels, b+1 (value 0)}, queried only at the run.
 // Each parabola keeps the first integer where it is the minimum (one division per site).
+// Cluttered columns first try a branch-free 5-voxel window (window_pass), exact whenever
+// its result is small; the envelope runs only where that test fails.
 //
-// Columns along y and z are strided; they are copied a block of kBlock adjacent columns
-// at a time into contiguous scratch (reads and writes then go a cache line at a time),
-// processed, and written back; the last pass writes metres into the float output directly.
+// Columns along y and z are strided; they are copied up to kBlock adjacent columns at a
+// time into contiguous scratch with 4x4 register transposes, processed, and written back;
+// the last pass writes metres into the float output directly. x and y run one z slice at
+// a time, so the y pass finds the slice in cache; a slice of one class skips the y pass.
+//
+// Measured and dropped: strided in-place columns (no copy) were slower; branch-free
+// two-sweep rows in the x pass were slower than the run loop even on random grids; 32-bit
+// rational breakpoints made no difference against 64-bit ones.
 #include "stages/esdt.h"
 
 #include <algorithm>
@@ -37,8 +44,8 @@ namespace adit {
 namespace {
 
 constexpr int32_t kInf = int32_t{1} << 30;  // no site yet; kInf + a small square still fits
-// Squared distances up to 3 * kMaxAxis^2 stay far below kInf, and breakpoint products fit
-// int64. Larger grids are rejected by create().
+// Squared distances up to 3 * kMaxAxis^2 stay below kInf, and g + q^2 (<= 2^30) fits int32
+// in the envelope. Larger grids are rejected by create().
 constexpr int32_t kMaxAxis = 16384;
 constexpr std::size_t kMaxVoxels = std::size_t{1} << 30;
 // Columns per block. Wide blocks make the copy-in read whole rows (nx ints, contiguous in
