@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The whole test suite, as a newcomer and CI run it: installs the Debian packages, builds
-# the release preset and runs every test with ctest, then builds the ThreadSanitizer
-# preset and runs the concurrency tests under it.
+# the release preset and runs every test with ctest, builds the ThreadSanitizer preset and
+# runs the concurrency tests under it, then runs every libFuzzer target for a bounded time
+# on its corpus (tools/scripts/run_fuzzers.sh; 10 s each here, 10 min each for a release).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/install_deps.sh
@@ -11,3 +12,4 @@ ctest --preset release
 cmake --preset tsan
 cmake --build --preset tsan
 ctest --preset tsan
+tools/scripts/run_fuzzers.sh --seconds 10 --parallel 2
