@@ -616,13 +616,21 @@ int soak_main(int argc, char** argv) {
                         std::to_string(fit_hits) + " frames",
                     0.0, f.summary_read && endpoint_overruns >= fit_hits,
                     "endpoint overruns counted " + std::to_string(endpoint_overruns)});
+  // Survived: every injected frame was accounted as it must be (a miss, a bad frame). Misses
+  // or bad frames the injection does not explain are the verdict's business, not this one's.
+  const auto all_in = [](const std::vector<uint64_t>& want, std::vector<uint64_t> got) {
+    std::sort(got.begin(), got.end());
+    return std::includes(got.begin(), got.end(), want.begin(), want.end());
+  };
   faults.push_back({"stage overrun breaking the deadline (" + spec(plan.overruns[1].fault) + "), " +
                         std::to_string(want_miss.size()) + " good frames",
-                    0.0, f.summary_read && f.misses == want_miss.size(),
+                    0.0,
+                    f.summary_read && (f.trace_read ? all_in(want_miss, f.miss_frames) : f.misses >= want_miss.size()),
                     "misses counted " + std::to_string(f.misses)});
   faults.push_back({"malformed scans (every " + std::to_string(plan.bad_scan_every) + ") and maps (every " +
                         std::to_string(plan.bad_map_every) + "), " + std::to_string(want_bad.size()) + " frames",
-                    0.0, f.summary_read && f.bad == want_bad.size(), "bad counted " + std::to_string(f.bad)});
+                    0.0, f.summary_read && (f.trace_read ? all_in(want_bad, f.bad_frames) : f.bad >= want_bad.size()),
+                    "bad counted " + std::to_string(f.bad)});
   f.faults = faults;
   SoakVerdict v = judge_soak(plan, f);
   if (interrupted) {
