@@ -356,6 +356,7 @@ int soak_main(int argc, char** argv) {
   }
 #else
   std::fprintf(stderr, "adit soak: adit built without DDS: no telemetry or RouDi faults\n");
+  (void)roudi_faults;
 #endif
 
   // ---- stress-ng ----------------------------------------------------------------------------
