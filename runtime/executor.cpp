@@ -367,7 +367,9 @@ void Executor::Impl::stage_loop(StageId stage) noexcept {
   rt_running.fetch_sub(1, std::memory_order_release);
 }
 
-// Normal priority: polls the queues every 2 ms and hands events to the sink.
+// Normal priority: polls the queues every 10 ms and hands events to the sink. At 10 Hz a
+// frame makes a handful of events, so a poll finds at most about one frame's worth (the
+// queues hold telemetry_queue_capacity each) and the thread wakes 100 times a second.
 void Executor::Impl::telemetry_loop() noexcept {
   TelemetryEvent e;
   for (;;) {
@@ -382,7 +384,7 @@ void Executor::Impl::telemetry_loop() noexcept {
       if (sink != nullptr) sink->on_plan(plan_scratch_telemetry);
     }
     if (last_round) break;
-    rt::sleep_until_ns(rt::now_ns() + 2 * rt::kNsPerMs);
+    rt::sleep_until_ns(rt::now_ns() + 10 * rt::kNsPerMs);
   }
 }
 

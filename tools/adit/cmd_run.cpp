@@ -438,6 +438,7 @@ int run_main(int argc, char** argv) {
     tc.period_ms = static_cast<float>(config.period_ms);
     tc.deadline_ms = static_cast<float>(config.deadline_ms);
     tc.cpu_core = config.threads.telemetry.cpu;
+    tc.poll_ms = 10.0f;  // as the executor's telemetry thread: 100 wake-ups a second
     auto created = dds::TelemetryPublisher::create(tc, {}, nullptr, nullptr);
     if (!created) {
       std::fprintf(stderr, "adit run: telemetry: %s\n", created.error().message.c_str());
@@ -489,8 +490,17 @@ int run_main(int argc, char** argv) {
   auto last_print = t0;
   const auto print_every = tty ? std::chrono::milliseconds(500) : std::chrono::seconds(10);
   bool stopped_when_done = false;
+  // The end snapshot is the last one taken while the real-time threads still ran (after
+  // join() their per-thread figures are gone), refreshed once a second.
+  ProcessSnapshot process_end = take_snapshot();
+  auto last_snapshot = t0;
   while ((*executor)->running()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    if (std::chrono::steady_clock::now() - last_snapshot >= std::chrono::seconds(1)) {
+      last_snapshot = std::chrono::steady_clock::now();
+      ProcessSnapshot snapshot = take_snapshot();
+      if ((*executor)->running()) process_end = std::move(snapshot);
+    }
     // Without --frames/--duration the closed loop ends when the exploration is done.
     if (loop_source && target_frames == 0 && !stopped_when_done && loop_source->finished()) {
       stopped_when_done = true;
@@ -504,7 +514,6 @@ int run_main(int argc, char** argv) {
     }
   }
   (*executor)->join();
-  const ProcessSnapshot process_end = take_snapshot();
   g_executor.store(nullptr);
   if (!o.quiet) {
     print_progress((*executor)->counters(), target_frames,
