@@ -52,6 +52,7 @@ Expected<Explorer> Explorer::create(const ExplorerConfig& c) {
       {"flip_distance_m", c.flip_distance_m}, {"flip_window_s", c.flip_window_s},
       {"no_progress_time_s", c.no_progress_time_s}, {"no_progress_m", c.no_progress_m},
       {"no_frontier_time_s", c.no_frontier_time_s}, {"frontier_ray_m", c.frontier_ray_m},
+      {"frontier_radius_m", c.frontier_radius_m}, {"revisit_m", c.revisit_m},
   };
   for (const Positive& p : positive) {
     if (!(std::isfinite(p.value) && p.value > 0.0)) return field_error(p.name, p.value, "must be finite and > 0");
@@ -61,6 +62,8 @@ Expected<Explorer> Explorer::create(const ExplorerConfig& c) {
   if (c.max_breadcrumbs < 2) return field_error("max_breadcrumbs", c.max_breadcrumbs, "must be >= 2");
   if (c.max_junctions < 1) return field_error("max_junctions", c.max_junctions, "must be >= 1");
   if (c.max_flips < 1) return field_error("max_flips", c.max_flips, "must be >= 1");
+  if (c.frontier_every < 1) return field_error("frontier_every", c.frontier_every, "must be >= 1");
+  if (c.min_frontier_cells < 1) return field_error("min_frontier_cells", c.min_frontier_cells, "must be >= 1");
   if (c.max_path_points < 2) return field_error("max_path_points", c.max_path_points, "must be >= 2");
   Explorer e(c);
   e.crumbs_.resize(c.max_breadcrumbs);
@@ -75,6 +78,7 @@ void Explorer::reset_timers(double t, const Eigen::Vector2d& p) noexcept {
   no_frontier_since_s_ = -1.0;
   anchor_time_s_ = t;
   anchor_m_ = p;
+  revisit_m_ = 0.0;
   has_previous_endpoint_ = false;
   std::fill(flip_times_.begin(), flip_times_.end(), -1e300);
 }
@@ -115,7 +119,18 @@ void Explorer::observe_openings(const ExplorerInput& in) noexcept {
     const double a = in.pose.yaw_rad + scan->angle_min_rad +
                      static_cast<double>(mid_beam) * scan->angle_increment_rad;
     if (std::fabs(wrap(a - back)) < config_.back_exclusion_rad) continue;
-    dirs[n++] = Eigen::Vector2d(std::cos(a), std::sin(a));
+    const Eigen::Vector2d dir(std::cos(a), std::sin(a));
+    // An opening onto the trail (seen diagonally behind, or the way home seen from a
+    // junction reached again) is the way back too.
+    const Eigen::Vector2d target = p + l1 * dir;
+    bool onto_trail = false;
+    for (uint32_t c = 0; c + behind < crumb_count_; ++c) {
+      if ((crumbs_[c].head<2>() - target).squaredNorm() < 9.0) {
+        onto_trail = true;
+        break;
+      }
+    }
+    if (!onto_trail) dirs[n++] = dir;
   }
   if (n < 2) return;
   ExplorerJunction* j = nullptr;
@@ -191,27 +206,53 @@ bool Explorer::branch_unexplored(const ExplorerJunction& j, const ExplorerBranch
                                  const ExplorerMap& map) const noexcept {
   if (b.taken) return false;
   if (!map.valid()) return true;
-  // Three rays around the branch direction; two must find unknown space.
-  int found = 0;
+  // A fan of rays from the branch's mouth (its goal point, which the scan saw free): the
+  // branch directions are estimated from where the junction was first seen, so the fan is
+  // wide (+-60 deg) and one ray into unknown space is enough.
+  const Eigen::Vector2d mouth = j.position_m + (config_.horizon_m - 1.0) * b.dir;
   const double a = angle_of(b.dir);
-  for (double da : {-0.15, 0.0, 0.15}) {
-    if (frontier_along(j.position_m, Eigen::Vector2d(std::cos(a + da), std::sin(a + da)), map)) ++found;
+  for (int i = -4; i <= 4; ++i) {
+    const double da = 0.26 * i;
+    if (frontier_along(mouth, Eigen::Vector2d(std::cos(a + da), std::sin(a + da)), map)) return true;
   }
-  return found >= 2;
+  return false;
 }
 
 bool Explorer::frontier_ahead(const ExplorerInput& in) const noexcept {
-  const LaserScan* scan = in.scan;
-  if (scan == nullptr || scan->count < config_.samples || scan->count > kMaxScanBeams) return true;
-  const uint32_t stride = scan->count / config_.samples;
-  const double l1 = config_.horizon_m - 1.0;
+  // Frontier cells (unknown, next to known free space, not next to a wall) in the half
+  // disc ahead, on a lattice of every second cell: the edge of what the scans have seen,
+  // including the shadow round a bend that no straight ray reaches.
+  const ExplorerMap& m = in.map;
+  const double r = m.resolution_m;
+  const double step = 2.0 * r;
+  const double radius = config_.frontier_radius_m;
   const Eigen::Vector2d p = in.pose.position_m.head<2>();
-  for (uint32_t k = 0; k < config_.samples; ++k) {
-    const double r = static_cast<double>(scan->ranges_m[k * stride]);
-    if (!(r > 0.0 && r >= l1)) continue;
-    const double a = in.pose.yaw_rad + scan->angle_min_rad +
-                     static_cast<double>(k * stride) * scan->angle_increment_rad;
-    if (frontier_along(p, Eigen::Vector2d(std::cos(a), std::sin(a)), in.map)) return true;
+  const Eigen::Vector2d f(std::cos(in.pose.yaw_rad), std::sin(in.pose.yaw_rad));
+  uint32_t count = 0;
+  for (double dy = -radius; dy <= radius; dy += step) {
+    for (double dx = -radius; dx <= radius; dx += step) {
+      if (dx * dx + dy * dy > radius * radius || dx * f.x() + dy * f.y() < 0.0) continue;
+      const double x = p.x() + dx;
+      const double y = p.y() + dy;
+      if (m.value_at(m.context, x, y) != 255) continue;
+      const uint8_t n[4] = {m.value_at(m.context, x + r, y), m.value_at(m.context, x - r, y),
+                            m.value_at(m.context, x, y + r), m.value_at(m.context, x, y - r)};
+      bool free_next = false;
+      bool wall_next = false;
+      for (uint8_t v : n) {
+        free_next = free_next || v < 50;
+        wall_next = wall_next || (v != 255 && v >= 50);
+      }
+      if (free_next && !wall_next && ++count >= config_.min_frontier_cells) return true;
+    }
+  }
+  return false;
+}
+
+bool Explorer::revisiting(const Eigen::Vector2d& p) const noexcept {
+  const uint32_t skip = static_cast<uint32_t>(std::ceil(20.0 / config_.breadcrumb_spacing_m));
+  for (uint32_t c = 0; c + skip < crumb_count_; ++c) {
+    if ((crumbs_[c].head<2>() - p).squaredNorm() < 1.0) return true;
   }
   return false;
 }
@@ -286,12 +327,19 @@ ExplorerDecision Explorer::step(const ExplorerInput& in) noexcept {
     } else if (bad_since_s_ < 0.0) {
       bad_since_s_ = t;
     }
-    if (in.map.valid() && !committed_) {
+    // The frontier search reads ~10^5 map cells: every frontier_every-th step is enough.
+    if (in.map.valid() && !committed_ && (++frontier_tick_ % config_.frontier_every) == 0) {
       if (frontier_ahead(in)) {
         no_frontier_since_s_ = -1.0;
       } else if (no_frontier_since_s_ < 0.0) {
         no_frontier_since_s_ = t;
       }
+    }
+    // On ground flown before (a loop closed): far enough of it means nothing new ahead.
+    if (revisiting(p)) {
+      revisit_m_ += (p - previous_position_m_).norm();
+    } else {
+      revisit_m_ = 0.0;
     }
     if ((p - anchor_m_).norm() > config_.no_progress_m) {
       anchor_m_ = p;
@@ -300,7 +348,8 @@ ExplorerDecision Explorer::step(const ExplorerInput& in) noexcept {
     const bool dead_end =
         (bad_since_s_ >= 0.0 && t - bad_since_s_ > config_.dead_end_time_s) ||
         (no_frontier_since_s_ >= 0.0 && t - no_frontier_since_s_ > config_.no_frontier_time_s) ||
-        (t - anchor_time_s_ > config_.no_progress_time_s);
+        (t - anchor_time_s_ > config_.no_progress_time_s) ||
+        (!committed_ && revisit_m_ > config_.revisit_m);
     if (dead_end) {
       ++dead_ends_;
       d.dead_end = true;
@@ -329,11 +378,15 @@ ExplorerDecision Explorer::step(const ExplorerInput& in) noexcept {
   }
 
   if (mode_ == ExplorerMode::kReturn || mode_ == ExplorerMode::kHome) {
+    // The trail is a stack: what is flown back is given up. The oldest crumb within
+    // arrive_m cuts everything after it, so a loop in the trail is skipped.
     bool popped = false;
-    while (crumb_count_ - 1 > target_crumb_ &&
-           (crumbs_[crumb_count_ - 1].head<2>() - p).norm() < config_.arrive_m) {
-      --crumb_count_;  // the trail is a stack: what is flown back is given up
-      popped = true;
+    for (uint32_t i = target_crumb_; i + 1 < crumb_count_; ++i) {
+      if ((crumbs_[i].head<2>() - p).squaredNorm() < config_.arrive_m * config_.arrive_m) {
+        crumb_count_ = i + 1;
+        popped = true;
+        break;
+      }
     }
     if (popped) {
       // Junctions on the given-up part of the trail go with it (their indices get reused).
@@ -362,12 +415,20 @@ ExplorerDecision Explorer::step(const ExplorerInput& in) noexcept {
         mode_ = ExplorerMode::kExplore;
         committed_ = true;
         commit_until_s_ = t + config_.commit_time_s;
+        // Aim past the mouth when the map does not show rock there, so that the end-point
+        // rule does not turn straight back out of the branch.
         commit_goal_m_ = j.position_m + config_.branch_goal_m * b.dir;
+        const Eigen::Vector2d deeper = commit_goal_m_ + 3.0 * b.dir;
+        if (in.map.valid()) {
+          const uint8_t v = in.map.value_at(in.map.context, deeper.x(), deeper.y());
+          if (v == 255 || v < 50) commit_goal_m_ = deeper;
+        }
         reset_timers(t, p);
       }
     }
   }
 
+  previous_position_m_ = p;
   d.mode = mode_;
   if (mode_ == ExplorerMode::kExplore) {
     if (committed_) {
@@ -379,8 +440,13 @@ ExplorerDecision Explorer::step(const ExplorerInput& in) noexcept {
     d.path_m = path_.data();
     d.path_count = 1;
   } else {
+    // RETURN/HOME: plan to the trail a few metres ahead (A* keeps the clearance the
+    // pursuit needs); the trail itself is the fallback path when planning fails.
     d.path_m = path_.data();
     d.path_count = fill_path();
+    const uint32_t ahead = static_cast<uint32_t>(std::ceil(3.0 / config_.breadcrumb_spacing_m));
+    d.goal_override = true;
+    d.goal_m = path_[std::min(ahead, d.path_count - 1)].head<2>();
   }
   return d;
 }

@@ -11,8 +11,9 @@
 //     along it; with a map, a branch whose rays meet a wall (or see far) before unknown
 //     space is explored already.
 // Dead end: no candidate, or the plan failing (status not kFound/kGoalMoved/kPartial), for
-// more than dead_end_time_s; or, with a map, no opening leading to unknown space for
-// no_frontier_time_s; or no progress (< no_progress_m in no_progress_time_s).
+// more than dead_end_time_s; or, with a map, no frontier (unknown next to known free) in
+// the half disc ahead for no_frontier_time_s; or flying over its own old trail for
+// revisit_m (a loop closed); or no progress (< no_progress_m in no_progress_time_s).
 // RETURN: a direct path back along the breadcrumbs to the last junction with an
 //   unexplored branch; there a goal override branch_goal_m out along that branch, held
 //   until reached or commit_time_s, then EXPLORE again.
@@ -48,7 +49,7 @@ struct ExplorerConfig {
   double dead_end_time_s = 1.0;
   double junction_merge_m = 3.0;         // an observation this close joins a junction
   double branch_merge_rad = 0.6;         // branches closer in direction are one
-  double back_exclusion_rad = 0.9;       // an opening this close to the way back is it
+  double back_exclusion_rad = 1.25;      // an opening this close to the way back is it
   double branch_goal_m = 4.0;            // goal override distance along a branch
   double branch_visit_m = 1.5;           // branch taken within this of its goal point
   double arrive_m = 0.7;                 // a breadcrumb / home is reached within this
@@ -59,7 +60,11 @@ struct ExplorerConfig {
   double no_progress_time_s = 8.0;
   double no_progress_m = 1.0;
   double no_frontier_time_s = 3.0;       // with a map only
-  double frontier_ray_m = 25.0;          // with a map: how far rays look for unknown space
+  double frontier_ray_m = 25.0;          // with a map: how far branch rays look for unknown
+  double frontier_radius_m = 24.0;       // with a map: frontier search ahead (> scanner range)
+  uint32_t min_frontier_cells = 6;       // lattice hits that make a frontier
+  uint32_t frontier_every = 5;           // steps between frontier searches
+  double revisit_m = 15.0;               // flown over old trail this far: a loop closed
   uint32_t max_path_points = 1024;       // direct path scratch (512 m at 0.5 m)
 };
 
@@ -140,6 +145,7 @@ class Explorer {
   bool frontier_along(const Eigen::Vector2d& from, const Eigen::Vector2d& dir,
                       const ExplorerMap& map) const noexcept;
   bool frontier_ahead(const ExplorerInput& in) const noexcept;
+  bool revisiting(const Eigen::Vector2d& p) const noexcept;
   void start_return(const ExplorerInput& in) noexcept;
   void reset_timers(double t, const Eigen::Vector2d& p) noexcept;
   uint32_t fill_path() noexcept;
@@ -163,6 +169,9 @@ class Explorer {
   double bad_since_s_ = -1.0;
   double no_frontier_since_s_ = -1.0;
   double anchor_time_s_ = 0.0;
+  double revisit_m_ = 0.0;
+  uint32_t frontier_tick_ = 0;
+  Eigen::Vector2d previous_position_m_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d anchor_m_ = Eigen::Vector2d::Zero();
   bool has_previous_endpoint_ = false;
   Eigen::Vector2d previous_endpoint_m_ = Eigen::Vector2d::Zero();

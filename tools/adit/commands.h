@@ -10,5 +10,7 @@ int endpoint_main(int argc, char** argv);    // adit endpoint SCANS
 int monitor_main(int argc, char** argv);     // adit monitor
 int profile_main(int argc, char** argv);     // adit profile
 int soak_main(int argc, char** argv);        // adit soak
+int table_main(int argc, char** argv);       // adit table
+int replay_main(int argc, char** argv);      // adit replay LOG
 
 }  // namespace adit::cli

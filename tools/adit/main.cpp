@@ -19,6 +19,8 @@ void print_usage(std::FILE* out) {
       "  monitor      live view of the deadline telemetry over DDS\n"
       "  profile      latency profiling run: report directory with JSON and plots\n"
       "  soak         long run with load and injected faults; exit 0 if nothing was lost\n"
+      "  table        the paper's exploration table from fast-mode runs (seeds x worlds)\n"
+      "  replay       end-points and mapping on a CARMEN laser log: adit replay LOG\n"
       "\n"
       "adit <command> --help shows the options of a command.\n",
       out);
@@ -37,6 +39,8 @@ constexpr Command kCommands[] = {
     {"monitor", adit::cli::monitor_main},
     {"profile", adit::cli::profile_main},
     {"soak", adit::cli::soak_main},
+    {"table", adit::cli::table_main},
+    {"replay", adit::cli::replay_main},
 };
 
 }  // namespace
