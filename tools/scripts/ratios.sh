@@ -12,7 +12,7 @@
 # Runs, one after the other:
 #   1. tools/scripts/esdt_vs_scipy.py at 50^3 and 100^3: signed EDT vs scipy.ndimage
 #      distance_transform_edt (medians over --repeat runs; the outputs are compared).
-#   2. adit_bench --benchmark_filter='AstarVsBgl|Handoff' --benchmark_format=json:
+#   2. adit_bench --benchmark_filter=AstarVsBgl, then =Handoff, --benchmark_format=json:
 #      AstarStage vs boost::astar_search on the same Moving AI queries (path lengths must be
 #      identical), FrameRing vs boost::lockfree::spsc_queue hand-off latency.
 #   3. adit profile --cyclictest --duration S (default 60 s, --quick 15 s): release jitter
@@ -86,8 +86,12 @@ echo "== 1/3 signed EDT vs scipy (repeat $repeat)" >&2
   --json "$work/esdt.json" >&2 || status=1
 
 echo "== 2/3 adit_bench: A* vs Boost Graph, hand-off vs boost spsc_queue" >&2
-"$bench" --benchmark_filter='AstarVsBgl|Handoff' --benchmark_format=json \
+# Two invocations, each bounded: a hung pair (the hand-off threads run at SCHED_FIFO) loses
+# only its own rows.
+timeout 1800 "$bench" --benchmark_filter='AstarVsBgl' --benchmark_format=json \
   --benchmark_min_time="$min_time" > "$work/bench.json" 2> "$work/bench.err" || status=1
+timeout 300 "$bench" --benchmark_filter='Handoff' --benchmark_format=json \
+  > "$work/handoff.json" 2>> "$work/bench.err" || status=1
 grep -v '^\*\*\*WARNING\*\*\*' "$work/bench.err" >&2
 
 echo "== 3/3 adit profile --cyclictest --duration $duration" >&2
@@ -106,8 +110,23 @@ def load(name):
     path = os.path.join(work, name)
     try:
         with open(path) as f:
-            return json.load(f)
-    except (OSError, ValueError) as e:
+            text = f.read()
+    except OSError as e:
+        problems.append(f"{path}: {e}")
+        return None
+    try:
+        return json.loads(text)
+    except ValueError as e:
+        # A killed or timed-out adit_bench leaves its JSON unterminated: keep the runs that
+        # were written completely.
+        cut = text.rfind("\n    }")
+        if cut >= 0:
+            try:
+                doc = json.loads(text[:cut + 6] + "\n  ]\n}")
+                problems.append(f"{path}: truncated ({e}); kept {len(doc.get('benchmarks', []))} runs")
+                return doc
+            except ValueError:
+                pass
         problems.append(f"{path}: {e}")
         return None
 
@@ -129,8 +148,9 @@ for r in (esdt or {}).get("rows", []):
 
 # 2. adit_bench pairs
 bench = load("bench.json")
+handoff = load("handoff.json")
 runs = {}
-for b in (bench or {}).get("benchmarks", []):
+for b in (bench or {}).get("benchmarks", []) + (handoff or {}).get("benchmarks", []):
     if b.get("run_type", "iteration") != "iteration":
         continue
     runs[b["name"]] = b
