@@ -15,7 +15,7 @@
 #include "platform/rt/rt_thread.h"
 #include "runtime/latency_histogram.h"
 #include "runtime/pipeline_counters.h"
-#include "stages/goal_projection.h"
+#include "runtime/plan_frame.h"
 
 namespace adit {
 namespace {
@@ -206,32 +206,10 @@ void Executor::Impl::run_stage(StageId stage, FrameSlot& slot) noexcept {
     }
     case StageId::kAstar: {
       if (slot.bad()) break;
-      slot.path.count = 0;
-      if (slot.endpoint.status != EndpointStatus::kOk && !slot.goal_override) {
-        // Dead end: no end-point, so nothing to plan to. The frame still completes.
-        slot.astar = AstarResult{};
-        slot.astar.status = AstarStatus::kGoalBlocked;
-      } else {
-        const Eigen::Vector2d target = slot.goal_override
-                                           ? Eigen::Vector2d(slot.goal_override_m.head<2>())
-                                           : slot.endpoint.filtered_m;
-        const GoalProjection goal = project_goal(slot.frame, slot.pose.position_m, target);
-        if (goal.status == GoalProjectionStatus::kInside ||
-            goal.status == GoalProjectionStatus::kProjected) {
-          slot.start = slot.frame.voxel_of(slot.pose.position_m);
-          slot.goal = goal.voxel;
-          AstarBudget budget;
-          budget.deadline_ns = slot.scheduled_release_ns + deadline_ns;
-          budget.now_ns = &rt::now_ns;
-          slot.astar = astar.plan(slot.esdf_m.view(), slot.frame.resolution_m, slot.start,
-                                  slot.goal, budget, slot.path);
-        } else {
-          slot.astar = AstarResult{};
-          slot.astar.status = goal.status == GoalProjectionStatus::kVehicleOutside
-                                  ? AstarStatus::kStartBlocked
-                                  : AstarStatus::kBadInput;
-        }
-      }
+      AstarBudget budget;
+      budget.deadline_ns = slot.scheduled_release_ns + deadline_ns;
+      budget.now_ns = &rt::now_ns;
+      slot.astar = plan_frame(astar, slot, budget);
       slot.stage_status[index_of(stage)] = static_cast<uint8_t>(slot.astar.status);
       break;
     }

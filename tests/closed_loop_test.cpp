@@ -67,7 +67,7 @@ Flight fly(const std::string& world, uint64_t seed, double max_time_s) {
       th->step(slot.occupancy.view(), slot.occupied.view());
       es->step(slot.occupied.view(), slot.frame.resolution_m, slot.esdf_m.view());
       slot.endpoint = ep->step(slot.scan, slot.pose, 0.1);
-      slot.astar = plan_slot(*as, slot, AstarBudget{});
+      slot.astar = plan_frame(*as, slot, AstarBudget{});
     }
     f.driver->accept_plan(slot);
     if (debug && f.driver->sim().scores().collisions != last_collisions) {

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "runtime/plan_frame.h"
 #include "stages/astar.h"
 #include "stages/esdt.h"
-#include "stages/goal_projection.h"
 #include "stages/threshold.h"
 #include "tools/sim/map_picture.h"
 
@@ -51,49 +51,6 @@ PipelineConfig closed_loop_pipeline_config() {
   c.astar.obstacle_weight = 10.0;  // prefer the middle of a tunnel
   c.astar.clearance_ref_m = 1.0;
   return c;
-}
-
-AstarResult plan_slot(AstarStage& astar, FrameSlot& slot, const AstarBudget& budget) noexcept {
-  AstarResult r;
-  slot.path.count = 0;
-  Eigen::Vector2d goal_xy = slot.endpoint.filtered_m;
-  if (slot.goal_override) {
-    goal_xy = slot.goal_override_m.head<2>();
-  } else if (slot.endpoint.status != EndpointStatus::kOk) {
-    r.status = AstarStatus::kGoalBlocked;  // dead end: nothing to plan to
-    return r;
-  }
-  const GoalProjection goal = project_goal(slot.frame, slot.pose.position_m, goal_xy);
-  if (goal.status != GoalProjectionStatus::kInside && goal.status != GoalProjectionStatus::kProjected) {
-    r.status = goal.status == GoalProjectionStatus::kVehicleOutside ? AstarStatus::kStartBlocked
-                                                                    : AstarStatus::kBadInput;
-    return r;
-  }
-  // A vehicle that drifted within the planning margin of a wall starts from the clearest
-  // voxel next to it (within 2 voxels), so that it can plan its way out.
-  Index3 start = slot.frame.voxel_of(slot.pose.position_m);
-  const GridShape shape = slot.esdf_m.shape();
-  const float margin = static_cast<float>(astar.config().robot_radius_m);
-  if (shape.contains(start) && !(slot.esdf_m.at(start) > margin)) {
-    Index3 best = start;
-    float best_d = slot.esdf_m.at(start);
-    for (int32_t dz = -2; dz <= 2; ++dz) {
-      for (int32_t dy = -2; dy <= 2; ++dy) {
-        for (int32_t dx = -2; dx <= 2; ++dx) {
-          const Index3 q{start.x + dx, start.y + dy, start.z + dz};
-          if (shape.contains(q) && slot.esdf_m.at(q) > best_d) {
-            best = q;
-            best_d = slot.esdf_m.at(q);
-          }
-        }
-      }
-    }
-    start = best;
-  }
-  slot.start = start;
-  slot.goal = goal.voxel;
-  return astar.plan(slot.esdf_m.view(), slot.frame.resolution_m, slot.start, slot.goal, budget,
-                    slot.path);
 }
 
 Expected<std::unique_ptr<ClosedLoopDriver>> ClosedLoopDriver::create(
@@ -293,7 +250,7 @@ Expected<ClosedLoopResult> run_fast(const FastRunOptions& o) {
           slot.endpoint.status == EndpointStatus::kBadPose) {
         slot.mark_bad(BadReason::kEndpoint);
       } else {
-        slot.astar = plan_slot(*astar, slot, AstarBudget{});
+        slot.astar = plan_frame(*astar, slot, AstarBudget{});
       }
     }
     driver.accept_plan(slot);

@@ -46,12 +46,6 @@ struct ClosedLoopResult {
 // pushed away from walls (the pure-pursuit vehicle cuts corners of a wall-hugging path).
 PipelineConfig closed_loop_pipeline_config();
 
-// A* of one frame: to slot.goal_override_m when set, else to the end-point (none: dead
-// end, kGoalBlocked), projected onto the frame; a start within the planning margin of a
-// wall moves to the clearest voxel within 2 voxels. Writes slot.start/goal/path. noexcept,
-// allocation-free: the A* thread can call it as is.
-AstarResult plan_slot(AstarStage& astar, FrameSlot& slot, const AstarBudget& budget) noexcept;
-
 class ClosedLoopDriver {
  public:
   // Allocates everything: the sim (frames at pipeline.resolution_m, local_map_size_m),
