@@ -59,6 +59,13 @@ void report(benchmark::State& state, const LatencyHistogram& h) {
   state.counters["handoffs"] = static_cast<double>(h.count());
 }
 
+// The producer pins itself and raises its priority only once the consumer runs with its
+// own pinning and priority: before that, a producer spinning at SCHED_FIFO on the
+// consumer's CPU could starve it for good.
+void wait_until_running(const std::atomic<bool>& ready) {
+  while (!ready.load(std::memory_order_acquire)) std::this_thread::yield();
+}
+
 struct StampSlot {
   int64_t stamp_ns = 0;
   uint8_t payload[192] = {};
@@ -69,21 +76,25 @@ void BM_HandoffFrameRing(benchmark::State& state) {
   LatencyHistogram h;
   for (auto _ : state) {
     FrameRing<StampSlot> ring(4, 1, [](std::size_t) { return StampSlot{}; });
+    std::atomic<bool> consumer_ready{false};
     std::thread consumer([&] {
       pin(consumer_cpu);
+      consumer_ready.store(true, std::memory_order_release);
       for (uint64_t seq = 0;; ++seq) {
         if (!ring.wait_upstream(1, seq)) break;
         h.record(rt::now_ns() - ring.slot(seq).stamp_ns);
         ring.publish(1, seq);
       }
     });
+    wait_until_running(consumer_ready);
     pin(0);
     int64_t next = rt::now_ns() + kPaceNs;
     for (uint64_t seq = 0; seq < kHandoffs; ++seq) {
       rt::sleep_until_ns(next);
       next += kPaceNs;
-      while (!ring.can_claim(seq)) {
-      }
+      // Yield, not spin: on the consumer's CPU at the same FIFO priority a spin never lets
+      // it run.
+      while (!ring.can_claim(seq)) std::this_thread::yield();
       ring.slot(seq).stamp_ns = rt::now_ns();
       ring.publish(0, seq);
     }
@@ -131,8 +142,10 @@ void BM_HandoffBoostSpsc(benchmark::State& state) {
     boost::lockfree::spsc_queue<StampSlot, boost::lockfree::capacity<4>> queue;
     Notifier notifier;
     std::atomic<bool> done{false};
+    std::atomic<bool> consumer_ready{false};
     std::thread consumer([&] {
       pin(consumer_cpu);
+      consumer_ready.store(true, std::memory_order_release);
       StampSlot item;
       for (;;) {
         bool got = false;
@@ -144,6 +157,7 @@ void BM_HandoffBoostSpsc(benchmark::State& state) {
         h.record(rt::now_ns() - item.stamp_ns);
       }
     });
+    wait_until_running(consumer_ready);
     pin(0);
     int64_t next = rt::now_ns() + kPaceNs;
     for (uint64_t i = 0; i < kHandoffs; ++i) {
@@ -151,8 +165,7 @@ void BM_HandoffBoostSpsc(benchmark::State& state) {
       next += kPaceNs;
       StampSlot item;
       item.stamp_ns = rt::now_ns();
-      while (!queue.push(item)) {
-      }
+      while (!queue.push(item)) std::this_thread::yield();  // as above
       notifier.notify();
     }
     // Wait for the consumer to drain, then tell it to leave.
