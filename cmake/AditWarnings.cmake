@@ -26,13 +26,19 @@ endfunction()
 # and exported into the test's environment at start so child processes see them too).
 function(adit_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES} ${PROJECT_SOURCE_DIR}/tests/tests_support/test_support.cpp)
+  if(NOT TARGET adit_test_support)
+    # Built once; OBJECT so that its static initialiser (exporting the paths) always links.
+    add_library(adit_test_support OBJECT ${PROJECT_SOURCE_DIR}/tests/tests_support/test_support.cpp)
+    target_include_directories(adit_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+    target_compile_definitions(adit_test_support PRIVATE
+      ADIT_DEFAULT_SHARED_DATA_DIR="${ADIT_SHARED_DATA_DIR}"
+      ADIT_DEFAULT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      ADIT_DEFAULT_BIN="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/adit")
+    adit_set_warnings(adit_test_support)
+  endif()
+  add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:adit_test_support>)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_compile_definitions(${name} PRIVATE
-    ADIT_DEFAULT_SHARED_DATA_DIR="${ADIT_SHARED_DATA_DIR}"
-    ADIT_DEFAULT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    ADIT_DEFAULT_BIN="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/adit")
   adit_set_warnings(${name})
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
