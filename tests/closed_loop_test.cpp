@@ -115,24 +115,3 @@ TEST(ClosedLoop, SmallMineIsExploredThroughItsDeadEndArmsAndTheVehicleComesHome)
 
 }  // namespace
 }  // namespace adit::cli
-namespace adit::cli {
-TEST(ClosedLoopDebug, DISABLED_Probe) {
-  sim::ClosedLoopConfig lc;
-  lc.world = sim::world_config_from_name("small", 1);
-  auto s = sim::ClosedLoopSim::create(lc);
-  ASSERT_TRUE(s);
-  std::printf("flight height %.2f\n", s->flight_height_m());
-  for (double y = 1.0; y >= -1.0; y -= 0.05) {
-    for (double x = 47.5; x < 50.5; x += 0.05) std::printf("%c", s->world().is_occupied(x, y, 0.55) ? '#' : (s->world().is_occupied(x, y, 0.9) ? 'c' : '.'));
-    std::printf("  y %.2f\n", y);
-  }
-  for (double x : {48.67, 49.67, 48.09, 45.36}) {
-    for (double y : {-0.21, 1.13, 2.23}) {
-      std::printf("(%.2f,%.2f) clearance %.3f occ z: ", x, y,
-                  sim::clearance_m(s->world(), Eigen::Vector3d(x, y, 0.55), 2.0));
-      for (double z = 0.0; z < 1.5; z += 0.1) std::printf("%d", s->world().is_occupied(x, y, z) ? 1 : 0);
-      std::printf("\n");
-    }
-  }
-}
-}  // namespace adit::cli
