@@ -1,7 +1,7 @@
 #pragma once
 // PipelineConfig: everything the executor needs, plain structs with defaults and units in
 // the names. The file loader (platform/) starts from these defaults. validate() names the
-// first bad field and its value. Thread table defaults follow /work/shared/DESIGN.md
+// first bad field and its value. Thread table defaults follow the shared DESIGN.md
 // (2 cores: the release thread and the stages on core 1, telemetry on core 0).
 #include <cstdint>
 #include <vector>

@@ -256,7 +256,8 @@ class OwnedRoudi {
 };
 #endif
 
-// iceoryx leaves /tmp/iceoryx_rt_<pid>_<n> and its .lock behind for a process that ended
+// iceoryx leaves iceoryx_rt_<pid>_<n> and its .lock in its fixed socket directory (the
+// system temp directory, IOX_UDS_SOCKET_PATH_PREFIX) behind for a process that ended
 // without tearing down (SIGKILL, or RouDi gone at its exit). Removes those of one dead PID.
 void remove_iceoryx_files_of(pid_t pid) {
   if (pid <= 0 || kill(pid, 0) == 0) return;  // still there (or reused): leave them
