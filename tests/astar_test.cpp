@@ -19,22 +19,13 @@
 #include "memory/path.h"
 #include "stages/astar.h"
 
-// Counts every heap allocation in this test program, so that a test can prove plan() makes
-// none.
+// The project's allocation hooks (every operator new and malloc call counted, per thread),
+// so that a test can prove a step allocates nothing.
+#include "platform/rt/alloc_hooks.inc"
+
 namespace {
-std::atomic<long> g_allocations{0};
+long heap_allocations_here() { return static_cast<long>(adit::rt::thread_heap_allocations()); }
 }  // namespace
-// GCC pairs the inlined free() with the replaced operator new and warns; the pair is right.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace adit {
 namespace {
@@ -614,9 +605,9 @@ TEST(AstarReuse, RepeatedQueriesGiveTheSameAnswersAndPlanDoesNotAllocate) {
     for (std::size_t i = 0; i < cases.size(); ++i) {
       Case& c = cases[(i * 7 + static_cast<std::size_t>(round)) % cases.size()];  // other order
       PathView path = buffer.view();
-      const long before = g_allocations.load();
+      const long before = heap_allocations_here();
       const AstarResult r = stage.plan({c.esdf.data(), c.shape}, 0.1, c.s, c.t, {}, path);
-      allocations += g_allocations.load() - before;
+      allocations += heap_allocations_here() - before;
       EXPECT_EQ(r.status, c.first.status);
       EXPECT_EQ(r.length, c.first.length);
       EXPECT_EQ(r.expansions, c.first.expansions);

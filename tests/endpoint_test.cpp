@@ -19,22 +19,13 @@
 #include "stages/endpoint.h"
 #include "tests/tests_support/test_support.h"
 
-// Counts heap allocations so that a test can prove the step allocates nothing.
+// The project's allocation hooks (every operator new and malloc call counted, per thread),
+// so that a test can prove a step allocates nothing.
+#include "platform/rt/alloc_hooks.inc"
+
 namespace {
-std::atomic<long> g_allocations{0};
+long heap_allocations_here() { return static_cast<long>(adit::rt::thread_heap_allocations()); }
 }  // namespace
-// GCC 12 flags malloc/free in replaced operators as mismatched once they are inlined into
-// callers; the pair is matched here by construction.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-#pragma GCC diagnostic pop
 
 namespace adit {
 namespace {
@@ -478,7 +469,7 @@ TEST(EndpointRealTime, StepAllocatesNothing) {
   auto open = scan_world(four_way_junction(), 2.0, 0.0, 0.0);
   auto blocked = uniform_scan(1440, 1.0F);
   LaserScan bad;
-  const long before = g_allocations.load();
+  const long before = heap_allocations_here();
   double sum = 0.0;
   for (int i = 0; i < 1000; ++i) {
     const Pose pose = pose_at(i * 0.01, 0.0, 0.0);
@@ -486,12 +477,12 @@ TEST(EndpointRealTime, StepAllocatesNothing) {
     sum += static_cast<double>(stage.step(*blocked, pose, 0.1).sample_index);
     sum += static_cast<double>(stage.step(bad, pose, 0.1).sample_index);
   }
-  const long after = g_allocations.load();
+  const long after = heap_allocations_here();
   EXPECT_EQ(after - before, 0);
   EXPECT_TRUE(std::isfinite(sum));
   // The counter works: a vector allocates.
   std::vector<int> v(10);
-  EXPECT_GT(g_allocations.load(), after);
+  EXPECT_GT(heap_allocations_here(), after);
 }
 
 // --- Bad input ---

@@ -11,19 +11,13 @@
 
 #include "stages/exploration.h"
 
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+// The project's allocation hooks (every operator new and malloc call counted, per thread),
+// so that a test can prove a step allocates nothing.
+#include "platform/rt/alloc_hooks.inc"
 
 namespace {
-std::atomic<long> g_allocations{0};
+long heap_allocations_here() { return static_cast<long>(adit::rt::thread_heap_allocations()); }
 }  // namespace
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace adit {
 namespace {
@@ -273,13 +267,13 @@ TEST(Explorer, StepDoesNotAllocateAndIgnoresBadPoses) {
   Driver d = make_driver();
   const LaserScan s = junction_scan();
   const LaserScan closed = closed_scan();
-  const long before = g_allocations.load();
+  const long before = heap_allocations_here();
   for (int i = 0; i < 200; ++i) d.step({0.2 * i, 0.0}, 0.0, i % 50 == 0 ? s : closed,
                                        i > 100 ? EndpointStatus::kNoCandidate : EndpointStatus::kOk);
   ExplorerDecision dec = d.step({std::nan(""), 0.0}, 0.0, s);
   EXPECT_EQ(dec.path_count, 0U);
   EXPECT_FALSE(dec.goal_override);
-  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_EQ(heap_allocations_here(), before);
 }
 
 }  // namespace

@@ -14,21 +14,13 @@
 #include "tools/sim/map_picture.h"
 #include "tools/sim/mine_world.h"
 
-// Malloc-based counting operator new; GCC 12 flags inlined deletes of it as mismatched
-// (a known false positive for replaced global allocators).
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+// The project's allocation hooks (every operator new and malloc call counted, per thread),
+// so that a test can prove a step allocates nothing.
+#include "platform/rt/alloc_hooks.inc"
 
 namespace {
-std::atomic<long> g_allocations{0};
+long heap_allocations_here() { return static_cast<long>(adit::rt::thread_heap_allocations()); }
 }  // namespace
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace adit::sim {
 namespace {
@@ -56,7 +48,7 @@ TEST(SimClosedLoop, FlyingTheRouteMapsTheTunnelWithoutCollisions) {
   const double route_time = mine->route_length_m / 2.0 + 5.0;
   std::vector<Eigen::Vector2d> trajectory;
   trajectory.reserve(static_cast<std::size_t>(route_time * 10.0) + 10);
-  const long allocations = g_allocations.load();
+  const long allocations = heap_allocations_here();
   for (int tick = 0; tick * 0.1 < route_time; ++tick) {
     for (int k = 0; k < 10; ++k) sim->step(0.01);
     trajectory.push_back(sim->vehicle().state().position_m.head<2>());
@@ -64,7 +56,7 @@ TEST(SimClosedLoop, FlyingTheRouteMapsTheTunnelWithoutCollisions) {
     // The vehicle's own voxel was seen free; the frame holds map values only.
     ASSERT_LT(grid.at(frame.voxel_of(pose.position_m)), 50);
   }
-  EXPECT_EQ(g_allocations.load(), allocations);
+  EXPECT_EQ(heap_allocations_here(), allocations);
   const ClosedLoopScores& s = sim->scores();
   EXPECT_EQ(s.collisions, 0U);
   EXPECT_GE(s.min_clearance_m, 0.175);

@@ -13,21 +13,13 @@
 #include "tools/sim/mine_world.h"
 #include "tools/sim/scripted_source.h"
 
-// The counting operator new below is malloc-based; GCC 12 flags every inlined delete of
-// it as mismatched (a known false positive for replaced global allocators).
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+// The project's allocation hooks (every operator new and malloc call counted, per thread),
+// so that a test can prove a step allocates nothing.
+#include "platform/rt/alloc_hooks.inc"
 
 namespace {
-std::atomic<long> g_allocations{0};
+long heap_allocations_here() { return static_cast<long>(adit::rt::thread_heap_allocations()); }
 }  // namespace
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace adit::sim {
 namespace {
@@ -160,7 +152,7 @@ TEST(SimScriptedSource, ProducesFramesAlongTheRouteWithoutAllocating) {
   EXPECT_EQ(pose.position_m, src->world().start().position_m);
   EXPECT_NEAR(pose.yaw_rad, src->world().start().yaw_rad, 1e-12);
   EXPECT_EQ(scan.count, 1440U);
-  const long before = g_allocations.load();
+  const long before = heap_allocations_here();
   int frames = 0;
   double last_x = -1e9;
   for (double t = 0.1; t <= src->duration_s(); t += 0.1) {
@@ -171,7 +163,7 @@ TEST(SimScriptedSource, ProducesFramesAlongTheRouteWithoutAllocating) {
     ASSERT_EQ(grid.at(frame.voxel_of(pose.position_m)), 0);
     last_x = pose.position_m.x();
   }
-  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_EQ(heap_allocations_here(), before);
   EXPECT_GT(frames, 600);
   EXPECT_GT(last_x, 100.0);
   EXPECT_FALSE(src->next(src->duration_s() + 1.0, grid.view(), frame, scan, pose));
