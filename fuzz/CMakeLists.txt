@@ -13,6 +13,7 @@ set(ADIT_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=unde
     -fno-omit-frame-pointer)
 
 add_library(adit_fuzz_loaders STATIC
+  ${PROJECT_SOURCE_DIR}/platform/file_bytes.cpp
   ${PROJECT_SOURCE_DIR}/platform/npy.cpp
   ${PROJECT_SOURCE_DIR}/platform/image_io.cpp
   ${PROJECT_SOURCE_DIR}/platform/map_server.cpp

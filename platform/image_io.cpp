@@ -12,24 +12,13 @@
 #include <cstring>
 #include <string>
 
+#include "platform/file_bytes.h"
+
 namespace adit {
 namespace {
 
 // Refuse images whose decoded size would be unreasonable (1 GiB); a map is a few MB.
 constexpr std::size_t kMaxDecodedBytes = std::size_t{1} << 30;
-
-Expected<std::string> read_whole_file(const std::string& path) {
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (file == nullptr) return make_error(path + ": cannot open: " + std::strerror(errno));
-  std::string bytes;
-  char buffer[1 << 16];
-  std::size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof buffer, file)) > 0) bytes.append(buffer, n);
-  const bool failed = std::ferror(file) != 0;
-  std::fclose(file);
-  if (failed) return make_error(path + ": read error");
-  return bytes;
-}
 
 bool is_pnm_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f'; }
 
@@ -174,7 +163,7 @@ bool png_encode(PngWriteState* state) {
 }  // namespace
 
 Expected<GrayImage> read_pgm(const std::string& path) {
-  Expected<std::string> file = read_whole_file(path);
+  Expected<std::string> file = read_file_bytes(path);
   if (!file) return file.error();
   const std::string& s = *file;
   if (s.size() < 2 || s[0] != 'P') return make_error(path + ": not a PGM file (no 'P' magic)");

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "platform/file_bytes.h"
+
 namespace adit {
 namespace {
 
@@ -20,19 +22,6 @@ constexpr std::size_t kMagicSize = 6;
 // numpy itself refuses headers above 10000 bytes unless told otherwise; a shape dict is
 // under 200 bytes, so anything much longer is a corrupt or hostile file.
 constexpr std::size_t kMaxHeaderBytes = 65535;
-
-Expected<std::string> read_whole_file(const std::string& path) {
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (file == nullptr) return make_error(path + ": cannot open: " + std::strerror(errno));
-  std::string bytes;
-  char buffer[1 << 16];
-  std::size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof buffer, file)) > 0) bytes.append(buffer, n);
-  const bool failed = std::ferror(file) != 0;
-  std::fclose(file);
-  if (failed) return make_error(path + ": read error");
-  return bytes;
-}
 
 // The header dict is a Python literal, e.g. {'descr': '<f4', 'fortran_order': False,
 // 'shape': (3, 4), }. This parser accepts exactly the three keys, in any order, with any
@@ -219,7 +208,7 @@ Status check_data_size(const std::string& path, const std::string& bytes, const 
 }
 
 Expected<NpyHeader> open_npy(const std::string& path, std::string* bytes) {
-  Expected<std::string> file = read_whole_file(path);
+  Expected<std::string> file = read_file_bytes(path);
   if (!file) return file.error();
   *bytes = std::move(*file);
   return parse_header(path, *bytes);
