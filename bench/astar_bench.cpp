@@ -18,6 +18,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "bench/cube_frame.h"
 #include "memory/path.h"
 #include "memory/voxel_frame.h"
 #include "stages/astar.h"
@@ -29,26 +30,14 @@ namespace {
 constexpr double kSideM = 5.0;
 
 std::vector<uint8_t> astar_tunnel_frame(int n, bool pillar) {
-  const double res = kSideM / n;
-  std::vector<uint8_t> occ(static_cast<std::size_t>(n) * static_cast<std::size_t>(n) *
-                           static_cast<std::size_t>(n));
-  std::size_t i = 0;
-  for (int iz = 0; iz < n; ++iz) {
-    for (int iy = 0; iy < n; ++iy) {
-      for (int ix = 0; ix < n; ++ix, ++i) {
-        // Frame coordinates relative to the centre (the vehicle).
-        const double x = (ix + 0.5) * res - kSideM / 2;
-        const double y = (iy + 0.5) * res - kSideM / 2;
-        const double z = (iz + 0.5) * res - kSideM / 2;
-        const bool in_height = z > -1.0 && z < 1.0;
-        const bool tunnel = y > -1.25 && y < 1.25;
-        const bool branch = x > 0.25 && x < 2.75 && y >= 1.25;
-        const bool in_pillar = pillar && x > 0.4 && x < 1.6 && y > -0.2 && y < 1.0;
-        occ[i] = in_height && (tunnel || branch) && !in_pillar ? 0 : 1;
-      }
-    }
-  }
-  return occ;
+  // Frame coordinates relative to the centre (the vehicle).
+  return adit::bench::cube_frame(n, kSideM, [pillar](double x, double y, double z) {
+    const bool in_height = z > -1.0 && z < 1.0;
+    const bool tunnel = y > -1.25 && y < 1.25;
+    const bool branch = x > 0.25 && x < 2.75 && y >= 1.25;
+    const bool in_pillar = pillar && x > 0.4 && x < 1.6 && y > -0.2 && y < 1.0;
+    return in_height && (tunnel || branch) && !in_pillar;
+  });
 }
 
 double percentile(std::vector<double> v, double p) {

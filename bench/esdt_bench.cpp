@@ -8,6 +8,7 @@
 #include <random>
 #include <vector>
 
+#include "bench/cube_frame.h"
 #include "stages/esdt.h"
 
 namespace {
@@ -19,24 +20,12 @@ constexpr double kFrameSizeM = 5.0;
 // Rock everywhere else, so most voxels are occupied, as in the mine world's frames.
 // Voxel centres never fall on a wall at 0.1 m or 0.05 m, so this matches the script exactly.
 std::vector<uint8_t> tunnel_frame(int n) {
-  const double res = kFrameSizeM / n;
-  std::vector<uint8_t> occ(static_cast<std::size_t>(n) * static_cast<std::size_t>(n) *
-                           static_cast<std::size_t>(n));
-  std::size_t i = 0;
-  for (int iz = 0; iz < n; ++iz) {
-    for (int iy = 0; iy < n; ++iy) {
-      for (int ix = 0; ix < n; ++ix, ++i) {
-        const double x = (ix + 0.5) * res - kFrameSizeM / 2;
-        const double y = (iy + 0.5) * res - kFrameSizeM / 2;
-        const double z = (iz + 0.5) * res - kFrameSizeM / 2;
-        const bool in_height = z > -0.8 && z < 1.2;
-        const bool tunnel = y > -1.0 && y < 1.4;
-        const bool branch = x > 0.4 && x < 2.4 && y > 0.2;
-        occ[i] = in_height && (tunnel || branch) ? 0 : 1;
-      }
-    }
-  }
-  return occ;
+  return adit::bench::cube_frame(n, kFrameSizeM, [](double x, double y, double z) {
+    const bool in_height = z > -0.8 && z < 1.2;
+    const bool tunnel = y > -1.0 && y < 1.4;
+    const bool branch = x > 0.4 && x < 2.4 && y > 0.2;
+    return in_height && (tunnel || branch);
+  });
 }
 
 std::vector<uint8_t> random_frame(int n, double occupied_fraction) {
