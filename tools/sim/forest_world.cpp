@@ -4,23 +4,11 @@
 #include <cmath>
 #include <string>
 
+#include "tools/sim/split_mix64.h"
+
 namespace adit::sim {
 
 namespace {
-class Rng {  // SplitMix64, as mine_world.cpp
- public:
-  explicit Rng(uint64_t seed) : state_(seed ^ 0x8CB92BA72F3D8DD7ULL) {}
-  double uniform(double lo, double hi) {
-    uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    z ^= z >> 31;
-    return lo + (hi - lo) * static_cast<double>(z >> 11) * (1.0 / 9007199254740992.0);
-  }
-
- private:
-  uint64_t state_;
-};
 constexpr double kFenceM = 0.3;        // rock fence thickness around the forest
 constexpr double kStartClearM = 2.0;   // no trunk within this of the start
 }  // namespace
@@ -58,7 +46,7 @@ Expected<ForestWorld> build_forest_world(const ForestWorldConfig& c) {
   // Dart throwing: keep a trunk when its surface is min_gap from every other trunk and
   // from the fence, and the start stays clear.
   const Eigen::Vector2d start(1.5, 0.5 * c.size_y_m);
-  Rng rng(c.seed);
+  SplitMix64 rng(c.seed ^ 0x8CB92BA72F3D8DD7ULL);
   const auto attempts = static_cast<int>(c.density_per_100m2 * c.size_x_m * c.size_y_m / 100.0);
   for (int a = 0; a < attempts * 4 && static_cast<int>(out.trunks_m.size()) < attempts; ++a) {
     const double d = rng.uniform(c.min_trunk_diameter_m, c.max_trunk_diameter_m);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <string>
 
+#include "tools/sim/split_mix64.h"
+
 namespace adit::sim {
 
 namespace {
@@ -14,25 +16,6 @@ constexpr double kBendThresholdRad = 20.0 * kDeg;
 constexpr double kMarginM = 2.0;     // rock kept around the layout's bounding box
 constexpr double kHeightQuantumM = 0.05;
 
-// SplitMix64: tiny, seedable, and identical on every standard library.
-class Rng {
- public:
-  explicit Rng(uint64_t seed) : state_(seed ^ 0x9E3779B97F4A7C15ULL) {}
-  uint64_t next() {
-    uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31);
-  }
-  double uniform(double lo, double hi) {
-    const double u = static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0);
-    return lo + (hi - lo) * u;
-  }
-  double sign() { return (next() & 1U) ? 1.0 : -1.0; }
-
- private:
-  uint64_t state_;
-};
 
 Eigen::Vector2d dir(double heading_rad) {
   return {std::cos(heading_rad), std::sin(heading_rad)};
@@ -57,7 +40,7 @@ struct Layout {
 
 class TunnelBuilder {
  public:
-  TunnelBuilder(Rng& rng, const MineWorldConfig& c) : rng_(rng), c_(c) {}
+  TunnelBuilder(SplitMix64& rng, const MineWorldConfig& c) : rng_(rng), c_(c) {}
   Tunnel start(Eigen::Vector2d p) const {
     Tunnel t;
     t.centreline_m.push_back(p);
@@ -75,7 +58,7 @@ class TunnelBuilder {
   double jitter() const { return rng_.uniform(-c_.jitter_m, c_.jitter_m); }
 
  private:
-  Rng& rng_;
+  SplitMix64& rng_;
   const MineWorldConfig& c_;
 };
 
@@ -85,7 +68,7 @@ void add_dead_end(Layout& l, const Tunnel& t) {
   l.features.dead_end_dirs.push_back((p.back() - p[p.size() - 2]).normalized());
 }
 
-Layout small_layout(Rng& rng, const MineWorldConfig& c) {
+Layout small_layout(SplitMix64& rng, const MineWorldConfig& c) {
   TunnelBuilder b(rng, c);
   Layout l;
   const Eigen::Vector2d j(45.0 + b.jitter(), 0.3 * b.jitter());
@@ -106,7 +89,7 @@ Layout small_layout(Rng& rng, const MineWorldConfig& c) {
   return l;
 }
 
-Layout subt_layout(Rng& rng, const MineWorldConfig& c) {
+Layout subt_layout(SplitMix64& rng, const MineWorldConfig& c) {
   TunnelBuilder b(rng, c);
   Layout l;
   // Main spine: meandering segments, turning back towards +x when the heading drifts.
@@ -320,7 +303,7 @@ Status validate(const MineWorldConfig& c) {
 
 Expected<MineWorld> build_mine_world(const MineWorldConfig& config) {
   if (Status s = validate(config); !s) return s.error();
-  Rng rng(config.seed * 2654435761ULL + static_cast<uint64_t>(config.kind));
+  SplitMix64 rng((config.seed * 2654435761ULL + static_cast<uint64_t>(config.kind)) ^ 0x9E3779B97F4A7C15ULL);
   Layout layout = config.kind == MineKind::kSmall ? small_layout(rng, config)
                                                   : subt_layout(rng, config);
   double total = 0.0;

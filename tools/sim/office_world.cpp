@@ -4,24 +4,12 @@
 #include <cmath>
 #include <string>
 
+#include "tools/sim/split_mix64.h"
+
 namespace adit::sim {
 
 namespace {
 
-class Rng {  // SplitMix64, as mine_world.cpp: the same numbers on every platform
- public:
-  explicit Rng(uint64_t seed) : state_(seed ^ 0xD1B54A32D192ED03ULL) {}
-  double uniform(double lo, double hi) {
-    uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    z ^= z >> 31;
-    return lo + (hi - lo) * static_cast<double>(z >> 11) * (1.0 / 9007199254740992.0);
-  }
-
- private:
-  uint64_t state_;
-};
 
 // Frees the axis-aligned box [x0, x1) x [y0, y1) (metres) by cell centre.
 void free_box(World& w, double x0, double y0, double x1, double y1, float h) {
@@ -62,7 +50,7 @@ Expected<World> build_office_world(const OfficeWorldConfig& c) {
   if (!world) return world.error();
   World& w = *world;
   const auto h = static_cast<float>(c.height_m);
-  Rng rng(c.seed);
+  SplitMix64 rng(c.seed ^ 0xD1B54A32D192ED03ULL);
   free_box(w, 0.0, -half_corridor, c.length_m, half_corridor, h);
   for (int side = -1; side <= 1; side += 2) {
     const double y_near = half_corridor + t;           // inner face of the room, from axis
