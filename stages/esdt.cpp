@@ -51,6 +51,11 @@ constexpr std::size_t kMaxVoxels = std::size_t{1} << 30;
 // Columns per block. Wide blocks make the copy-in read whole rows (nx ints, contiguous in
 // one page, which the hardware prefetcher follows) instead of one cache line per page.
 constexpr int kBlock = 128;
+// Work units of the split form (prepare/run_chunk): about 1/25 of a 100^3 frame each, so
+// two threads finish within one chunk of each other.
+constexpr int32_t kSlicesPerChunk = 4;
+constexpr int32_t kRowsPerChunk = 4;
+constexpr uint32_t kMaxWorkers = 8;
 
 template <class T>
 std::unique_ptr<T[]> allocate(std::size_t n) {
@@ -58,10 +63,8 @@ std::unique_ptr<T[]> allocate(std::size_t n) {
   return std::unique_ptr<T[]>(new (std::nothrow) T[n == 0 ? 1 : n]());
 }
 
-}  // namespace
-
-struct EsdtStage::Scratch {
-  std::unique_ptr<int32_t[]> h;        // signed squared distances, max_shape voxels
+// Per worker: the buffers of one thread's line passes.
+struct LineScratch {
   std::unique_ptr<int32_t[]> columns;  // kBlock columns of the longest axis, contiguous
   std::unique_ptr<float[]> metres;     // the same block converted to metres (last pass)
   std::unique_ptr<int32_t[]> window;   // one column: the window shortcut's result
@@ -70,6 +73,13 @@ struct EsdtStage::Scratch {
   std::unique_ptr<int32_t[]> v;
   std::unique_ptr<int32_t[]> g;
   std::unique_ptr<int32_t[]> t;
+};
+
+}  // namespace
+
+struct EsdtStage::Scratch {
+  std::unique_ptr<int32_t[]> h;          // signed squared distances, max_shape voxels
+  std::unique_ptr<LineScratch[]> lines;  // one per worker
 };
 
 namespace {
@@ -398,57 +408,94 @@ Expected<EsdtStage> EsdtStage::create(const EsdtConfig& config) {
                       std::to_string(kMaxAxis) + " voxels per axis and " +
                       std::to_string(kMaxVoxels) + " voxels in all)");
   }
+  if (config.workers < 1 || config.workers > kMaxWorkers) {
+    return make_error("esdt: workers = " + std::to_string(config.workers) + ": must be in 1.." +
+                      std::to_string(kMaxWorkers));
+  }
   auto scratch = std::make_unique<Scratch>();
   const std::size_t axis = static_cast<std::size_t>(m.longest_axis());
   scratch->h = allocate<int32_t>(m.voxels());
+  scratch->lines = std::make_unique<LineScratch[]>(config.workers);
+  bool ok = scratch->h != nullptr;
   const std::size_t block = axis * static_cast<std::size_t>(std::min(kBlock, m.nx));
-  scratch->columns = allocate<int32_t>(block);
-  scratch->metres = allocate<float>(block);
-  scratch->window = allocate<int32_t>(axis);
-  scratch->v = allocate<int32_t>(axis + 3);
-  scratch->g = allocate<int32_t>(axis + 3);
-  scratch->t = allocate<int32_t>(axis + 3);
-  if (!scratch->h || !scratch->columns || !scratch->metres || !scratch->window || !scratch->v || !scratch->g || !scratch->t) {
+  for (uint32_t w = 0; w < config.workers; ++w) {
+    LineScratch& l = scratch->lines[w];
+    l.columns = allocate<int32_t>(block);
+    l.metres = allocate<float>(block);
+    l.window = allocate<int32_t>(axis);
+    l.v = allocate<int32_t>(axis + 3);
+    l.g = allocate<int32_t>(axis + 3);
+    l.t = allocate<int32_t>(axis + 3);
+    ok = ok && l.columns && l.metres && l.window && l.v && l.g && l.t;
+  }
+  if (!ok) {
     return make_error("esdt: cannot allocate scratch for max_shape " + shape_text);
   }
   return EsdtStage(config, std::move(scratch));
 }
 
-EsdtStatus EsdtStage::step(GridView<const uint8_t> occupied, double resolution_m,
-                           GridView<float> esdf_m) noexcept {
+EsdtStatus EsdtStage::prepare(GridView<const uint8_t> occupied, double resolution_m,
+                              GridView<float> esdf_m) noexcept {
+  frame_ = Frame{};
   const GridShape sh = occupied.shape;
   if (sh != esdf_m.shape) return EsdtStatus::kShapeMismatch;
   if (sh.empty() || !sh.fits_in(config_.max_shape)) return EsdtStatus::kShapeTooLarge;
   if (!std::isfinite(resolution_m) || resolution_m <= 0.0) return EsdtStatus::kBadResolution;
-  const float res = static_cast<float>(resolution_m);
-  Scratch& s = *scratch_;
-  int32_t* const h = s.h.get();
+  frame_.occupied = occupied;
+  frame_.esdf_m = esdf_m;
+  frame_.resolution_m = static_cast<float>(resolution_m);
+  frame_.chunks[0] = (sh.nz + kSlicesPerChunk - 1) / kSlicesPerChunk;
+  frame_.chunks[1] = sh.nz > 1 ? (sh.ny + kRowsPerChunk - 1) / kRowsPerChunk : 0;
+  return EsdtStatus::kOk;
+}
+
+int EsdtStage::chunks(int phase) const noexcept {
+  return phase >= 0 && phase < kPhases ? frame_.chunks[phase] : 0;
+}
+
+void EsdtStage::run_chunk(int phase, int chunk, uint32_t worker) noexcept {
+  if (chunk < 0 || chunk >= chunks(phase) || worker >= config_.workers) return;
+  const GridShape sh = frame_.occupied.shape;
+  const float res = frame_.resolution_m;
+  LineScratch& l = scratch_->lines[worker];
+  int32_t* const h = scratch_->h.get();
   const std::size_t nx = static_cast<std::size_t>(sh.nx);
   const std::size_t slice = nx * static_cast<std::size_t>(sh.ny);
-
-  const Envelope env{s.v.get(), s.g.get(), s.t.get()};
-  int32_t* const cols = s.columns.get();
-  float* const metres = s.metres.get();
-  int32_t* const window = s.window.get();
+  const Envelope env{l.v.get(), l.g.get(), l.t.get()};
   const bool do_y = sh.ny > 1;
   const bool do_z = sh.nz > 1;
-  // x then y one slice at a time, so the y pass finds the slice still in cache.
-  for (std::size_t z = 0; z < static_cast<std::size_t>(sh.nz); ++z) {
-    int32_t* const hz = h + z * slice;
-    const bool uniform =
-        pass_x(occupied.data + z * slice, hz, sh.nx, static_cast<std::size_t>(sh.ny));
-    if (do_y && !uniform) {
-      pass_axis(hz, sh.nx, 1, slice, sh.ny, nx, cols, window, metres, env,
-                do_z ? nullptr : esdf_m.data + z * slice, res);
-    } else if (do_y && !do_z) {
-      to_metres(hz, esdf_m.data + z * slice, slice, res);
+  if (phase == 0) {
+    // x then y one slice at a time, so the y pass finds the slice still in cache.
+    const int32_t z0 = chunk * kSlicesPerChunk;
+    const int32_t z1 = std::min(sh.nz, z0 + kSlicesPerChunk);
+    for (std::size_t z = static_cast<std::size_t>(z0); z < static_cast<std::size_t>(z1); ++z) {
+      int32_t* const hz = h + z * slice;
+      float* const out = do_z ? nullptr : frame_.esdf_m.data + z * slice;
+      const bool uniform =
+          pass_x(frame_.occupied.data + z * slice, hz, sh.nx, static_cast<std::size_t>(sh.ny));
+      if (do_y && !uniform) {
+        pass_axis(hz, sh.nx, 1, slice, sh.ny, nx, l.columns.get(), l.window.get(),
+                  l.metres.get(), env, out, res);
+      } else if (out != nullptr) {
+        to_metres(hz, out, slice, res);
+      }
     }
+  } else {
+    // z pass over the y rows of this chunk: columns along z, kBlock x at a time.
+    const int32_t y0 = chunk * kRowsPerChunk;
+    const int32_t y1 = std::min(sh.ny, y0 + kRowsPerChunk);
+    const std::size_t offset = static_cast<std::size_t>(y0) * nx;
+    pass_axis(h + offset, sh.nx, y1 - y0, nx, sh.nz, slice, l.columns.get(), l.window.get(),
+              l.metres.get(), env, frame_.esdf_m.data + offset, res);
   }
-  if (do_z) {
-    pass_axis(h, sh.nx, sh.ny, nx, sh.nz, slice, cols, window, metres, env, esdf_m.data, res);
-  }
-  if (!do_y && !do_z) {
-    to_metres(h, esdf_m.data, sh.voxels(), res);
+}
+
+EsdtStatus EsdtStage::step(GridView<const uint8_t> occupied, double resolution_m,
+                           GridView<float> esdf_m) noexcept {
+  const EsdtStatus status = prepare(occupied, resolution_m, esdf_m);
+  if (status != EsdtStatus::kOk) return status;
+  for (int phase = 0; phase < kPhases; ++phase) {
+    for (int c = 0; c < chunks(phase); ++c) run_chunk(phase, c, 0);
   }
   return EsdtStatus::kOk;
 }

@@ -15,6 +15,7 @@ namespace adit {
 
 struct EsdtConfig {
   GridShape max_shape{50, 50, 50};  // the largest grid step() accepts; scratch is sized from it
+  uint32_t workers = 1;             // threads that may share one frame (run_chunk); 1..8
 };
 
 enum class EsdtStatus : uint8_t {
@@ -35,6 +36,20 @@ class EsdtStage {
   EsdtStatus step(GridView<const uint8_t> occupied, double resolution_m,
                   GridView<float> esdf_m) noexcept;
 
+  // The same transform split into independent chunks, so that several threads can share
+  // one frame (runtime/fork_join.h): prepare() checks the input as step() does and keeps
+  // the views; then every chunk of phase 0 runs, then every chunk of phase 1, each chunk
+  // once, by any thread passing its own worker index (< config().workers; two threads
+  // never use the same index at once). Chunks of one phase may run concurrently; phase 1
+  // must not start before all of phase 0 has finished. The result is step()'s, bit for
+  // bit. Phase 0 chunks are groups of z slices (x and y passes), phase 1 chunks groups of
+  // y rows (z pass, metres out). After a failed prepare() there are no chunks.
+  static constexpr int kPhases = 2;
+  EsdtStatus prepare(GridView<const uint8_t> occupied, double resolution_m,
+                     GridView<float> esdf_m) noexcept;
+  int chunks(int phase) const noexcept;
+  void run_chunk(int phase, int chunk, uint32_t worker) noexcept;
+
   const EsdtConfig& config() const noexcept { return config_; }
 
   EsdtStage(EsdtStage&&) noexcept;
@@ -43,9 +58,16 @@ class EsdtStage {
 
  private:
   struct Scratch;
+  struct Frame {  // the frame prepare() accepted
+    GridView<const uint8_t> occupied{};
+    GridView<float> esdf_m{};
+    float resolution_m = 1.0f;
+    int chunks[kPhases] = {0, 0};
+  };
   EsdtStage(const EsdtConfig& config, std::unique_ptr<Scratch> scratch);
   EsdtConfig config_;
   std::unique_ptr<Scratch> scratch_;
+  Frame frame_{};
 };
 
 }  // namespace adit

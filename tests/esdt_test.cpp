@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <vector>
@@ -175,6 +176,84 @@ TEST(Esdt, SmallerFrameAfterLargerOne) {
   expect_matches(stage, random_case(rng, {20, 20, 20}, 0.2), "large");
   expect_matches(stage, random_case(rng, {5, 9, 4}, 0.4), "small");
   expect_matches(stage, random_case(rng, {20, 20, 1}, 0.1), "2D");
+}
+
+// The split form (prepare + run_chunk, as the executor's ForkJoin runs it): chunks of one
+// phase in any order and on any worker give step()'s result bit for bit, and the brute
+// force's. Chunks here run in reverse order, alternating between the two workers.
+void run_split(EsdtStage& stage, const Case& c, std::vector<float>& out) {
+  out.assign(c.occ.size(), 12345.0f);
+  ASSERT_EQ(stage.prepare(GridView<const uint8_t>{c.occ.data(), c.shape}, c.res,
+                          GridView<float>{out.data(), c.shape}),
+            EsdtStatus::kOk);
+  uint32_t worker = 0;
+  for (int phase = 0; phase < EsdtStage::kPhases; ++phase) {
+    for (int k = stage.chunks(phase) - 1; k >= 0; --k) {
+      stage.run_chunk(phase, k, worker);
+      worker = 1 - worker;
+    }
+  }
+}
+
+TEST(Esdt, SplitFormMatchesStepAndBruteForce) {
+  std::mt19937 rng(77);
+  EsdtConfig config;
+  config.max_shape = {23, 21, 19};
+  config.workers = 2;
+  auto created = EsdtStage::create(config);
+  ASSERT_TRUE(created) << created.error().message;
+  EsdtStage& stage = *created;
+  const GridShape shapes[] = {{23, 21, 19}, {7, 13, 9}, {23, 21, 1}, {1, 21, 19}, {23, 1, 19},
+                              {5, 1, 1}, {1, 1, 19}};
+  for (const GridShape& sh : shapes) {
+    for (double density : {0.05, 0.3, 0.8}) {
+      const Case c = random_case(rng, sh, density);
+      std::vector<float> split;
+      run_split(stage, c, split);
+      std::vector<float> whole(c.occ.size());
+      ASSERT_EQ(stage.step(GridView<const uint8_t>{c.occ.data(), c.shape}, c.res,
+                           GridView<float>{whole.data(), c.shape}),
+                EsdtStatus::kOk);
+      const std::vector<float> want = brute_force(c.occ, c.shape, c.res);
+      for (std::size_t i = 0; i < want.size(); ++i) {
+        ASSERT_EQ(std::memcmp(&split[i], &whole[i], sizeof(float)), 0)
+            << "voxel " << i << " shape " << sh.nx << "x" << sh.ny << "x" << sh.nz;
+        if (std::isinf(want[i])) {
+          ASSERT_EQ(split[i], want[i]) << "voxel " << i;
+        } else {
+          ASSERT_NEAR(split[i], want[i], 1e-5f * std::fabs(want[i])) << "voxel " << i;
+        }
+      }
+    }
+  }
+}
+
+TEST(Esdt, SplitFormRejectsBadInputWithNoChunks) {
+  EsdtStage stage = make_stage({8, 8, 8});
+  std::vector<uint8_t> occ(8 * 8 * 8, 0);
+  std::vector<float> out(occ.size());
+  EXPECT_EQ(stage.prepare({occ.data(), {8, 8, 8}}, 0.0, {out.data(), {8, 8, 8}}),
+            EsdtStatus::kBadResolution);
+  EXPECT_EQ(stage.chunks(0), 0);
+  EXPECT_EQ(stage.chunks(1), 0);
+  EXPECT_EQ(stage.prepare({occ.data(), {9, 8, 8}}, 0.1, {out.data(), {9, 8, 8}}),
+            EsdtStatus::kShapeTooLarge);
+  EXPECT_EQ(stage.chunks(0), 0);
+  stage.run_chunk(0, 0, 0);  // no chunk: does nothing
+  EXPECT_EQ(stage.prepare({occ.data(), {8, 8, 8}}, 0.1, {out.data(), {8, 8, 8}}), EsdtStatus::kOk);
+  EXPECT_GT(stage.chunks(0), 0);
+  EXPECT_GT(stage.chunks(1), 0);
+}
+
+TEST(Esdt, CreateRejectsBadWorkerCount) {
+  for (uint32_t w : {0u, 9u, 1000u}) {
+    EsdtConfig config;
+    config.workers = w;
+    auto stage = EsdtStage::create(config);
+    ASSERT_FALSE(stage) << w;
+    EXPECT_NE(stage.error().message.find("workers = " + std::to_string(w)), std::string::npos)
+        << stage.error().message;
+  }
 }
 
 TEST(Esdt, EmptyGridIsPlusInfinity) {
