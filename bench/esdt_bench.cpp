@@ -1,5 +1,8 @@
-// Signed EDT step() on tunnel-like local frames (BM_Esdt/N, N^3 voxels over a 5 m cube) and
-// on random 30%-occupied grids (BM_EsdtRandom/N). tools/scripts/esdt_vs_scipy.py builds
+// Signed EDT step() on tunnel-like local frames (BM_Esdt/N, N^3 voxels over a 5 m cube), on
+// random 30%-occupied grids (BM_EsdtRandom/N), and on the frames `adit run --scripted`
+// feeds the pipeline (BM_EsdtScripted/N: 64 frames along the small mine's route, thresholded,
+// cycled; each iteration a different frame, as in the ring), alone and shared with a
+// helper thread (BM_EsdtScriptedSplit/N, real time). tools/scripts/esdt_vs_scipy.py builds
 // the same tunnel frame; keep the two in step.
 #include <benchmark/benchmark.h>
 
@@ -9,7 +12,11 @@
 #include <vector>
 
 #include "bench/cube_frame.h"
+#include "memory/grid.h"
+#include "runtime/fork_join.h"
 #include "stages/esdt.h"
+#include "stages/threshold.h"
+#include "tools/sim/scripted_source.h"
 
 namespace {
 
@@ -71,7 +78,118 @@ void BM_EsdtRandom(benchmark::State& state) {
   run(state, random_frame(n, 0.3), n);
 }
 
+// The scripted source's frames (the mine's ground truth cut around the centreline),
+// thresholded as the pipeline does. Input and output move with the frame, so the caches
+// hold what they would between two releases (nothing of the next frame's input).
+struct ScriptedFrames {
+  static constexpr int kFrames = 64;
+  adit::GridShape shape{};
+  double resolution_m = 0.1;
+  std::vector<uint8_t> occ;
+  std::vector<float> esdf;
+  adit::GridView<const uint8_t> in(std::size_t f) const {
+    return {occ.data() + shape.voxels() * f, shape};
+  }
+  adit::GridView<float> out(std::size_t f) { return {esdf.data() + shape.voxels() * f, shape}; }
+};
+
+bool scripted_frames(int n, ScriptedFrames& frames) {
+  adit::sim::ScriptedSourceConfig sc;
+  sc.resolution_m = kFrameSizeM / n;
+  auto source = adit::sim::ScriptedSource::create(sc);
+  auto threshold = adit::ThresholdStage::create(adit::ThresholdConfig{});
+  if (!source || !threshold || source->frame_shape() != adit::GridShape{n, n, n}) return false;
+  frames.shape = source->frame_shape();
+  frames.resolution_m = sc.resolution_m;
+  const std::size_t voxels = frames.shape.voxels();
+  frames.occ.resize(voxels * ScriptedFrames::kFrames);
+  frames.esdf.resize(voxels * ScriptedFrames::kFrames);
+  std::vector<uint8_t> occupancy(voxels);
+  adit::VoxelFrame frame;
+  adit::LaserScan scan;
+  adit::Pose pose;
+  for (int f = 0; f < ScriptedFrames::kFrames; ++f) {
+    const double t = source->duration_s() * (f + 0.5) / ScriptedFrames::kFrames;
+    source->next(t, {occupancy.data(), frames.shape}, frame, scan, pose);
+    threshold->step({occupancy.data(), frames.shape},
+                    {frames.occ.data() + voxels * static_cast<std::size_t>(f), frames.shape});
+  }
+  return true;
+}
+
+void BM_EsdtScripted(benchmark::State& state) {
+  ScriptedFrames frames;
+  if (!scripted_frames(static_cast<int>(state.range(0)), frames)) {
+    state.SkipWithError("scripted source set-up failed");
+    return;
+  }
+  adit::EsdtConfig config;
+  config.max_shape = frames.shape;
+  auto stage = adit::EsdtStage::create(config);
+  if (!stage) {
+    state.SkipWithError(stage.error().message.c_str());
+    return;
+  }
+  std::size_t f = 0;
+  for (auto _ : state) {
+    const auto status = stage->step(frames.in(f), frames.resolution_m, frames.out(f));
+    benchmark::DoNotOptimize(status);
+    benchmark::ClobberMemory();
+    f = (f + 1) % ScriptedFrames::kFrames;
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(frames.shape.voxels()));
+}
+
+// The same frames shared with a helper thread as the executor does (runtime/fork_join.h).
+// Unpinned and normal priority here, so on a busy machine the helper may take few chunks:
+// helper_share says which fraction it took.
+class EsdtChunks final : public adit::ChunkedTask {
+ public:
+  explicit EsdtChunks(adit::EsdtStage& stage) : stage_(&stage) {}
+  int phases() const noexcept override { return adit::EsdtStage::kPhases; }
+  int chunks(int phase) const noexcept override { return stage_->chunks(phase); }
+  void run_chunk(int phase, int chunk, uint32_t participant) noexcept override {
+    stage_->run_chunk(phase, chunk, participant);
+  }
+
+ private:
+  adit::EsdtStage* stage_;
+};
+
+void BM_EsdtScriptedSplit(benchmark::State& state) {
+  ScriptedFrames frames;
+  if (!scripted_frames(static_cast<int>(state.range(0)), frames)) {
+    state.SkipWithError("scripted source set-up failed");
+    return;
+  }
+  adit::EsdtConfig config;
+  config.max_shape = frames.shape;
+  config.workers = adit::ForkJoin::kParticipants;
+  auto stage = adit::EsdtStage::create(config);
+  adit::ForkJoin fork_join;
+  if (!stage || !fork_join.start({"esdt-bench-help", -1, adit::rt::SchedPolicy::kOther, 0})) {
+    state.SkipWithError("set-up failed");
+    return;
+  }
+  EsdtChunks task(*stage);
+  std::size_t f = 0;
+  uint64_t chunks = 0;
+  for (auto _ : state) {
+    const auto status = stage->prepare(frames.in(f), frames.resolution_m, frames.out(f));
+    fork_join.run(task);
+    chunks += static_cast<uint64_t>(stage->chunks(0) + stage->chunks(1));
+    benchmark::DoNotOptimize(status);
+    benchmark::ClobberMemory();
+    f = (f + 1) % ScriptedFrames::kFrames;
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(frames.shape.voxels()));
+  state.counters["helper_share"] =
+      static_cast<double>(fork_join.helper_chunks()) / static_cast<double>(chunks == 0 ? 1 : chunks);
+}
+
 }  // namespace
 
+BENCHMARK(BM_EsdtScripted)->Arg(50)->Arg(100)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_EsdtScriptedSplit)->Arg(50)->Arg(100)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_Esdt)->Arg(50)->Arg(100)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_EsdtRandom)->Arg(50)->Arg(100)->Unit(benchmark::kMicrosecond);

@@ -13,6 +13,7 @@
 #include "platform/rt/clock.h"
 #include "platform/rt/memory_lock.h"
 #include "platform/rt/rt_thread.h"
+#include "runtime/fork_join.h"
 #include "runtime/latency_histogram.h"
 #include "runtime/pipeline_counters.h"
 #include "runtime/plan_frame.h"
@@ -36,13 +37,27 @@ struct alignas(kCacheLine) Counter {
   uint64_t get() const noexcept { return value.load(std::memory_order_relaxed); }
 };
 
+// The ESDT's split form as a ForkJoin task: its phases and chunks, participant = worker.
+class EsdtChunks final : public ChunkedTask {
+ public:
+  explicit EsdtChunks(EsdtStage& stage) noexcept : stage_(&stage) {}
+  int phases() const noexcept override { return EsdtStage::kPhases; }
+  int chunks(int phase) const noexcept override { return stage_->chunks(phase); }
+  void run_chunk(int phase, int chunk, uint32_t participant) noexcept override {
+    stage_->run_chunk(phase, chunk, participant);
+  }
+
+ private:
+  EsdtStage* stage_;
+};
+
 }  // namespace
 
 struct Executor::Impl {
   Impl(const PipelineConfig& c, FrameSource& src, TelemetrySink* snk, ThresholdStage th,
        EsdtStage es, EndpointStage ep, AstarStage as)
       : config(c), source(src), sink(snk), threshold(std::move(th)), esdt(std::move(es)),
-        endpoint(std::move(ep)), astar(std::move(as)),
+        endpoint(std::move(ep)), astar(std::move(as)), esdt_chunks(esdt),
         ring(c.slots, kStages,
              [&c](std::size_t) { return FrameSlot(c.max_shape(), c.path_capacity()); }),
         plans(c.plan_queue_capacity) {
@@ -76,6 +91,8 @@ struct Executor::Impl {
   EsdtStage esdt;
   EndpointStage endpoint;
   AstarStage astar;
+  EsdtChunks esdt_chunks;  // refers to esdt (a member above: same lifetime)
+  ForkJoin esdt_split;     // the ESDT helper thread, when threads.esdt_helper_enabled
   FrameRing<FrameSlot> ring;
   std::array<std::unique_ptr<SpscQueue<TelemetryEvent>>, kRtThreads> events;
   SpscQueue<PlanEvent> plans;
@@ -184,7 +201,9 @@ void Executor::Impl::run_stage(StageId stage, FrameSlot& slot) noexcept {
     }
     case StageId::kEsdt: {
       if (slot.bad()) break;
-      const EsdtStatus r = esdt.step(slot.occupied.view(), slot.frame.resolution_m, slot.esdf_m.view());
+      // prepare + every chunk, shared with the helper thread when it runs (else all here).
+      const EsdtStatus r = esdt.prepare(slot.occupied.view(), slot.frame.resolution_m, slot.esdf_m.view());
+      if (r == EsdtStatus::kOk) esdt_split.run(esdt_chunks);
       slot.stage_status[index_of(stage)] = static_cast<uint8_t>(r);
       if (r != EsdtStatus::kOk) slot.mark_bad(BadReason::kEsdt);
       break;
@@ -373,6 +392,7 @@ Expected<std::unique_ptr<Executor>> Executor::create(const PipelineConfig& confi
   PipelineConfig c = config;
   c.esdt.max_shape = c.max_shape();
   c.astar.max_shape = c.max_shape();
+  c.esdt.workers = ForkJoin::kParticipants;  // one scratch set for the helper thread too
   auto threshold = ThresholdStage::create(c.threshold);
   if (!threshold) return threshold.error();
   auto esdt = EsdtStage::create(c.esdt);
@@ -405,6 +425,10 @@ Status Executor::start(uint64_t max_frames) {
   // Telemetry first so that nothing queued is ever without a reader; then the stages
   // downstream-first, so every stage is waiting before its upstream can publish.
   Status s = m.telemetry_thread.start(t.telemetry, [&m] { m.telemetry_loop(); });
+  if (s && t.esdt_helper_enabled) {
+    const rt::ThreadConfig helper{"adit-esdt-help", t.esdt_helper_cpu, t.esdt.policy, t.esdt.priority};
+    s = m.esdt_split.start(helper);
+  }
   const std::array<std::pair<StageId, const rt::ThreadConfig*>, kStages> stages{{
       {StageId::kAstar, &t.astar},
       {StageId::kEndpoint, &t.endpoint},
@@ -440,6 +464,9 @@ void Executor::join() {
   if (!m.started || m.joined) return;
   m.release_thread.join();
   for (auto& th : m.stage_threads) th.join();
+  const bool helper = m.esdt_split.started();
+  m.esdt_split.stop_and_join();  // after the ESDT thread: no run() is in progress
+  if (helper) m.heap_allocs.fetch_add(m.esdt_split.helper_heap_allocs(), std::memory_order_relaxed);
   m.telemetry_thread.join();
   m.joined = true;
 }

@@ -61,6 +61,10 @@ Status PipelineConfig::validate() const {
                                     &threads.endpoint, &threads.astar, &threads.telemetry}) {
     if (Status s = rt::validate(*t); !s) return make_error("threads: " + s.error().message);
   }
+  if (threads.esdt_helper_cpu < -1) {
+    return make_error("threads.esdt_helper_cpu = " + std::to_string(threads.esdt_helper_cpu) +
+                      ": must be >= -1 (-1: unpinned)");
+  }
   if (telemetry_queue_capacity < 1) {
     return make_error("telemetry_queue_capacity = 0: must be >= 1");
   }

@@ -33,6 +33,11 @@ struct PipelineThreads {
   rt::ThreadConfig endpoint{"adit-endpoint", 1, rt::SchedPolicy::kFifo, 70};
   rt::ThreadConfig astar{"adit-astar", 1, rt::SchedPolicy::kFifo, 70};
   rt::ThreadConfig telemetry{"adit-telemetry", 0, rt::SchedPolicy::kOther, 0};
+  // A second ESDT thread ("adit-esdt-help", runtime/fork_join.h) that takes a share of each
+  // frame's EDT line passes on the other core, which is otherwise idle between frames. It
+  // runs with the policy and priority of `esdt`, pinned to esdt_helper_cpu (-1: unpinned).
+  bool esdt_helper_enabled = true;
+  int esdt_helper_cpu = 0;
 };
 
 struct PipelineConfig {

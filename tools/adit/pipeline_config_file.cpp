@@ -37,6 +37,9 @@ void bind_pipeline_config(ConfigBinder& b, PipelineConfig& c, PolicyNames& polic
     b.add_string(prefix + "policy", &policies.names[i], {"FIFO", "OTHER"});
     b.add(prefix + "priority", &t->priority, 0, 99);
   }
+  // The ESDT helper thread takes the policy and priority of threads.esdt.
+  b.add_bool("threads.esdt_helper.enabled", &c.threads.esdt_helper_enabled);
+  b.add("threads.esdt_helper.cpu", &c.threads.esdt_helper_cpu, -1, 1023);
 
   b.add("threshold.occupied_above", &c.threshold.occupied_above, 0, 100);
   b.add_bool("threshold.unknown_is_occupied", &c.threshold.unknown_is_occupied);
