@@ -1,4 +1,5 @@
 // ForkJoin (stress; label "concurrency", so the tsan preset runs it): every chunk runs
+// exactly once per run, phases in order, on the owner and the
 // helper thread; a stopped or never-started ForkJoin runs everything on the caller.
 #include <gtest/gtest.h>
 
