@@ -203,9 +203,11 @@ void Executor::Impl::run_stage(StageId stage, FrameSlot& slot) noexcept {
       if (slot.bad()) break;
       // prepare + every chunk, shared with the helper thread when it runs (else all here).
       const EsdtStatus r = esdt.prepare(slot.occupied.view(), slot.frame.resolution_m, slot.esdf_m.view());
-      if (r == EsdtStatus::kOk) esdt_split.run(esdt_chunks);
+      // run() refuses only a task of more than ForkJoin::kMaxChunks chunks, which a frame of
+      // at most 1024 voxels per edge never has; the ESDF would be unwritten, so bad then.
+      const bool ran = r != EsdtStatus::kOk || esdt_split.run(esdt_chunks);
       slot.stage_status[index_of(stage)] = static_cast<uint8_t>(r);
-      if (r != EsdtStatus::kOk) slot.mark_bad(BadReason::kEsdt);
+      if (r != EsdtStatus::kOk || !ran) slot.mark_bad(BadReason::kEsdt);
       break;
     }
     case StageId::kEndpoint: {
