@@ -202,15 +202,74 @@ TEST(SimMapper, ExportAndFrameCutExtrudeTheMap) {
     for (int32_t j = 0; j < 50; ++j)
       for (int32_t i = 0; i < 50; ++i) {
         const Eigen::Vector3d ctr = f.center_of({i, j, k});
-        const uint8_t want = (ctr.z() >= 0.3 && ctr.z() < 1.5)
-                                 ? mapper->value(mapper->cell_x(ctr.x()), mapper->cell_y(ctr.y()))
-                                 : 100;
+        // The voxel's footprint (0.1 m) covers the 2 x 2 map cells (0.05 m) centred at
+        // +-0.025 m from its centre: the highest known value of them, unknown if none is.
+        int best = -1;
+        for (double dy : {-0.025, 0.025})
+          for (double dx : {-0.025, 0.025}) {
+            const uint8_t v = mapper->value(mapper->cell_x(ctr.x() + dx), mapper->cell_y(ctr.y() + dy));
+            if (v != kMapUnknown) best = std::max(best, int{v});
+          }
+        const uint8_t in_band = best < 0 ? kMapUnknown : static_cast<uint8_t>(best);
+        const uint8_t want = (ctr.z() >= 0.3 && ctr.z() < 1.5) ? in_band : 100;
         ASSERT_EQ(frame_grid.at({i, j, k}), want) << i << " " << j << " " << k;
         unknown += want == kMapUnknown;
       }
   EXPECT_GT(unknown, 0U);  // outside the room / behind the scanner
   EXPECT_EQ(frame_grid.at(f.voxel_of(p.position_m)), 49);
   EXPECT_FALSE(mapper->cut({std::nan(""), 0, 0}, frame_grid.view(), f));
+}
+
+// A wall one map cell thick on either parity of the map lattice stays a wall in a frame
+// twice as coarse (sampling only the cell under each voxel centre would drop one of them).
+TEST(SimMapper, FrameCutKeepsOneCellWallsOfEitherParity) {
+  for (int32_t wall_x : {60, 61}) {
+    OccupancyMapConfig c = map_config();
+    c.band_floor_m = 0.0;
+    c.band_ceiling_m = 5.0;
+    auto mapper = OccupancyMapper::create(c);
+    ASSERT_TRUE(mapper);
+    // One beam per row straight along +x from x = 1 m: free up to the wall, hit on it.
+    LaserScan scan;
+    scan.angle_min_rad = 0.0F;
+    scan.angle_increment_rad = 0.0F;
+    scan.count = 1;
+    for (int32_t row = 20; row < 100; ++row) {
+      Pose p;
+      p.position_m = {1.0, c.origin_m.y() + (row + 0.5) * c.resolution_m, 1.0};
+      const double wall_m = c.origin_m.x() + wall_x * c.resolution_m;
+      scan.ranges_m[0] = static_cast<float>(wall_m + 0.5 * c.resolution_m - 1.0);
+      for (int rep = 0; rep < 5; ++rep) mapper->integrate(scan, p);
+    }
+    Grid<uint8_t> frame_grid(mapper->frame_shape());
+    VoxelFrame f;
+    const Eigen::Vector3d at(c.origin_m.x() + wall_x * c.resolution_m, 3.0, 1.0);
+    ASSERT_TRUE(mapper->cut(at, frame_grid.view(), f));
+    const Index3 v = f.voxel_of({at.x() + 0.5 * c.resolution_m, at.y(), at.z()});
+    EXPECT_GT(frame_grid.at(v), 70) << "wall at map column " << wall_x;
+  }
+}
+
+TEST(SimMapper, ValueIsTheRoundedPercentOfTheProbability) {
+  auto mapper = OccupancyMapper::create(map_config());
+  ASSERT_TRUE(mapper);
+  LaserScan scan;
+  scan.angle_min_rad = 0.0F;
+  scan.angle_increment_rad = 0.0F;
+  scan.count = 1;
+  scan.ranges_m[0] = 2.0F;
+  Pose p;
+  p.position_m = {1.0, 3.0, 1.0};
+  // Every number of hits and misses the clamp allows, on cells along the beam.
+  for (int n = 0; n < 40; ++n) {
+    mapper->integrate(scan, p);
+    for (int32_t x = 0; x < 120; ++x) {
+      const int32_t y = mapper->cell_y(3.0);
+      const double pr = mapper->probability(x, y);
+      const uint8_t want = pr < 0.0 ? kMapUnknown : static_cast<uint8_t>(std::lround(100.0 * pr));
+      ASSERT_EQ(mapper->value(x, y), want) << "cell " << x << " after " << n << " scans";
+    }
+  }
 }
 
 TEST(SimMapper, CreateRejectsBadConfig) {

@@ -64,6 +64,22 @@ Expected<OccupancyMapper> OccupancyMapper::create(const OccupancyMapConfig& c) {
   m.stamp_.assign(cells, 0);
   m.n_ = static_cast<int32_t>(std::round(q));
   m.filler_ = detail::ColumnFiller(m.n_);
+  m.value_thresholds_.resize(100);
+  for (int v = 1; v <= 100; ++v) m.value_thresholds_[static_cast<std::size_t>(v - 1)] = logit((v - 0.5) / 100.0);
+  // Frame voxel i covers [i res, (i + 1) res) from the frame origin, which lies on a map
+  // cell corner: the cells whose centres fall inside it (at least the one under its centre).
+  const auto n = static_cast<std::size_t>(m.n_);
+  m.footprint_lo_.resize(n);
+  m.footprint_hi_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double x0 = static_cast<double>(i) * c.frame_resolution_m / c.resolution_m;
+    const double x1 = static_cast<double>(i + 1) * c.frame_resolution_m / c.resolution_m;
+    auto lo = static_cast<int32_t>(std::ceil(x0 - 0.5 - 1e-9));
+    auto hi = static_cast<int32_t>(std::ceil(x1 - 0.5 - 1e-9)) - 1;
+    if (hi < lo) lo = hi = static_cast<int32_t>(std::floor(0.5 * (x0 + x1)));
+    m.footprint_lo_[i] = lo;
+    m.footprint_hi_[i] = hi;
+  }
   return m;
 }
 
@@ -155,9 +171,12 @@ double OccupancyMapper::probability(int32_t ix, int32_t iy) const noexcept {
 }
 
 uint8_t OccupancyMapper::value(int32_t ix, int32_t iy) const noexcept {
-  const double p = probability(ix, iy);
-  if (p < 0.0) return kMapUnknown;
-  return static_cast<uint8_t>(std::lround(100.0 * p));
+  if (!contains(ix, iy)) return kMapUnknown;
+  const float l = logodds_[linear(ix, iy)];
+  if (std::isnan(l)) return kMapUnknown;
+  const auto above = std::upper_bound(value_thresholds_.begin(), value_thresholds_.end(),
+                                      static_cast<double>(l));
+  return static_cast<uint8_t>(above - value_thresholds_.begin());
 }
 
 bool OccupancyMapper::export_grid(GridView<uint8_t> out) const noexcept {
@@ -193,14 +212,24 @@ bool OccupancyMapper::cut(const Eigen::Vector3d& position_m, GridView<uint8_t> o
       hi = static_cast<int16_t>(k + 1);
     }
   }
+  // The frame's first map cell (the origin is on a cell corner; +0.5 guards rounding).
+  const int32_t cx0 = cell_x(frame.origin_m.x() + 0.5 * config_.resolution_m) ;
+  const int32_t cy0 = cell_y(frame.origin_m.y() + 0.5 * config_.resolution_m);
   for (int32_t j = 0; j < n_; ++j) {
-    const int32_t iy = cell_y(frame.origin_m.y() + res * (j + 0.5));
+    const auto jj = static_cast<std::size_t>(j);
     for (int32_t i = 0; i < n_; ++i) {
-      const int32_t ix = cell_x(frame.origin_m.x() + res * (i + 0.5));
+      const auto ii = static_cast<std::size_t>(i);
+      int32_t best = -1;  // highest known value, -1 = all unknown
+      for (int32_t iy = cy0 + footprint_lo_[jj]; iy <= cy0 + footprint_hi_[jj]; ++iy) {
+        for (int32_t ix = cx0 + footprint_lo_[ii]; ix <= cx0 + footprint_hi_[ii]; ++ix) {
+          const uint8_t v = value(ix, iy);
+          if (v != kMapUnknown) best = std::max(best, static_cast<int32_t>(v));
+        }
+      }
       const auto c = static_cast<std::size_t>(j * n_ + i);
       filler_.lo()[c] = lo;
       filler_.hi()[c] = hi;
-      filler_.inside()[c] = value(ix, iy);
+      filler_.inside()[c] = best < 0 ? kMapUnknown : static_cast<uint8_t>(best);
     }
   }
   filler_.fill(100, out.data);

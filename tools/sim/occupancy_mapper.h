@@ -64,8 +64,10 @@ class OccupancyMapper {
   bool export_grid(GridView<uint8_t> out) const noexcept;
   // The local frame around position_m: shape (n, n, n), n = frame_size / frame_resolution,
   // origin snapped on the map lattice (x, y) and on multiples of the resolution (z). A
-  // voxel inside the band takes the value of the map cell under its centre (unknown 255,
-  // outside the map 255); outside the band 100. False on shape mismatch or bad position.
+  // voxel inside the band takes the highest known value of the map cells its footprint
+  // covers (a voxel coarser than the map must not step over a one-cell wall), 255 when
+  // all of them are unknown or outside the map; outside the band 100. False on shape
+  // mismatch or bad position.
   bool cut(const Eigen::Vector3d& position_m, GridView<uint8_t> out, VoxelFrame& frame) noexcept;
 
   GridShape map_shape() const noexcept { return GridShape{config_.nx, config_.ny, 1}; }
@@ -94,6 +96,13 @@ class OccupancyMapper {
   float max_logodds_ = 0.0F;
   std::vector<float> logodds_;     // NaN = unknown
   std::vector<uint16_t> stamp_;    // scan stamp of the last update (one update per scan)
+  // value_thresholds_[v - 1] = logit((v - 0.5) / 100): a known cell's value is the number
+  // of thresholds at or below its log-odds, i.e. round(100 p) without an exp per lookup.
+  std::vector<double> value_thresholds_;
+  // Per frame column / row: the map cells [lo, hi] its footprint covers, offsets from the
+  // first cell of the frame (the frame origin is snapped on the map lattice).
+  std::vector<int32_t> footprint_lo_;
+  std::vector<int32_t> footprint_hi_;
   uint16_t scan_stamp_ = 0;
   int32_t n_ = 0;
   detail::ColumnFiller filler_;
