@@ -28,6 +28,9 @@ Expected<Vehicle> Vehicle::create(const VehicleConfig& c, const Pose& start) {
   if (!ok(c.max_accel_mps2)) return bad("max_accel_mps2", c.max_accel_mps2);
   if (!ok(c.max_yaw_rate_radps)) return bad("max_yaw_rate_radps", c.max_yaw_rate_radps);
   if (!ok(c.lookahead_m)) return bad("lookahead_m", c.lookahead_m);
+  if (!ok(c.corner_deviation_m)) return bad("corner_deviation_m", c.corner_deviation_m);
+  if (!ok(c.corner_preview_m) || c.corner_preview_m > 50.0)
+    return bad("corner_preview_m (<= 50)", c.corner_preview_m);
   if (c.max_path_points == 0) return make_error("vehicle: max_path_points must be > 0");
   if (!start.position_m.allFinite() || !std::isfinite(start.yaw_rad))
     return make_error("vehicle: start pose is not finite");
@@ -55,8 +58,10 @@ bool Vehicle::set_path(const PathView& path, const VoxelFrame& frame) noexcept {
   return n == path.count;
 }
 
-Eigen::Vector3d Vehicle::pursuit_target(double* remaining_m) const noexcept {
+Eigen::Vector3d Vehicle::pursuit_target(double* remaining_m,
+                                        double* corner_speed_mps) const noexcept {
   const Eigen::Vector3d& p = state_.position_m;
+  *corner_speed_mps = config_.max_speed_mps;
   if (path_count_ == 1) {
     *remaining_m = (path_[0] - p).norm();
     return path_[0];
@@ -94,6 +99,47 @@ Eigen::Vector3d Vehicle::pursuit_target(double* remaining_m) const noexcept {
     }
   }
   *remaining_m = remaining + std::sqrt(best);
+
+  // Bends ahead: the path sampled every kSample metres from q, its direction at each
+  // sample (over +-kSample) against the direction the vehicle flies now.
+  constexpr double kSample = 0.25;
+  constexpr int kMaxSamples = 201;  // corner_preview_m <= 50 m
+  Eigen::Vector3d pts[kMaxSamples];
+  int n = 0;
+  pts[n++] = q;
+  {
+    double to_next = kSample;
+    Eigen::Vector3d from = q;
+    const int want = std::min(kMaxSamples, static_cast<int>(config_.corner_preview_m / kSample) + 2);
+    for (std::size_t i = seg; i + 1 < path_count_ && n < want;) {
+      const double len = (path_[i + 1] - from).norm();
+      if (len >= to_next && len > 0.0) {
+        from = from + (to_next / len) * (path_[i + 1] - from);
+        pts[n++] = from;
+        to_next = kSample;
+      } else {
+        to_next -= len;
+        from = path_[++i];
+      }
+    }
+  }
+  Eigen::Vector3d heading = state_.velocity_mps;
+  if (heading.norm() < 0.3 && n >= 3) heading = pts[2] - pts[0];
+  if (heading.norm() > 1e-6 && n >= 3) {
+    heading.normalize();
+    const double a = config_.max_accel_mps2;
+    double limit2 = config_.max_speed_mps * config_.max_speed_mps;
+    for (int k = 1; k + 1 < n; ++k) {
+      const Eigen::Vector3d h = pts[k + 1] - pts[k - 1];
+      const double hn = h.norm();
+      if (hn < 1e-6) continue;
+      const double bend = 1.0 - std::clamp(h.dot(heading) / hn, -1.0, 1.0);  // 1 - cos
+      if (bend < 1e-6) continue;
+      const double corner2 = a * config_.corner_deviation_m / bend;
+      limit2 = std::min(limit2, corner2 + 2.0 * a * kSample * (k - 1));
+    }
+    *corner_speed_mps = std::sqrt(limit2);
+  }
   return target;
 }
 
@@ -102,12 +148,13 @@ void Vehicle::step(double dt) noexcept {
   Eigen::Vector3d desired = Eigen::Vector3d::Zero();
   if (path_count_ > 0) {
     double remaining = 0.0;
-    const Eigen::Vector3d target = pursuit_target(&remaining);
+    double corner_speed = config_.max_speed_mps;
+    const Eigen::Vector3d target = pursuit_target(&remaining, &corner_speed);
     const Eigen::Vector3d to = target - state_.position_m;
     const double dist = to.norm();
     if (dist > 1e-6) {
-      const double speed = std::min(config_.max_speed_mps,
-                                    std::sqrt(2.0 * config_.max_accel_mps2 * remaining));
+      const double speed = std::min({config_.max_speed_mps, corner_speed,
+                                     std::sqrt(2.0 * config_.max_accel_mps2 * remaining)});
       desired = (speed / dist) * to;
     }
   }

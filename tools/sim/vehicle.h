@@ -2,7 +2,8 @@
 // Vehicle: the simulated 350 mm quadrotor of the closed loop (issue 5), a point mass with
 // limited speed and acceleration that follows the latest plan by pure pursuit: it aims at
 // the point `lookahead_m` further along the path than its nearest point, at max speed,
-// braking so that it can stop at the path's end (v <= sqrt(2 a d)); yaw turns towards the
+// braking so that it can stop at the path's end (v <= sqrt(2 a d)) and slowing for the
+// bends ahead (see corner_deviation_m); yaw turns towards the
 // direction of motion at a limited rate. Collisions are judged against the ground truth:
 // see collides(). Thread-safety: one thread. set_path() and step() are noexcept and
 // allocation-free (the path buffer is sized in create()).
@@ -25,6 +26,12 @@ struct VehicleConfig {
   double max_accel_mps2 = 2.0;
   double max_yaw_rate_radps = 2.0;
   double lookahead_m = 0.6;         // pure-pursuit look-ahead along the path
+  // Corners: a turn of angle theta flown at speed v swings out by about
+  // v^2 (1 - cos theta) / a; the speed is limited so that this stays under
+  // corner_deviation_m at every bend of the path within corner_preview_m (braking
+  // distance included), so that the vehicle does not cut a door jamb or a tunnel wall.
+  double corner_deviation_m = 0.1;
+  double corner_preview_m = 3.0;
   uint32_t max_path_points = 4096;  // path buffer capacity
 };
 
@@ -60,7 +67,7 @@ class Vehicle {
 
  private:
   explicit Vehicle(const VehicleConfig& c) : config_(c) {}
-  Eigen::Vector3d pursuit_target(double* remaining_m) const noexcept;
+  Eigen::Vector3d pursuit_target(double* remaining_m, double* corner_speed_mps) const noexcept;
 
   VehicleConfig config_;
   VehicleState state_;
