@@ -65,7 +65,17 @@ Expected<Explorer> Explorer::create(const ExplorerConfig& c) {
   if (c.frontier_every < 1) return field_error("frontier_every", c.frontier_every, "must be >= 1");
   if (c.min_frontier_cells < 1) return field_error("min_frontier_cells", c.min_frontier_cells, "must be >= 1");
   if (c.max_path_points < 2) return field_error("max_path_points", c.max_path_points, "must be >= 2");
+  if (!(std::isfinite(c.route_ahead_m) && c.route_ahead_m > 0.0))
+    return field_error("route_ahead_m", c.route_ahead_m, "must be finite and > 0");
+  if (c.route_refresh_every < 1) return field_error("route_refresh_every", c.route_refresh_every, "must be >= 1");
   Explorer e(c);
+  if (c.frontier.map_size_x_m > 0.0) {
+    FrontierSearchConfig fc = c.frontier;
+    fc.max_path_points = std::min(fc.max_path_points, c.max_path_points);
+    Expected<FrontierSearch> f = FrontierSearch::create(fc);
+    if (!f) return make_error("explorer.frontier: " + f.error().message);
+    e.frontier_.emplace(std::move(*f));
+  }
   e.crumbs_.resize(c.max_breadcrumbs);
   e.junctions_.resize(c.max_junctions);
   e.path_.resize(c.max_path_points);
@@ -257,9 +267,38 @@ bool Explorer::revisiting(const Eigen::Vector2d& p) const noexcept {
   return false;
 }
 
+bool Explorer::start_route(const ExplorerInput& in, bool home) noexcept {
+  route_count_ = 0;
+  route_next_ = 0;
+  const Eigen::Vector2d p = in.pose.position_m.head<2>();
+  const FrontierResult r =
+      home ? frontier_->search_goal(in.map.context, in.map.value_at, p, crumbs_[0].head<2>())
+           : frontier_->search_frontier(in.map.context, in.map.value_at, p);
+  if (r.status != FrontierStatus::kFound || r.path_count == 0) return false;
+  const double z = home ? crumbs_[0].z() : in.pose.position_m.z();
+  const uint32_t n = std::min(r.path_count, static_cast<uint32_t>(path_.size()));
+  for (uint32_t i = 0; i < n; ++i) {
+    path_[i] = Eigen::Vector3d(frontier_->path()[i].x(), frontier_->path()[i].y(), z);
+  }
+  route_count_ = n;
+  route_unknown_dir_ = r.unknown_dir;
+  return true;
+}
+
 void Explorer::start_return(const ExplorerInput& in) noexcept {
   committed_ = false;
   target_junction_ = -1;
+  if (frontier_ && in.map.valid()) {
+    if (start_route(in, false)) {
+      mode_ = ExplorerMode::kReturn;
+    } else {
+      mode_ = ExplorerMode::kHome;
+      target_crumb_ = 0;
+      start_route(in, true);  // else (route_count_ 0) the breadcrumbs lead home
+    }
+    route_tick_ = 0;
+    return;
+  }
   uint32_t best_crumb = 0;
   for (uint32_t i = 0; i < junction_count_; ++i) {
     ExplorerJunction& j = junctions_[i];
@@ -293,6 +332,65 @@ uint32_t Explorer::fill_path() noexcept {
     path_[n++] = crumbs_[i];
   }
   return n;
+}
+
+void Explorer::follow_route(const ExplorerInput& in, ExplorerDecision& d) noexcept {
+  const double t = in.time_s;
+  const Eigen::Vector2d p = in.pose.position_m.head<2>();
+  // Progress: the nearest of the next few route points, then past every one reached.
+  uint32_t best = route_next_;
+  double best_d2 = 1e300;
+  for (uint32_t i = route_next_; i < std::min(route_count_, route_next_ + 8); ++i) {
+    const double d2 = (path_[i].head<2>() - p).squaredNorm();
+    if (d2 < best_d2) {
+      best_d2 = d2;
+      best = i;
+    }
+  }
+  route_next_ = best;
+  const double arrive2 = config_.arrive_m * config_.arrive_m;
+  while (route_next_ + 1 < route_count_ && (path_[route_next_].head<2>() - p).squaredNorm() < arrive2) {
+    ++route_next_;
+  }
+  const Eigen::Vector2d target = path_[route_count_ - 1].head<2>();
+  const bool arrived = route_next_ + 1 == route_count_ && (target - p).squaredNorm() < arrive2;
+  if ((p - anchor_m_).norm() > config_.no_progress_m) {
+    anchor_m_ = p;
+    anchor_time_s_ = t;
+  }
+  if (arrived && mode_ == ExplorerMode::kHome) {
+    mode_ = ExplorerMode::kDone;
+    route_count_ = 0;
+  } else if (arrived) {
+    // At the frontier: on into the unknown, and never back to this one.
+    frontier_->give_up(target);
+    route_count_ = 0;
+    mode_ = ExplorerMode::kExplore;
+    committed_ = true;
+    commit_until_s_ = t + config_.commit_time_s;
+    commit_goal_m_ = target + config_.branch_goal_m * route_unknown_dir_;
+    reset_timers(t, p);
+  } else if (t - anchor_time_s_ > config_.no_progress_time_s) {
+    // Not getting there: another frontier (this one is given up), or home; stuck on the
+    // way home, the breadcrumbs.
+    ++dead_ends_;
+    d.dead_end = true;
+    if (mode_ == ExplorerMode::kReturn) {
+      frontier_->give_up(target);
+      start_return(in);
+    } else {
+      route_count_ = 0;
+      target_crumb_ = 0;
+    }
+    reset_timers(t, p);
+  } else if (mode_ == ExplorerMode::kReturn && (++route_tick_ % config_.route_refresh_every) == 0) {
+    // The scans may have explored the target meanwhile, or shown a nearer frontier.
+    if (!start_route(in, false)) {
+      mode_ = ExplorerMode::kHome;
+      target_crumb_ = 0;
+      start_route(in, true);
+    }
+  }
 }
 
 ExplorerDecision Explorer::step(const ExplorerInput& in) noexcept {
@@ -377,7 +475,11 @@ ExplorerDecision Explorer::step(const ExplorerInput& in) noexcept {
     }
   }
 
-  if (mode_ == ExplorerMode::kReturn || mode_ == ExplorerMode::kHome) {
+  const bool on_route = (mode_ == ExplorerMode::kReturn || mode_ == ExplorerMode::kHome) &&
+                        route_count_ > 0;
+  if (on_route) {
+    follow_route(in, d);
+  } else if (mode_ == ExplorerMode::kReturn || mode_ == ExplorerMode::kHome) {
     // The trail is a stack: what is flown back is given up. The oldest crumb within
     // arrive_m cuts everything after it, so a loop in the trail is skipped.
     bool popped = false;
@@ -439,6 +541,25 @@ ExplorerDecision Explorer::step(const ExplorerInput& in) noexcept {
     path_[0] = crumbs_[0];
     d.path_m = path_.data();
     d.path_count = 1;
+  } else if (route_count_ > 0) {
+    // RETURN/HOME on the search's route: plan to the route route_ahead_m on (A* keeps the
+    // clearance), the route itself is the fallback path when planning fails.
+    d.path_m = path_.data() + route_next_;
+    d.path_count = route_count_ - route_next_;
+    Eigen::Vector2d from = p;
+    double left = config_.route_ahead_m;
+    d.goal_m = path_[route_count_ - 1].head<2>();
+    for (uint32_t i = route_next_; i < route_count_; ++i) {
+      const Eigen::Vector2d to = path_[i].head<2>();
+      const double len = (to - from).norm();
+      if (len >= left) {
+        d.goal_m = from + (left / len) * (to - from);
+        break;
+      }
+      left -= len;
+      from = to;
+    }
+    d.goal_override = true;
   } else {
     // RETURN/HOME: plan to the trail a few metres ahead (A* keeps the clearance the
     // pursuit needs); the trail itself is the fallback path when planning fails.

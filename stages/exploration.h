@@ -14,10 +14,16 @@
 // more than dead_end_time_s; or, with a map, no frontier (unknown next to known free) in
 // the half disc ahead for no_frontier_time_s; or flying over its own old trail for
 // revisit_m (a loop closed); or no progress (< no_progress_m in no_progress_time_s).
-// RETURN: a direct path back along the breadcrumbs to the last junction with an
-//   unexplored branch; there a goal override branch_goal_m out along that branch, held
-//   until reached or commit_time_s, then EXPLORE again.
-// HOME: no junction left with an unexplored branch: breadcrumbs back to the start.
+// RETURN: with a map and config.frontier set (the closed loop), a FrontierSearch through
+//   the known free space of the vehicle's own map to the nearest frontier (in a tunnel
+//   network: back the way it came to the nearest branch nobody has looked into), re-run
+//   every route_refresh_every steps so that a frontier seen meanwhile is not flown to
+//   for nothing; at the frontier a goal override branch_goal_m on into the unknown, held
+//   until reached or commit_time_s, then EXPLORE again. A frontier reached, or not
+//   approached for no_progress_time_s, is given up (never chosen again).
+//   Without: a direct path back along the breadcrumbs to the last junction with an
+//   unexplored branch, and there the goal override along that branch.
+// HOME: nothing left to explore: the search's path to the start (else the breadcrumbs).
 // DONE: at home; the direct path is the home point (hover).
 // Oscillation: the end-point jumping by more than flip_distance_m more than max_flips
 // times within flip_window_s is broken by committing to the current end-point (a goal
@@ -26,6 +32,7 @@
 // Thread-safety: one thread. step() is noexcept and allocation-free; create() allocates
 // the trail, the junction table and the path scratch.
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -35,6 +42,7 @@
 #include "memory/pose.h"
 #include "stages/astar.h"
 #include "stages/endpoint.h"
+#include "stages/frontier_search.h"
 
 namespace adit {
 
@@ -66,6 +74,11 @@ struct ExplorerConfig {
   uint32_t frontier_every = 5;           // steps between frontier searches
   double revisit_m = 15.0;               // flown over old trail this far: a loop closed
   uint32_t max_path_points = 1024;       // direct path scratch (512 m at 0.5 m)
+  // The frontier search over the map (used when frontier.map_size_x_m > 0 and the input
+  // carries a map); its max_path_points is capped at max_path_points.
+  FrontierSearchConfig frontier{};
+  uint32_t route_refresh_every = 10;     // steps between searches while returning
+  double route_ahead_m = 3.0;            // goal override this far along the route
 };
 
 enum class ExplorerMode : uint8_t { kExplore, kReturn, kHome, kDone };
@@ -132,6 +145,8 @@ class Explorer {
   const Eigen::Vector3d& breadcrumb(uint32_t i) const noexcept { return crumbs_[i]; }
   uint32_t dead_ends() const noexcept { return dead_ends_; }
   uint32_t oscillations_broken() const noexcept { return oscillations_; }
+  uint32_t frontiers_given_up() const noexcept { return frontier_ ? frontier_->given_up_count() : 0; }
+  bool uses_frontier_search() const noexcept { return frontier_.has_value(); }
   bool has_home() const noexcept { return crumb_count_ > 0; }
   Eigen::Vector3d home_m() const noexcept { return crumb_count_ > 0 ? crumbs_[0] : Eigen::Vector3d::Zero(); }
   const ExplorerConfig& config() const noexcept { return config_; }
@@ -149,6 +164,8 @@ class Explorer {
   void start_return(const ExplorerInput& in) noexcept;
   void reset_timers(double t, const Eigen::Vector2d& p) noexcept;
   uint32_t fill_path() noexcept;
+  bool start_route(const ExplorerInput& in, bool home) noexcept;
+  void follow_route(const ExplorerInput& in, ExplorerDecision& d) noexcept;
 
   ExplorerConfig config_;
   std::vector<Eigen::Vector3d> crumbs_;
@@ -177,6 +194,14 @@ class Explorer {
   Eigen::Vector2d previous_endpoint_m_ = Eigen::Vector2d::Zero();
   uint32_t dead_ends_ = 0;
   uint32_t oscillations_ = 0;
+
+  // The frontier search's route (RETURN/HOME with a map): path_[0, route_count_),
+  // flown from route_next_.
+  std::optional<FrontierSearch> frontier_;
+  uint32_t route_count_ = 0;
+  uint32_t route_next_ = 0;
+  Eigen::Vector2d route_unknown_dir_ = Eigen::Vector2d::UnitX();
+  uint32_t route_tick_ = 0;
 };
 
 }  // namespace adit

@@ -73,6 +73,12 @@ Expected<std::unique_ptr<ClosedLoopDriver>> ClosedLoopDriver::create(
   ec.samples = pipeline.endpoint.samples;
   ec.horizon_m = pipeline.endpoint.horizon_m;
   ec.max_range_m = pipeline.endpoint.max_range_m;
+  // The frontier search covers the vehicle's whole map (the sim sizes it from the world).
+  const sim::OccupancyMapConfig& mc = s->map().config();
+  ec.frontier.map_origin_m = mc.origin_m;
+  ec.frontier.map_size_x_m = mc.nx * mc.resolution_m;
+  ec.frontier.map_size_y_m = mc.ny * mc.resolution_m;
+  ec.frontier.map_resolution_m = mc.resolution_m;
   Expected<Explorer> e = Explorer::create(ec);
   if (!e) return e.error();
   std::unique_ptr<ClosedLoopDriver> d(new ClosedLoopDriver(std::move(*s), std::move(*e)));
@@ -83,6 +89,7 @@ Expected<std::unique_ptr<ClosedLoopDriver>> ClosedLoopDriver::create(
   d->trajectory_m_.resize(frames);
   d->endpoints_m_.resize(frames / 5 + 16);
   d->dead_ends_m_.resize(1024);
+  d->collisions_m_.resize(1024);
   d->start_m_ = d->sim_.vehicle().state().position_m;
   return d;
 }
@@ -108,7 +115,13 @@ bool ClosedLoopDriver::fill(FrameSlot& slot, double t_s) noexcept {
   }
   if (std::isfinite(t_s) && t_s > t_s_) {
     const auto steps = static_cast<int64_t>(std::llround((t_s - t_s_) / physics_dt_s_));
-    for (int64_t i = 0; i < steps; ++i) sim_.step(physics_dt_s_);
+    for (int64_t i = 0; i < steps; ++i) {
+      const uint64_t before = sim_.scores().collisions;
+      sim_.step(physics_dt_s_);
+      if (sim_.scores().collisions != before && collisions_count_ < collisions_m_.size()) {
+        collisions_m_[collisions_count_++] = sim_.vehicle().state().position_m.head<2>();
+      }
+    }
     t_s_ = t_s;
   }
   slot.goal_override = false;
@@ -199,6 +212,8 @@ Status ClosedLoopDriver::write_picture(const std::string& path) const {
                            endpoints_m_.begin() + static_cast<std::ptrdiff_t>(endpoints_count_));
   marks.dead_ends_m.assign(dead_ends_m_.begin(),
                            dead_ends_m_.begin() + static_cast<std::ptrdiff_t>(dead_ends_count_));
+  marks.collisions_m.assign(collisions_m_.begin(),
+                            collisions_m_.begin() + static_cast<std::ptrdiff_t>(collisions_count_));
   marks.start_m = start_m_.head<2>();
   return sim::write_map_picture(path, sim_.map(), marks);
 }

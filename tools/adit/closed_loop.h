@@ -106,9 +106,11 @@ class ClosedLoopDriver {
   std::vector<Eigen::Vector2d> trajectory_m_;
   std::vector<Eigen::Vector2d> endpoints_m_;
   std::vector<Eigen::Vector2d> dead_ends_m_;
+  std::vector<Eigen::Vector2d> collisions_m_;
   std::size_t trajectory_count_ = 0;
   std::size_t endpoints_count_ = 0;
   std::size_t dead_ends_count_ = 0;
+  std::size_t collisions_count_ = 0;
 };
 
 struct FastRunOptions {

@@ -106,6 +106,16 @@ Status write_map_picture(const std::string& path, const OccupancyMapper& map,
       c.dot(x + d, y - d, 1, 220, 20, 20);
     }
   }
+  for (const auto& p : marks.collisions_m) {
+    int32_t x, y;
+    to_px(p, &x, &y);
+    for (int32_t a = 0; a < 32; ++a) {
+      const double r = 6.0;
+      const double q = a * (2.0 * 3.14159265358979 / 32.0);
+      c.dot(x + static_cast<int32_t>(std::lround(r * std::cos(q))),
+            y + static_cast<int32_t>(std::lround(r * std::sin(q))), 1, 230, 0, 200);
+    }
+  }
   if (marks.start_m.allFinite()) {
     int32_t x, y;
     to_px(marks.start_m, &x, &y);

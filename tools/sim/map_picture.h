@@ -19,6 +19,7 @@ struct PictureMarks {
   std::vector<Eigen::Vector2d> trajectory_m;  // drawn as a blue polyline
   std::vector<Eigen::Vector2d> endpoints_m;   // green dots
   std::vector<Eigen::Vector2d> dead_ends_m;   // red crosses
+  std::vector<Eigen::Vector2d> collisions_m;  // magenta rings: where a contact began
   Eigen::Vector2d start_m = Eigen::Vector2d::Constant(std::nan(""));  // orange square if set
 };
 
