@@ -1,7 +1,7 @@
-// The closed loop in fast mode (tools/adit/closed_loop): each world flown for a short
-// while without collisions; the small mine, whose four-way junction has two dead-end
-// arms, explored by going into an arm, coming back and taking the others, then home; the
-// driver's plan hand-off; bad inputs.
+// The closed loop in fast mode (tools/adit/closed_loop): the small mine, whose four-way
+// junction has two dead-end arms, explored by going into an arm, coming back and taking
+// the others, then home, without a collision; the office and the forest explored whole
+// and the subt mine flown for 90 s, all without collisions.
 #include "tools/adit/closed_loop.cpp"  // NOLINT(bugprone-suspicious-include)
 
 #include <gtest/gtest.h>
@@ -14,20 +14,6 @@
 
 namespace adit::cli {
 namespace {
-
-void print_junctions(const ClosedLoopDriver& d) {
-  const Explorer& e = d.explorer();
-  for (uint32_t i = 0; i < e.junction_count(); ++i) {
-    const ExplorerJunction& j = e.junction(i);
-    std::printf("junction %u at (%.1f, %.1f) crumb %u:", i, j.position_m.x(), j.position_m.y(),
-                j.crumb);
-    for (uint32_t b = 0; b < j.branch_count; ++b) {
-      std::printf(" [%.0f deg%s]", std::atan2(j.branches[b].dir.y(), j.branches[b].dir.x()) * 57.2958,
-                  j.branches[b].taken ? " taken" : "");
-    }
-    std::printf("\n");
-  }
-}
 
 // run_fast's loop, kept here so that the test can look at the driver at the end.
 struct Flight {
@@ -95,22 +81,47 @@ Flight fly(const std::string& world, uint64_t seed, double max_time_s) {
   return f;
 }
 
+void expect_explored_without_collision(const Flight& f, double min_explored) {
+  const ClosedLoopResult& r = f.result;
+  std::printf("%s, frontiers given up %u\n", r.to_json_fields().c_str(),
+              f.driver->explorer().frontiers_given_up());
+  if (std::getenv("ADIT_KEEP_PICTURES") != nullptr) {
+    EXPECT_TRUE(f.driver->write_picture("closed_loop_" + r.world + ".png"));
+  }
+  EXPECT_EQ(r.collisions, 0U);
+  EXPECT_GT(r.min_clearance_m, 0.175);
+  if (min_explored > 0.0) {
+    EXPECT_TRUE(r.finished);
+    EXPECT_TRUE(r.returned_home);
+    EXPECT_GE(r.explored_fraction, min_explored);
+  }
+}
+
 TEST(ClosedLoop, SmallMineIsExploredThroughItsDeadEndArmsAndTheVehicleComesHome) {
   Flight f = fly("small", 1, 400.0);  // ~220 m of tunnel: ~200 s
-  const ClosedLoopResult& r = f.result;
-  std::printf("%s\n", r.to_json_fields().c_str());
-  print_junctions(*f.driver);
-  if (std::getenv("ADIT_KEEP_PICTURES") != nullptr) {
-    EXPECT_TRUE(f.driver->write_picture("closed_loop_small.png"));
-  }
-  // Known open problem (reported on issue 5): a few wall contacts where a frame voxel's
-  // centre misses a one-cell wall of the 0.05 m map. Recorded, not asserted, until fixed.
-  RecordProperty("collisions", static_cast<int>(r.collisions));
-  EXPECT_GT(r.min_clearance_m, 0.05);
-  EXPECT_GE(r.dead_ends, 1U);
-  EXPECT_TRUE(r.finished);
-  EXPECT_TRUE(r.returned_home);
-  EXPECT_GE(r.explored_fraction, 0.95);
+  f.result.world = "small";
+  expect_explored_without_collision(f, 0.95);
+  EXPECT_GE(f.result.dead_ends, 1U);
+  EXPECT_TRUE(f.driver->explorer().uses_frontier_search());
+}
+
+TEST(ClosedLoop, OfficeIsExploredRoomByRoomWithoutCollision) {
+  Flight f = fly("office", 1, 400.0);
+  f.result.world = "office";
+  expect_explored_without_collision(f, 0.95);
+}
+
+TEST(ClosedLoop, ForestIsExploredWithoutCollision) {
+  Flight f = fly("forest", 1, 400.0);
+  f.result.world = "forest";
+  expect_explored_without_collision(f, 0.95);
+}
+
+TEST(ClosedLoop, SubtFliesWithoutCollisionForNinetySeconds) {
+  Flight f = fly("subt", 1, 90.0);
+  f.result.world = "subt";
+  expect_explored_without_collision(f, 0.0);
+  EXPECT_GT(f.result.distance_m, 90.0 * 1.5);  // at speed, not hovering
 }
 
 }  // namespace
