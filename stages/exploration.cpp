@@ -406,12 +406,17 @@ ExplorerDecision Explorer::step(const ExplorerInput& in) noexcept {
     reset_timers(t, p);
   }
   update_taken(p);
+  // The trail grows wherever the vehicle flies except while it is being flown back, so
+  // that it stays a continuous way home (the fallback when the map search finds none).
+  const bool on_trail_back = (mode_ == ExplorerMode::kReturn || mode_ == ExplorerMode::kHome) &&
+                             route_count_ == 0;
+  if (!on_trail_back && mode_ != ExplorerMode::kDone &&
+      (crumbs_[crumb_count_ - 1].head<2>() - p).norm() >= config_.breadcrumb_spacing_m &&
+      crumb_count_ < config_.max_breadcrumbs) {
+    crumbs_[crumb_count_++] = in.pose.position_m;
+  }
 
   if (mode_ == ExplorerMode::kExplore) {
-    if ((crumbs_[crumb_count_ - 1].head<2>() - p).norm() >= config_.breadcrumb_spacing_m &&
-        crumb_count_ < config_.max_breadcrumbs) {
-      crumbs_[crumb_count_++] = in.pose.position_m;
-    }
     observe_openings(in);
     if (committed_ && (t >= commit_until_s_ || (commit_goal_m_ - p).norm() < config_.branch_visit_m)) {
       committed_ = false;
@@ -479,6 +484,9 @@ ExplorerDecision Explorer::step(const ExplorerInput& in) noexcept {
                         route_count_ > 0;
   if (on_route) {
     follow_route(in, d);
+  } else if (mode_ == ExplorerMode::kHome && frontier_ && in.map.valid() &&
+             (++route_tick_ % config_.route_refresh_every) == 0 && start_route(in, true)) {
+    // Home along the trail only until the map search finds the way again.
   } else if (mode_ == ExplorerMode::kReturn || mode_ == ExplorerMode::kHome) {
     // The trail is a stack: what is flown back is given up. The oldest crumb within
     // arrive_m cuts everything after it, so a loop in the trail is skipped.
@@ -541,6 +549,7 @@ ExplorerDecision Explorer::step(const ExplorerInput& in) noexcept {
     path_[0] = crumbs_[0];
     d.path_m = path_.data();
     d.path_count = 1;
+    d.path_is_trail = true;
   } else if (route_count_ > 0) {
     // RETURN/HOME on the search's route: plan to the route route_ahead_m on (A* keeps the
     // clearance), the route itself is the fallback path when planning fails.
@@ -565,6 +574,7 @@ ExplorerDecision Explorer::step(const ExplorerInput& in) noexcept {
     // pursuit needs); the trail itself is the fallback path when planning fails.
     d.path_m = path_.data();
     d.path_count = fill_path();
+    d.path_is_trail = true;
     const uint32_t ahead = static_cast<uint32_t>(std::ceil(3.0 / config_.breadcrumb_spacing_m));
     d.goal_override = true;
     d.goal_m = path_[std::min(ahead, d.path_count - 1)].head<2>();

@@ -111,6 +111,10 @@ struct ExplorerDecision {
   // RETURN/HOME/DONE: fly these world points directly (no planning); count 0 otherwise.
   const Eigen::Vector3d* path_m = nullptr;
   uint32_t path_count = 0;
+  // The path is the vehicle's own trail (or the hover point): flown before, so it may be
+  // flown without a plan. A map-search route is not: it may pass closer to walls than the
+  // planner allows, so without a usable plan the vehicle hovers instead.
+  bool path_is_trail = false;
   bool dead_end = false;               // a dead end was declared on this step
   bool oscillation = false;            // an oscillation was broken on this step
 };

@@ -103,11 +103,12 @@ bool ClosedLoopDriver::fill(FrameSlot& slot, double t_s) noexcept {
     plan_status_ = r.status;
     endpoint_ = r.endpoint;
     // A failed plan stops the vehicle: the previous path may run into space that was
-    // unknown (free to the planner) when it was planned and is rock now.
+    // unknown (free to the planner) when it was planned and is rock now. (Flying back
+    // along its own trail, the explorer's path takes over below.)
     if (explorer_.mode() != ExplorerMode::kDone) {
       if (r.count > 0) {
         sim_.set_path(r.points.get(), r.count);
-      } else if (explorer_.mode() == ExplorerMode::kExplore) {
+      } else {
         const Eigen::Vector3d here = sim_.vehicle().state().position_m;
         sim_.set_path(&here, 1);
       }
@@ -140,12 +141,12 @@ bool ClosedLoopDriver::fill(FrameSlot& slot, double t_s) noexcept {
   in.map.value_at = &map_value;
   in.map.resolution_m = sim_.map().config().resolution_m;
   const ExplorerDecision d = explorer_.step(in);
-  // The explorer's direct path: hovering when done, and the trail back while the planner
-  // has no path towards it.
+  // The explorer's direct path: hovering when done, and its own trail back while the
+  // planner has no path towards it (a map-search route is only flown through plans).
   const bool plan_usable = has_plan_ && (plan_status_ == AstarStatus::kFound ||
                                          plan_status_ == AstarStatus::kGoalMoved ||
                                          plan_status_ == AstarStatus::kPartial);
-  if (d.path_count > 0 && (d.mode == ExplorerMode::kDone || !plan_usable)) {
+  if (d.path_count > 0 && d.path_is_trail && (d.mode == ExplorerMode::kDone || !plan_usable)) {
     sim_.set_path(d.path_m, d.path_count);
   }
   if (d.goal_override) {
