@@ -63,6 +63,16 @@ Flight fly(const std::string& world, uint64_t seed, double max_time_s) {
                   f.driver->sim().vehicle().state().position_m.y(),
                   f.driver->sim().vehicle().state().position_m.z(), explorer_mode_name(f.driver->mode()));
     }
+    static const double trace_from = std::getenv("ADIT_DEBUG_FROM") ? std::atof(std::getenv("ADIT_DEBUG_FROM")) : 1e9;
+    static const double trace_to = std::getenv("ADIT_DEBUG_TO") ? std::atof(std::getenv("ADIT_DEBUG_TO")) : -1.0;
+    if (f.driver->time_s() >= trace_from && f.driver->time_s() <= trace_to) {
+      const auto& st = f.driver->sim().vehicle().state();
+      std::printf("    t %.1f at (%.2f, %.2f) v (%.2f, %.2f) %s plan %d len %u override %d (%.1f, %.1f) clearance %.2f\n",
+                  f.driver->time_s(), st.position_m.x(), st.position_m.y(), st.velocity_mps.x(),
+                  st.velocity_mps.y(), explorer_mode_name(f.driver->mode()), static_cast<int>(slot.astar.status),
+                  slot.path.count, slot.goal_override ? 1 : 0, slot.goal_override_m.x(), slot.goal_override_m.y(),
+                  f.driver->sim().vehicle().clearance(f.driver->sim().world()));
+    }
     if (debug && n % 100 == 0) {
       std::printf("  t %.0f at (%.1f, %.1f) v %.2f crumbs %u path %u\n", f.driver->time_s(),
                   slot.pose.position_m.x(), slot.pose.position_m.y(),
@@ -124,5 +134,21 @@ TEST(ClosedLoop, SubtFliesWithoutCollisionForNinetySeconds) {
   EXPECT_GT(f.result.distance_m, 90.0 * 1.5);  // at speed, not hovering
 }
 
+}  // namespace
+}  // namespace adit::cli
+
+namespace adit::cli {
+namespace {
+// A debugging aid, not run by ctest: ADIT_DEBUG_WORLD=subt ADIT_DEBUG_SEED=2
+// ADIT_EXPLORE_DEBUG=1 closed_loop_test --gtest_also_run_disabled_tests
+// --gtest_filter='*DISABLED_OneWorld' prints every mode change and collision.
+TEST(ClosedLoop, DISABLED_OneWorld) {
+  const char* world = std::getenv("ADIT_DEBUG_WORLD");
+  const char* seed = std::getenv("ADIT_DEBUG_SEED");
+  Flight f = fly(world != nullptr ? world : "subt", seed != nullptr ? std::strtoull(seed, nullptr, 10) : 1,
+                 900.0);
+  f.result.world = world != nullptr ? world : "subt";
+  expect_explored_without_collision(f, 0.95);
+}
 }  // namespace
 }  // namespace adit::cli
