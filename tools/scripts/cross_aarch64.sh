@@ -74,10 +74,12 @@ echo "cross_aarch64: configure + build took $((t1 - t0)) s"
 
 # --- Tests under qemu. The tests that start the adit program as a child reach it through
 # ADIT_BIN (the test preset's environment): a host shell script that runs it under qemu,
-# since this machine has no binfmt_misc registration for aarch64.
+# since this machine has no binfmt_misc registration for aarch64. LD_LIBRARY_PATH as in
+# the toolchain file's emulator: loader and libc.so.6 of one glibc build, or the first
+# thread start spins forever.
 cat > "${build}/adit-qemu" <<WRAP
 #!/bin/sh
-exec "${qemu}" -L /usr/${triple} "${build}/bin/adit" "\$@"
+exec "${qemu}" -L /usr/${triple} -E LD_LIBRARY_PATH=/usr/${triple}/lib "${build}/bin/adit" "\$@"
 WRAP
 chmod +x "${build}/adit-qemu"
 "${build}/adit-qemu" --help >/dev/null 2>&1 \
