@@ -108,7 +108,7 @@ void expect_explored_without_collision(const Flight& f, double min_explored) {
 }
 
 TEST(ClosedLoop, SmallMineIsExploredThroughItsDeadEndArmsAndTheVehicleComesHome) {
-  Flight f = fly("small", 1, 400.0);  // ~220 m of tunnel: ~200 s
+  Flight f = fly("small", 1, 400.0);  // 110 m of tunnel: ~90 s
   f.result.world = "small";
   expect_explored_without_collision(f, 0.95);
   EXPECT_GE(f.result.dead_ends, 1U);

@@ -180,8 +180,9 @@ TEST(SimMineWorld, SmallWorldHasJunctionDeadEndBendAndRoute) {
     ASSERT_TRUE(m) << m.error().message;
     SCOPED_TRACE(seed);
     check_mine(*m, c, 1);
-    EXPECT_GE(m->route_length_m, 120.0);
-    EXPECT_LE(m->route_length_m, 200.0);
+    EXPECT_NEAR(m->total_length_m, 110.0, 1e-6);
+    EXPECT_GE(m->route_length_m, 60.0);
+    EXPECT_LE(m->route_length_m, 100.0);
   }
 }
 

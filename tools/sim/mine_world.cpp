@@ -309,7 +309,7 @@ Expected<MineWorld> build_mine_world(const MineWorldConfig& config) {
   double total = 0.0;
   for (const Tunnel& t : layout.tunnels) total += polyline_length(t.centreline_m);
   const double target = config.total_length_m > 0.0 ? config.total_length_m
-                        : config.kind == MineKind::kSubt ? 800.0 : 0.0;
+                        : config.kind == MineKind::kSubt ? 800.0 : 110.0;
   if (target > 0.0) {
     scale_layout(layout, target / total);
     total = 0.0;

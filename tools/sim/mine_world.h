@@ -4,8 +4,9 @@
 // (1-3 m; floor at 0, ceiling = height). The same config and seed give the same world,
 // bit for bit, on every platform (the generator uses its own SplitMix64, not <random>).
 //
-//   kSmall (the default of `adit run`): a ~160 m main tunnel with two bends and a four-way
-//     junction whose two cross arms are dead-end branches (one of them bent); ~220 m total.
+//   kSmall (the default of `adit run`): a ~80 m main tunnel with two bends and a four-way
+//     junction whose two cross arms are dead-end branches (one of them bent); 110 m total,
+//     explored and flown home in about 90 s.
 //   kSubt: ~800 m: a meandering main tunnel with bends, three four-way junctions with
 //     dead-end arms, a fork with one branch blocked by a rock plug, and a room of pillars.
 // total_length_m scales the whole layout (0 = the kind's nominal length).
@@ -24,7 +25,7 @@ enum class MineKind : uint8_t { kSmall, kSubt };
 struct MineWorldConfig {
   uint64_t seed = 1;
   MineKind kind = MineKind::kSmall;
-  double total_length_m = 0.0;     // sum of all tunnel centrelines; 0 = nominal (220 / 800)
+  double total_length_m = 0.0;     // sum of all tunnel centrelines; 0 = nominal (110 / 800)
   double resolution_m = 0.05;      // ground-truth cell edge
   double min_width_m = 1.2;        // tunnel width range, per segment
   double max_width_m = 4.0;
