@@ -6,6 +6,13 @@ function(adit_set_warnings target)
   if(ADIT_WARNINGS_AS_ERRORS)
     target_compile_options(${target} PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Werror>)
   endif()
+  # No fused multiply-add unless the source asks for it: GCC contracts a*b+c into one FMA
+  # (one rounding instead of two) by default in C++ wherever the target has it (aarch64
+  # always, x86-64 only with -mfma), so the same code gave different floating-point
+  # results on the TX2 and the build machine (the closed loop explored 0.666 of the small
+  # mine under aarch64 and 1.0 on x86-64). Off, both compute bit for bit the same IEEE
+  # operations.
+  target_compile_options(${target} PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-ffp-contract=off>)
 endfunction()
 
 # adit_library(<name> SOURCES ... DEPS ...): a static library with alias adit::<name>,

@@ -2,11 +2,15 @@
 # executor test carry the label "concurrency": the tsan preset builds and runs only those. Everything links the non-DDS libraries;
 # DDS tests live in tests/dds/.
 # Label "host_only": tests that need the build machine itself (SCHED_FIFO and real-time
-# timing, RouDi, scipy, long soaks; alloc_free_test: its malloc hooks hang under
-# qemu-user at the first thread start); tools/scripts/cross_aarch64.sh runs the rest under
+# timing, RouDi, scipy, long soaks); tools/scripts/cross_aarch64.sh runs the rest under
 # qemu-user with `ctest -LE host_only`.
-set(adit_host_only_tests executor_test rt_thread_test esdt_scipy_test profile_soak_test
-    alloc_free_test)
+# Label "qemu_slow": unit tests that pass under qemu-user but take minutes there (qemu runs
+# them 10-20x slower than the build machine): the lock-free queue stress runs and the
+# closed-loop flights. The CI stage (test preset cross-aarch64-fast) leaves them out; a
+# plain tools/scripts/cross_aarch64.sh runs them. movingai_test's optimal-length sets
+# (minutes each under qemu) are left out by name there, its loader tests stay in.
+set(adit_host_only_tests executor_test rt_thread_test esdt_scipy_test profile_soak_test)
+set(adit_qemu_slow_tests spsc_queue_stress_test closed_loop_test sim_closed_loop_test)
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(source ${test_sources})
   get_filename_component(name ${source} NAME_WE)
@@ -14,15 +18,23 @@ foreach(source ${test_sources})
   if(name MATCHES "_stress_test$" OR name STREQUAL "executor_test")
     set(labels concurrency)
   endif()
-  # One label per test (gtest_discover_tests splits a list): "unit_host_only" and
-  # "concurrency_host_only" still match the label regexes "unit", "concurrency" and
-  # "host_only".
+  # One label per test (gtest_discover_tests splits a list): "unit_host_only",
+  # "concurrency_host_only" and "concurrency_qemu_slow" still match the label regexes
+  # "unit", "concurrency", "host_only" and "qemu_slow".
   if(name IN_LIST adit_host_only_tests)
     set(labels ${labels}_host_only)
   endif()
+  if(name IN_LIST adit_qemu_slow_tests)
+    set(labels ${labels}_qemu_slow)
+  endif()
+  # Under qemu the 3D Moving AI sets take 5-10 min each (about 30 s natively).
+  set(timeout 300)
+  if(CMAKE_CROSSCOMPILING AND name STREQUAL "movingai_test")
+    set(timeout 1800)
+  endif()
   adit_test(${name} SOURCES ${source}
     DEPS adit::runtime adit::stages adit::platform_io adit::platform_rt adit::sim
-    LABELS ${labels})
+    LABELS ${labels} TIMEOUT ${timeout})
   add_dependencies(${name} adit)
 endforeach()
 if(ADIT_WITH_DDS)

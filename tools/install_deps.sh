@@ -16,6 +16,8 @@ packages=(
   python3 python3-numpy python3-scipy python3-pil  # reference distance transforms in tests
   rt-tests stress-ng                  # cyclictest and load for profiling and soak runs
   clang libclang-rt-14-dev            # libFuzzer targets (tools/scripts/run_fuzzers.sh)
+  g++-aarch64-linux-gnu qemu-user-static  # aarch64 cross-build and its tests (the arm64
+                                          # libraries: tools/scripts/cross_aarch64.sh)
 )
 
 missing=()

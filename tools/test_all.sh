@@ -2,7 +2,10 @@
 # The whole test suite, as a newcomer and CI run it: installs the Debian packages, builds
 # the release preset and runs every test with ctest, builds the ThreadSanitizer preset and
 # runs the concurrency tests under it, then runs every libFuzzer target for a bounded time
-# on its corpus (tools/scripts/run_fuzzers.sh; 10 s each here, 10 min each for a release).
+# on its corpus (tools/scripts/run_fuzzers.sh; 10 s each here, 10 min each for a release),
+# then cross-builds for aarch64 (the TX2) and runs the fast unit tests under qemu-user
+# (tools/scripts/cross_aarch64.sh --fast: it installs the cross compiler, qemu and the
+# arm64 libraries itself; what it leaves out and why: tests/CMakeLists.txt).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/install_deps.sh
@@ -13,3 +16,4 @@ cmake --preset tsan
 cmake --build --preset tsan
 ctest --preset tsan
 tools/scripts/run_fuzzers.sh --seconds 10 --parallel 2
+tools/scripts/cross_aarch64.sh --fast

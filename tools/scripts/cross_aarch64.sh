@@ -3,12 +3,16 @@
 # (preset cross-aarch64, cmake/toolchains/aarch64-linux-gnu.cmake) and runs the unit tests
 # under qemu-user-static. Tests labelled "host_only" (tests/CMakeLists.txt: SCHED_FIFO and
 # real-time timing, RouDi, scipy, long soaks) are left out: user-mode QEMU neither
-# emulates the target's scheduling nor its timing.
+# emulates the target's scheduling nor its timing; so is ProcStats.SelfSnapshot... (qemu
+# fakes /proc/self/stat: page-fault counts read 0).
 #
-# Usage: tools/scripts/cross_aarch64.sh [--no-install] [--build-only] [ctest args...]
+# Usage: tools/scripts/cross_aarch64.sh [--no-install] [--build-only] [--fast] [ctest args...]
 #   --no-install  fail instead of installing missing packages (otherwise, as root, it
 #                 installs them: idempotent, nothing happens when all are present)
 #   --build-only  configure and build, run no test
+#   --fast        CI's set (test preset cross-aarch64-fast): also leaves out the tests
+#                 labelled "qemu_slow" and the Moving AI optimal-length sets (~40 min
+#                 under qemu together, ~2 min for the rest)
 #   ctest args    passed on, e.g. -R astar_test
 # Environment: ADIT_WERROR (default ON) as in every preset; JOBS (default 2).
 # Exit status: non-zero when installing, configuring, building or any test fails; the
@@ -22,12 +26,14 @@ triple=aarch64-linux-gnu
 qemu=/usr/bin/qemu-aarch64-static
 install=1
 build_only=0
+test_preset=cross-aarch64
 ctest_args=()
 for arg in "$@"; do
   case "${arg}" in
     --no-install) install=0 ;;
     --build-only) build_only=1 ;;
-    -h|--help) sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --fast) test_preset=cross-aarch64-fast ;;
+    -h|--help) sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) ctest_args+=("${arg}") ;;
   esac
 done
@@ -86,12 +92,15 @@ chmod +x "${build}/adit-qemu"
   || { echo "cross_aarch64: ${build}/bin/adit does not start under ${qemu}" >&2; exit 1; }
 
 set +e
-ctest --preset cross-aarch64 -j "${jobs}" ${ctest_args[@]+"${ctest_args[@]}"} 2>&1 | tee "${build}/ctest.log"
+ctest --preset "${test_preset}" -j "${jobs}" ${ctest_args[@]+"${ctest_args[@]}"} 2>&1 | tee "${build}/ctest.log"
 rc=${PIPESTATUS[0]}
 set -e
 t2=$(date +%s)
-echo "cross_aarch64: tests under qemu took $((t2 - t1)) s; not run here (label host_only):" \
-  "$(ctest --test-dir "${build}" -N -L host_only | sed -n 's/^Total Tests: //p') test cases"
+all=$(ctest --test-dir "${build}" -N | sed -n 's/^Total Tests: //p')
+ran=$(ctest --preset "${test_preset}" -N | sed -n 's/^Total Tests: //p')
+echo "cross_aarch64: tests under qemu (preset ${test_preset}) took $((t2 - t1)) s;" \
+  "$((all - ran)) of ${all} test cases not run here (host_only: $(ctest --test-dir "${build}" -N \
+  -L host_only | sed -n 's/^Total Tests: //p'))"
 # ctest's summary line last, for the CI log reader.
 grep -E '^[0-9]+% tests passed' "${build}/ctest.log" | tail -1
 exit "${rc}"
