@@ -47,7 +47,7 @@ std::string ClosedLoopResult::to_json_fields() const {
 
 PipelineConfig closed_loop_pipeline_config() {
   PipelineConfig c;
-  c.astar.robot_radius_m = 0.45;   // vehicle radius 0.175 m + margin for pursuit corner cuts
+  c.astar.robot_radius_m = 0.4;    // vehicle radius 0.175 m + margin for tracking; a 1 m door passes
   c.astar.obstacle_weight = 10.0;  // prefer the middle of a tunnel
   c.astar.clearance_ref_m = 1.0;
   return c;
