@@ -15,9 +15,12 @@
 // Each iteration plans every sampled query of the map (kQueriesPerMap scenarios evenly spaced
 // over the .scen file, so every bucket length is represented). Before timing, both planners
 // solve every query once and their lengths are compared: counters length_mismatches (|adit
-// - BGL| >= 1e-6 or either found no path) and max_abs_diff, and queries. Counter us_per_query
-// is the mean CPU time of one query. Each side makes one untimed pass first, and adit's stage
-// is prefaulted as in the pipeline, so neither side is timed on first-touch page faults.
+// - BGL| >= 1e-6 or either found no path) and max_abs_diff, queries, and the mean nodes
+// expanded per query, adit_expansions and bgl_expansions (BGL breaks f ties arbitrarily, adit
+// by the larger g: on open maps like arena BGL expands about 3 times as many). Counter
+// us_per_query is the mean CPU time of one query. Each side makes one untimed pass first, and
+// adit's stage is prefaulted as in the pipeline, so neither side is timed on first-touch page
+// faults.
 //
 // Data: $ADIT_SHARED_DATA_DIR/movingai2d/{maps,scen}, else the compiled-in default
 // ADIT_DEFAULT_SHARED_DATA_DIR; a missing map skips the benchmark with a message.
@@ -79,13 +82,16 @@ struct FoundGoal {};  // thrown by the visitor: BGL's early-exit idiom for astar
 
 class GoalVisitor : public boost::default_astar_visitor {
  public:
-  explicit GoalVisitor(Vertex goal) : goal_(goal) {}
+  // examined: counts the vertices taken off the open list (the verification pass only).
+  GoalVisitor(Vertex goal, uint32_t* examined) : goal_(goal), examined_(examined) {}
   void examine_vertex(Vertex u, const CsrGraph&) const {
     if (u == goal_) throw FoundGoal{};
+    if (examined_ != nullptr) ++*examined_;
   }
 
  private:
   Vertex goal_;
+  uint32_t* examined_;
 };
 
 class OctileHeuristic : public boost::astar_heuristic<CsrGraph, double> {
@@ -120,6 +126,8 @@ struct Case {
   std::vector<double> dist, cost;
   std::vector<boost::default_color_type> color;
   std::vector<double> adit_length, bgl_length;
+  double adit_expansions = 0.0;  // mean AstarResult::expansions per query
+  double bgl_expansions = 0.0;   // mean vertices BGL examined (goal excluded) per query
   std::size_t mismatches = 0;
   double max_abs_diff = 0.0;
 };
@@ -156,7 +164,7 @@ std::unique_ptr<CsrGraph> build_graph(const adit::MovingAiMap& map) {
 }
 
 // Plans query q with BGL; returns the length or -1 when the goal was not reached.
-double bgl_plan(Case& c, std::size_t q) {
+double bgl_plan(Case& c, std::size_t q, uint32_t* examined = nullptr) {
   const adit::MovingAiScenario& s = c.queries[q];
   const auto nx = static_cast<Vertex>(c.shape.nx);
   const Vertex start = static_cast<Vertex>(s.start.y) * nx + static_cast<Vertex>(s.start.x);
@@ -165,7 +173,7 @@ double bgl_plan(Case& c, std::size_t q) {
   try {
     boost::astar_search(
         *c.graph, start, OctileHeuristic(c.shape.nx, goal),
-        boost::visitor(GoalVisitor(goal))
+        boost::visitor(GoalVisitor(goal, examined))
             .predecessor_map(boost::make_iterator_property_map(c.pred.begin(), index))
             .distance_map(boost::make_iterator_property_map(c.dist.begin(), index))
             .rank_map(boost::make_iterator_property_map(c.cost.begin(), index))
@@ -178,10 +186,11 @@ double bgl_plan(Case& c, std::size_t q) {
 }
 
 double adit_plan(adit::AstarStage& stage, const Case& c, std::size_t q,
-                 std::vector<adit::Index3>& storage) {
+                 std::vector<adit::Index3>& storage, uint32_t* expansions = nullptr) {
   adit::PathView path{storage.data(), static_cast<uint32_t>(storage.size()), 0};
   const adit::AstarResult r = stage.plan(c.esdf->view(), 1.0, c.queries[q].start,
                                          c.queries[q].goal, adit::AstarBudget{}, path);
+  if (expansions != nullptr) *expansions = r.expansions;
   return r.status == adit::AstarStatus::kFound ? r.length : -1.0;
 }
 
@@ -243,8 +252,12 @@ Case load_case(int which) {
   }
   std::vector<adit::Index3> storage(v);
   for (std::size_t q = 0; q < c.queries.size(); ++q) {
-    c.adit_length.push_back(adit_plan(*stage, c, q, storage));
-    c.bgl_length.push_back(bgl_plan(c, q));
+    uint32_t expansions = 0;
+    c.adit_length.push_back(adit_plan(*stage, c, q, storage, &expansions));
+    c.adit_expansions += static_cast<double>(expansions) / static_cast<double>(c.queries.size());
+    uint32_t examined = 0;
+    c.bgl_length.push_back(bgl_plan(c, q, &examined));
+    c.bgl_expansions += static_cast<double>(examined) / static_cast<double>(c.queries.size());
     const double diff = std::fabs(c.adit_length.back() - c.bgl_length.back());
     if (c.adit_length.back() < 0 || c.bgl_length.back() < 0 || !(diff < kLengthTolerance)) {
       ++c.mismatches;
@@ -267,6 +280,8 @@ void report(benchmark::State& state, const Case& c) {
   state.counters["queries"] = queries;
   state.counters["length_mismatches"] = static_cast<double>(c.mismatches);
   state.counters["max_abs_diff"] = c.max_abs_diff;
+  state.counters["adit_expansions"] = c.adit_expansions;
+  state.counters["bgl_expansions"] = c.bgl_expansions;
   state.counters["us_per_query"] = benchmark::Counter(
       queries * 1e-6, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }

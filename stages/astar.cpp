@@ -1,21 +1,36 @@
 // A* on the ESDF grid. See stages/astar.h for the contract; this file explains the layout.
 //
 // Per voxel, indexed by the linear voxel index of the current shape, one 16-byte Node (kept
-// together because a neighbour test reads all three fields: one cache miss, not three):
-//   g        double   cost from the start (voxel units + f_dist)             8 B
-//   heap_pos uint32   position in the open heap, or kClosed                    4 B
-//   meta     uint32   generation stamp (27 bits) << 5 | parent direction (5)   4 B
+// together because a neighbour test reads all of it: one cache miss, not three):
+//   g        double   cost from the start (voxel units + f_dist)                      8 B
+//   meta     uint32   generation stamp (26 bits) << 6 | closed (1) << 5 | parent dir (5) 4 B
+//   heap_pos uint32   position in the open heap while open                            4 B
 // and, only when epsilon > 0, a separate depth array (uint32, steps from the start).
 // A voxel whose stamp differs from the current query's is unvisited, so nothing is reset
-// between queries: plan() touches only the voxels it reaches. The open list is a 4-ary
-// min-heap of 16-byte entries with decrease-key through heap_pos.
+// between queries: plan() touches only the voxels it reaches.
 //
-// Heap key: f quantised to 2^-28 voxel units, ties broken by the smaller h. Without the
-// quantisation, f values that are equal in exact arithmetic differ by rounding noise
-// (~1e-13) and the tie-break would be random, which on open 3D maps expands most of the
-// octile "diamond" between start and goal. The quantum bounds the extra length of the path
-// returned with epsilon 0 and weight 0 by (a few) 3.7e-9 voxel units, far below the 1e-6
-// of the Moving AI check.
+// The open list is a 4-ary min-heap of 16-byte entries {key, node} with decrease-key
+// through heap_pos (measured against lazy deletion, i.e. pushing a duplicate for a cheaper
+// path and skipping stale entries when popped: on 8-connected Moving AI maps a third of the
+// pushes are such improvements, and the extra pops cost more than heap_pos writes). The
+// heap starts so that the 4 children of a slot share one cache line, and the smallest of
+// them is chosen by selects, not branches.
+//
+// Heap key, one uint64 compared in one instruction: f quantised to a per-query power of two
+// (the quantum is 2^-48 of a bound on every f of the query, e.g. 2^-29 voxel units on a
+// 512 x 512 map with weight 0; any f of the query fits, none saturates) in the high 48 bits,
+// ties broken by the smaller h (the larger g) in the low 16 bits (h quantised to 2^-16 of the
+// largest h of the grid). Without the quantisation, f values that are equal in exact
+// arithmetic differ by rounding noise (~1e-13) and the tie-break would be random, which on
+// open 3D maps expands most of the octile "diamond" between start and goal. With weight 0
+// distinct path lengths a + b sqrt2 (+ c sqrt3) differ by far more than one quantum, so the
+// path returned with epsilon 0 and weight 0 is exactly shortest; with weight > 0 the
+// quantisation can cost at most a few quanta of path cost.
+//
+// Traversability: per expansion the 8 (26) neighbours' ESDF values are compared once into a
+// bit mask (branch-free), the legal moves are the directions whose whole box is in the mask
+// (a 256-entry table in 2D), the parent's direction and, inside the grid, every closed
+// neighbour are masked off without a branch each, and the loop runs over the set bits only.
 //
 // f_dist(d) = obstacle_weight * max(0, (clearance_ref - d) / clearance_ref)^2, d the ESDF
 // (metres) of the voxel entered: 0 at or beyond the reference clearance, rising smoothly to
@@ -27,6 +42,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
@@ -36,51 +52,55 @@
 namespace adit {
 namespace {
 
-constexpr uint32_t kClosed = 0xFFFFFFFFu;
 constexpr uint32_t kDirBits = 5;
 constexpr uint32_t kDirMask = (1u << kDirBits) - 1;
 constexpr uint32_t kNoParent = kDirMask;
-constexpr uint32_t kMaxStamp = (1u << (32 - kDirBits)) - 1;
+constexpr uint32_t kClosedBit = 1u << kDirBits;
+constexpr uint32_t kStampShift = kDirBits + 1;
+constexpr uint32_t kSeenMask = ~(kDirMask | kClosedBit);  // meta & this == stamp_hi: seen
+constexpr uint32_t kOpenMask = ~kDirMask;                  // meta & this == stamp_hi: open
+constexpr uint32_t kMaxStamp = (1u << (32 - kStampShift)) - 1;
+constexpr std::size_t kMaxVoxels = 0xFFFFFFFEu;  // uint32 indices, with room for n + offset
 constexpr double kSqrt2 = 1.41421356237309504880;
 constexpr double kSqrt3 = 1.73205080756887729353;
-constexpr double kKeyScale = 268435456.0;  // 2^28 keys per voxel unit
-constexpr double kMaxKeyF = 3.0e10;        // < 2^63 / 2^28: larger f saturate (absurd costs only)
 constexpr double kStepLength[4] = {0.0, 1.0, kSqrt2, kSqrt3};
+constexpr int kTieBits = 16;
+constexpr double kTieMax = 65535.0;            // 2^16 - 1
+constexpr int kKeyFBits = 64 - kTieBits;       // 48
+constexpr double kKeyFMax = 281474976710655.0;  // 2^48 - 1
 
 struct Node {
   double g;
-  uint32_t heap_pos;
   uint32_t meta;
+  uint32_t heap_pos;  // position in the open heap while open
 };
 
 struct HeapEntry {
-  int64_t key;
-  float h;  // tie-break only
+  uint64_t key;
   uint32_t node;
+  uint32_t unused;  // pads the entry to 16 bytes: 4 entries to a cache line
 };
-
-inline bool before(const HeapEntry& a, const HeapEntry& b) noexcept {
-  return a.key < b.key || (a.key == b.key && a.h < b.h);
-}
-
-inline int64_t make_key(double f) noexcept {
-  return static_cast<int64_t>(std::min(f, kMaxKeyF) * kKeyScale);
-}
-
-// Bit of the 3x3x3 neighbourhood block for offset (dx, dy, dz), each in -1..1.
-constexpr uint32_t block_bit(int dx, int dy, int dz) {
-  return 1u << static_cast<uint32_t>((dz + 1) * 9 + (dy + 1) * 3 + (dx + 1));
-}
 
 struct Dir {
   int dx = 0, dy = 0, dz = 0;
-  uint32_t kind = 0;  // coordinates changed: 1, 2 or 3 (index into kStepLength)
-  uint32_t box = 0;   // block bits of every voxel of the box spanned, except the centre
+  uint32_t kind = 0;      // coordinates changed: 1, 2 or 3 (index into kStepLength)
+  uint32_t box = 0;       // direction bits of every voxel of the box spanned (the moved-to
+                          // voxel included, the centre not): all must be traversable
+  uint32_t opposite = 0;  // the direction back
 };
 
-// The 26 moves, those with dz == 0 first so that 2D grids use the first 8.
+// The 26 moves, those with dz == 0 first so that 2D grids use the first 8. Bit d of a
+// neighbourhood mask stands for the voxel one move d away.
 struct DirTable {
   std::array<Dir, 26> dirs{};
+  std::array<uint8_t, 256> moves2{};  // 2D: legal moves for each 8-bit neighbourhood mask
+
+  constexpr uint32_t find(int dx, int dy, int dz) const {
+    for (uint32_t i = 0; i < 26; ++i) {
+      if (dirs[i].dx == dx && dirs[i].dy == dy && dirs[i].dz == dz) return i;
+    }
+    return 26;
+  }
   constexpr DirTable() {
     std::size_t n = 0;
     const int zs[3] = {0, -1, 1};
@@ -88,22 +108,32 @@ struct DirTable {
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
           if (dx == 0 && dy == 0 && dz == 0) continue;
-          Dir d;
-          d.dx = dx;
-          d.dy = dy;
-          d.dz = dz;
-          d.kind = static_cast<uint32_t>((dx != 0) + (dy != 0) + (dz != 0));
-          for (int ax = 0; ax <= 1; ++ax) {
-            for (int ay = 0; ay <= 1; ++ay) {
-              for (int az = 0; az <= 1; ++az) {
-                if (ax + ay + az == 0) continue;
-                d.box |= block_bit(ax * dx, ay * dy, az * dz);
-              }
-            }
-          }
-          dirs[n++] = d;
+          dirs[n].dx = dx;
+          dirs[n].dy = dy;
+          dirs[n].dz = dz;
+          dirs[n].kind = static_cast<uint32_t>((dx != 0) + (dy != 0) + (dz != 0));
+          ++n;
         }
       }
+    }
+    for (Dir& d : dirs) {
+      for (int ax = 0; ax <= 1; ++ax) {
+        for (int ay = 0; ay <= 1; ++ay) {
+          for (int az = 0; az <= 1; ++az) {
+            if (ax + ay + az == 0) continue;
+            const uint32_t i = find(ax * d.dx, ay * d.dy, az * d.dz);
+            if (i < 26) d.box |= 1u << i;  // i == 26 is the centre (a zero component)
+          }
+        }
+      }
+      d.opposite = find(-d.dx, -d.dy, -d.dz);
+    }
+    for (uint32_t m = 0; m < 256; ++m) {
+      uint32_t legal = 0;
+      for (uint32_t d = 0; d < 8; ++d) {
+        if ((m & dirs[d].box) == dirs[d].box) legal |= 1u << d;
+      }
+      moves2[m] = static_cast<uint8_t>(legal);
     }
   }
 };
@@ -140,7 +170,10 @@ struct AstarStage::Nodes {
   std::size_t capacity = 0;
   CArray<Node> node;
   CArray<uint32_t> depth;  // null when epsilon == 0 (depth only feeds Pohl's weight)
-  CArray<HeapEntry> heap;
+  // The heap's storage starts 3 entries before a 64-byte boundary, so that the 4 children
+  // 4i+1..4i+4 of every heap slot i share one cache line.
+  CArray<HeapEntry> heap_storage;
+  HeapEntry* heap = nullptr;
   uint32_t heap_size = 0;
   uint32_t stamp = 0;
 
@@ -151,7 +184,7 @@ struct AstarStage::Nodes {
   void sift_up(uint32_t i, const HeapEntry& e) noexcept {
     while (i > 0) {
       const uint32_t parent = (i - 1) / 4;
-      if (!before(e, heap[parent])) break;
+      if (heap[parent].key <= e.key) break;
       place(i, heap[parent]);
       i = parent;
     }
@@ -160,27 +193,48 @@ struct AstarStage::Nodes {
   void sift_down(uint32_t i, const HeapEntry& e) noexcept {
     for (;;) {
       const uint32_t first = 4 * i + 1;
-      if (first >= heap_size) break;
-      const uint32_t last = std::min(first + 4, heap_size);
-      uint32_t best = first;
-      for (uint32_t c = first + 1; c < last; ++c) {
-        if (before(heap[c], heap[best])) best = c;
+      if (first + 4 <= heap_size) {  // a full group: the smallest of 4 by selects
+        const HeapEntry* c = heap + first;
+        const bool b1 = c[1].key < c[0].key;
+        const uint32_t i01 = b1 ? 1 : 0;
+        const uint64_t k01 = b1 ? c[1].key : c[0].key;
+        const bool b3 = c[3].key < c[2].key;
+        const uint32_t i23 = b3 ? 3 : 2;
+        const uint64_t k23 = b3 ? c[3].key : c[2].key;
+        // Masks, not a branch: which pair wins is data-dependent (unpredictable).
+        const uint32_t m23 = 0u - static_cast<uint32_t>(k23 < k01);
+        const uint32_t best = (i23 & m23) | (i01 & ~m23);
+        if (std::min(k01, k23) >= e.key) break;
+        place(i, c[best]);
+        i = first + best;
+        continue;
       }
-      if (!before(heap[best], e)) break;
-      place(i, heap[best]);
-      i = best;
+      // The last, partial group: its entries are leaves.
+      if (first >= heap_size) break;
+      uint32_t best = first;
+      for (uint32_t c = first + 1; c < heap_size; ++c) {
+        if (heap[c].key < heap[best].key) best = c;
+      }
+      if (heap[best].key < e.key) {
+        place(i, heap[best]);
+        i = best;
+      }
+      break;
     }
     place(i, e);
   }
-  void push(const HeapEntry& e) noexcept { sift_up(heap_size++, e); }
   HeapEntry pop() noexcept {
     const HeapEntry top = heap[0];
     --heap_size;
     if (heap_size > 0) sift_down(0, heap[heap_size]);
     return top;
   }
+  // Capacity: one entry per voxel, and a voxel is at most once on the heap.
+  void push(const HeapEntry& e) noexcept { sift_up(heap_size++, e); }
+  // A new key for the entry at i: smaller with epsilon 0 (a smaller g, the same h); with
+  // Pohl's weight a larger depth lowers the weight of h, so it can also grow.
   void update(uint32_t i, const HeapEntry& e) noexcept {
-    if (before(e, heap[i])) {
+    if (e.key < heap[i].key) {
       sift_up(i, e);
     } else {
       sift_down(i, e);
@@ -205,8 +259,7 @@ Expected<AstarStage> AstarStage::create(const AstarConfig& config) {
                       std::to_string(s.ny) + "x" + std::to_string(s.nz) +
                       ": every axis must be >= 1");
   }
-  // Voxel indices are uint32 and kClosed is reserved.
-  if (!fits_voxels(s, static_cast<std::size_t>(kClosed) - 1)) {
+  if (!fits_voxels(s, kMaxVoxels)) {
     return make_error("astar config: max_shape " + std::to_string(s.nx) + "x" +
                       std::to_string(s.ny) + "x" + std::to_string(s.nz) +
                       " has more than the 4294967294 voxels a uint32 index allows");
@@ -228,22 +281,26 @@ Expected<AstarStage> AstarStage::create(const AstarConfig& config) {
   }
 
   const std::size_t n = s.voxels();
+  const std::size_t entries = n;
   auto nodes = std::make_unique<Nodes>();
   nodes->capacity = n;
   nodes->node = calloc_array<Node>(n);
-  nodes->heap = calloc_array<HeapEntry>(n);
+  nodes->heap_storage = calloc_array<HeapEntry>(entries + 7);  // + room for the alignment
   const bool with_depth = config.epsilon > 0.0;
   if (with_depth) nodes->depth = calloc_array<uint32_t>(n);
-  if (!nodes->node || !nodes->heap ||
-      (with_depth && !nodes->depth)) {
-    const std::size_t bytes = n * (sizeof(Node) + sizeof(HeapEntry) +
-                                   (with_depth ? sizeof(uint32_t) : 0));
-    return make_error("astar: cannot allocate " + std::to_string(bytes) + " bytes of node arrays for " +
-                      std::to_string(n) + " voxels");
+  if (!nodes->node || !nodes->heap_storage || (with_depth && !nodes->depth)) {
+    const std::size_t bytes = n * (sizeof(Node) + (with_depth ? sizeof(uint32_t) : 0)) +
+                              entries * sizeof(HeapEntry);
+    return make_error("astar: cannot allocate " + std::to_string(bytes) +
+                      " bytes of node arrays for " + std::to_string(n) + " voxels");
   }
+  // calloc aligns to 16 bytes: step 0..3 entries to a 64-byte boundary, then 3 more.
+  const auto addr = reinterpret_cast<std::uintptr_t>(nodes->heap_storage.get());
+  const std::size_t skip = ((64 - addr % 64) % 64) / sizeof(HeapEntry);
+  nodes->heap = nodes->heap_storage.get() + skip + 3;  // heap[1] starts a cache line
   if (config.prefault) {
     prefault(nodes->node.get(), n);
-    prefault(nodes->heap.get(), n);
+    prefault(nodes->heap_storage.get(), entries + 7);
     if (with_depth) prefault(nodes->depth.get(), n);
   }
   return AstarStage(config, std::move(nodes));
@@ -258,6 +315,8 @@ struct Query {
   double epsilon;
   double weight;
   double ref;
+  double f_scale;    // heap key units per unit of f (a power of two)
+  double tie_scale;  // tie-break units per unit of h
   uint32_t start;
   uint32_t goal;
   Index3 goal_xyz;
@@ -274,33 +333,42 @@ inline double octile(int dx, int dy, int dz) noexcept {
   return a * kSqrt3 + (b - a) * kSqrt2 + (c - b);
 }
 
-}  // namespace
+inline double octile2(int dx, int dy) noexcept {
+  const int a = std::abs(dx), b = std::abs(dy);
+  const int lo = std::min(a, b), hi = std::max(a, b);
+  return lo * kSqrt2 + (hi - lo);
+}
 
-namespace {
+inline uint64_t make_key(double f, double h, const Query& q) noexcept {
+  double fs = f * q.f_scale;
+  if (!(fs < kKeyFMax)) fs = kKeyFMax;  // never with the query's bound; guards NaN too
+  const double ts = std::min(h * q.tie_scale, kTieMax);
+  return (static_cast<uint64_t>(static_cast<int64_t>(fs)) << kTieBits) |
+         static_cast<uint64_t>(static_cast<int64_t>(ts));
+}
 
 // The search proper, templated on the dimension so that 2D runs the 8-move loop. Nodes is
 // deduced (it is private to AstarStage).
 template <int D, class NodesT>
 AstarResult search(NodesT& nodes, const Query& q, PathView& path,
-                          uint32_t (&off)[26]) noexcept {
+                   uint32_t (&off)[26]) noexcept {
   constexpr int kDirs = D == 2 ? 8 : 26;
+  constexpr std::size_t kDirsZ = D == 2 ? 8 : 26;
   const GridShape s = q.shape;
   const uint32_t nx = static_cast<uint32_t>(s.nx);
   const uint32_t ny = static_cast<uint32_t>(s.ny);
   const int64_t plane = int64_t{s.nx} * s.ny;
   // Offsets as uint32: n + off wraps modulo 2^32 to the right index for in-grid moves.
+  int32_t soff[kDirsZ];  // the same as signed offsets, for interior voxels (|offset| < 2^31:
+                         // an interior voxel needs >= 3 voxels on every axis used)
+  uint32_t box[kDirsZ];
+  double step[kDirsZ];
   for (int d = 0; d < kDirs; ++d) {
     const Dir& dir = kDirTable.dirs[static_cast<std::size_t>(d)];
     off[d] = static_cast<uint32_t>(dir.dz * plane + int64_t{dir.dy} * s.nx + dir.dx);
-  }
-  uint32_t block_off[27];
-  for (int bz = -1; bz <= 1; ++bz) {
-    for (int by = -1; by <= 1; ++by) {
-      for (int bx = -1; bx <= 1; ++bx) {
-        block_off[(bz + 1) * 9 + (by + 1) * 3 + (bx + 1)] =
-            static_cast<uint32_t>(bz * plane + int64_t{by} * s.nx + bx);
-      }
-    }
+    soff[d] = static_cast<int32_t>(dir.dz * plane + int64_t{dir.dy} * s.nx + dir.dx);
+    box[d] = dir.box;
+    step[d] = kStepLength[dir.kind];
   }
   const float* esdf = q.esdf;
   // A float threshold with exactly the double test's outcome (e > radius): the largest
@@ -315,7 +383,7 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
   const double ref = q.ref;
   Node* node = nodes.node.get();
   uint32_t* depth = nodes.depth.get();  // null when epsilon == 0
-  const uint32_t stamp_hi = nodes.stamp << kDirBits;
+  const uint32_t stamp_hi = nodes.stamp << kStampShift;
 
   const Index3 st = s.unindex(q.start);
   // N of Pohl's weighting: steps of an octile path, the largest coordinate difference.
@@ -323,7 +391,8 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
                                 std::abs(goal.z - st.z)});
   const double inv_n = n_steps > 0 ? 1.0 / n_steps : 0.0;
   auto h_of = [&](int x, int y, int z) noexcept {
-    return octile(goal.x - x, goal.y - y, D == 2 ? 0 : goal.z - z);
+    if (D == 2) return octile2(goal.x - x, goal.y - y);
+    return octile(goal.x - x, goal.y - y, goal.z - z);
   };
   auto hweight = [&](uint32_t dep) noexcept {
     if (eps == 0.0 || dep >= static_cast<uint32_t>(n_steps)) return 1.0;
@@ -334,7 +403,7 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
   node[q.start].g = 0.0;
   node[q.start].meta = stamp_hi | kNoParent;
   if (depth != nullptr) depth[q.start] = 0;
-  nodes.push(HeapEntry{make_key(hweight(0) * h_start), static_cast<float>(h_start), q.start});
+  nodes.push(HeapEntry{make_key(hweight(0) * h_start, h_start, q), q.start, 0});
 
   uint32_t best_node = q.start;
   double best_h = h_start;
@@ -343,7 +412,7 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
   AstarStatus status = AstarStatus::kNoPath;
   uint32_t target = q.start;
 
-  while (nodes.heap_size > 0) {
+  for (;;) {
     if ((q.max_expansions != 0 && expansions >= q.max_expansions) ||
         (budget.deadline_ns != 0 && (expansions & 63u) == 0 &&
          budget.now_ns() >= budget.deadline_ns)) {
@@ -351,9 +420,9 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
       target = best_node;
       break;
     }
-    const HeapEntry top = nodes.pop();
-    const uint32_t n = top.node;
-    node[n].heap_pos = kClosed;
+    if (nodes.heap_size == 0) break;  // kNoPath
+    const uint32_t n = nodes.pop().node;
+    node[n].meta |= kClosedBit;
     if (n == q.goal) {
       status = AstarStatus::kFound;
       target = n;
@@ -361,52 +430,70 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
     }
     ++expansions;
     const uint32_t row = n / nx;
-    const int x = static_cast<int>(n % nx);
-    const int y = static_cast<int>(row % ny);
-    const int z = static_cast<int>(row / ny);
+    const int x = static_cast<int>(n - row * nx);
+    const int y = static_cast<int>(D == 2 ? row : row % ny);
+    const int z = D == 2 ? 0 : static_cast<int>(row / ny);
     const double hn = h_of(x, y, z);
     if (hn < best_h) {
       best_h = hn;
       best_node = n;
     }
 
-    // Traversability of the 3x3(x3) block around n, one bit per voxel.
-    uint32_t mask = 0;
+    // Traversability of the 8 (26) neighbours, one bit per direction, without branches
+    // inside the grid; then the legal moves: those whose whole box is traversable. The
+    // parent is closed: its direction is left out at once.
+    uint32_t nbr = 0;
     const bool interior = x > 0 && y > 0 && x + 1 < s.nx && y + 1 < s.ny &&
                           (D == 2 || (z > 0 && z + 1 < s.nz));
-    constexpr int kZlo = D == 2 ? 0 : -1;
-    constexpr int kZhi = D == 2 ? 0 : 1;
     if (interior) {
-      for (int bz = kZlo; bz <= kZhi; ++bz) {
-        for (int b = (bz + 1) * 9; b < (bz + 2) * 9; ++b) {
-          if (esdf[n + block_off[b]] > radius_f) mask |= 1u << b;
-        }
+      const float* e = esdf + n;
+      for (std::size_t d = 0; d < kDirsZ; ++d) {  // a fixed count: unrolled
+        nbr |= static_cast<uint32_t>(e[soff[d]] > radius_f) << d;
       }
     } else {
-      for (int bz = kZlo; bz <= kZhi; ++bz) {
-        if (z + bz < 0 || z + bz >= s.nz) continue;
-        for (int by = -1; by <= 1; ++by) {
-          if (y + by < 0 || y + by >= s.ny) continue;
-          for (int bx = -1; bx <= 1; ++bx) {
-            if (x + bx < 0 || x + bx >= s.nx) continue;
-            const int b = (bz + 1) * 9 + (by + 1) * 3 + (bx + 1);
-            if (esdf[n + block_off[b]] > radius_f) mask |= 1u << b;
-          }
+      for (int d = 0; d < kDirs; ++d) {
+        const Dir& dir = kDirTable.dirs[static_cast<std::size_t>(d)];
+        if (x + dir.dx < 0 || x + dir.dx >= s.nx || y + dir.dy < 0 || y + dir.dy >= s.ny ||
+            z + dir.dz < 0 || z + dir.dz >= s.nz) {
+          continue;
         }
+        nbr |= static_cast<uint32_t>(esdf[n + off[d]] > radius_f) << d;
       }
+    }
+    uint32_t moves = 0;
+    if (D == 2) {
+      moves = kDirTable.moves2[nbr];
+    } else {
+      for (int d = 0; d < kDirs; ++d) {
+        moves |= static_cast<uint32_t>((nbr & box[d]) == box[d]) << d;
+      }
+    }
+    const uint32_t parent_dir = node[n].meta & kDirMask;
+    if (parent_dir != kNoParent) moves &= ~(1u << kDirTable.dirs[parent_dir].opposite);
+    if (interior) {
+      // Drop the closed neighbours up front, without a branch per neighbour (whether one is
+      // closed is the least predictable test of the loop). Every neighbour is in the grid.
+      const Node* c = node + n;
+      uint32_t closed = 0;
+      for (std::size_t d = 0; d < kDirsZ; ++d) {
+        closed |= static_cast<uint32_t>((c[soff[d]].meta & kOpenMask) ==
+                                        (stamp_hi | kClosedBit))
+                  << d;
+      }
+      moves &= ~closed;
     }
 
     const double gn = node[n].g;
     const uint32_t child_depth = depth != nullptr ? depth[n] + 1 : 0;
     const double hw = hweight(child_depth);
-    for (int d = 0; d < kDirs; ++d) {
-      const Dir& dir = kDirTable.dirs[static_cast<std::size_t>(d)];
-      if ((mask & dir.box) != dir.box) continue;
+    for (; moves != 0; moves &= moves - 1) {
+      const int d = __builtin_ctz(moves);
       const uint32_t nb = n + off[d];
-      Node& nbn = node[nb];
-      const bool seen = (nbn.meta & ~kDirMask) == stamp_hi;
-      if (seen && nbn.heap_pos == kClosed) continue;
-      double cost = kStepLength[dir.kind];
+      Node& v = node[nb];
+      const uint32_t m = v.meta;
+      const bool seen = (m & kSeenMask) == stamp_hi;
+      if (seen && (m & kClosedBit) != 0) continue;
+      double cost = step[d];
       if (weight > 0.0) {
         const double clearance = static_cast<double>(esdf[nb]);
         if (clearance < ref) {
@@ -415,14 +502,15 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
         }
       }
       const double g_new = gn + cost;
-      if (seen && !(g_new < nbn.g)) continue;
-      nbn.g = g_new;
-      nbn.meta = stamp_hi | static_cast<uint32_t>(d);
+      if (seen && !(g_new < v.g)) continue;
+      v.g = g_new;
+      v.meta = stamp_hi | static_cast<uint32_t>(d);
       if (depth != nullptr) depth[nb] = child_depth;
+      const Dir& dir = kDirTable.dirs[static_cast<std::size_t>(d)];
       const double h = h_of(x + dir.dx, y + dir.dy, z + dir.dz);
-      const HeapEntry e{make_key(g_new + hw * h), static_cast<float>(h), nb};
+      const HeapEntry e{make_key(g_new + hw * h, h, q), nb, 0};
       if (seen) {
-        nodes.update(nbn.heap_pos, e);
+        nodes.update(v.heap_pos, e);
       } else {
         nodes.push(e);
       }
@@ -519,12 +607,23 @@ AstarResult AstarStage::plan(GridView<const float> esdf_m, double resolution_m, 
 
   Nodes& nodes = *nodes_;
   if (nodes.stamp == kMaxStamp) {
-    // Once every 134 M queries: forget all stamps so that they can be reused.
+    // Once every 67 M queries: forget all stamps so that they can be reused.
     std::memset(static_cast<void*>(nodes.node.get()), 0, nodes.capacity * sizeof(Node));
     nodes.stamp = 0;
   }
   ++nodes.stamp;
   nodes.heap_size = 0;
+
+  // Key scales: a bound on every f of the query (a parent tree's path has at most voxels - 1
+  // steps, each <= sqrt3 + weight; h <= its value across the whole grid) maps to < 2^48.
+  const double h_max = octile(shape.nx - 1, shape.ny - 1, shape.nz - 1);
+  const double f_bound = static_cast<double>(shape.voxels() - 1) *
+                             (kSqrt3 + config_.obstacle_weight) +
+                         (1.0 + config_.epsilon) * h_max + 1.0;
+  int f_exp = 0;
+  std::frexp(f_bound, &f_exp);  // f_bound < 2^f_exp
+  const double f_scale = std::isfinite(f_bound) ? std::ldexp(1.0, kKeyFBits - f_exp) : 0.0;
+  const double tie_scale = h_max > 0.0 ? kTieMax / h_max : 0.0;
 
   Query q{esdf_m.data,
           shape,
@@ -532,6 +631,8 @@ AstarResult AstarStage::plan(GridView<const float> esdf_m, double resolution_m, 
           config_.epsilon,
           config_.obstacle_weight,
           config_.clearance_ref_m,
+          f_scale,
+          tie_scale,
           static_cast<uint32_t>(shape.index(start)),
           static_cast<uint32_t>(shape.index(goal)),
           goal,

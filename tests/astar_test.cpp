@@ -572,6 +572,25 @@ TEST(AstarEpsilon, StillFindsValidPathsNoShorterThanOptimal) {
   }
 }
 
+// ---- ties ---------------------------------------------------------------------------------
+
+// On an empty grid every voxel of the octile "diamond" between start and goal has the same f;
+// ties go to the larger g (the smaller h), so the search runs straight down one optimal path
+// and expands its voxels only, instead of most of the diamond.
+TEST(AstarTies, EqualFGoesToTheLargerGSoAnOpenGridExpandsOnlyThePath) {
+  for (const GridShape shape : {GridShape{60, 60, 1}, GridShape{24, 24, 24}}) {
+    AstarStage stage = make_stage(exact_config(shape));
+    const std::vector<float> esdf(shape.voxels(), 1.0f);
+    PathBuffer buffer(static_cast<uint32_t>(shape.voxels()));
+    const Index3 s{1, 2, 0};
+    const Index3 t = shape.nz == 1 ? Index3{55, 40, 0} : Index3{20, 13, 22};
+    PathView path = buffer.view();
+    const AstarResult r = stage.plan({esdf.data(), shape}, 0.1, s, t, {}, path);
+    ASSERT_EQ(r.status, AstarStatus::kFound);
+    EXPECT_EQ(r.expansions + 1, path.count) << shape.nx << "x" << shape.ny << "x" << shape.nz;
+  }
+}
+
 // ---- one stage, many queries --------------------------------------------------------------
 
 TEST(AstarReuse, RepeatedQueriesGiveTheSameAnswersAndPlanDoesNotAllocate) {
