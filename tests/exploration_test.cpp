@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <functional>
 #include <new>
+#include <vector>
 
 #include "stages/exploration.h"
 
@@ -274,6 +275,127 @@ TEST(Explorer, StepDoesNotAllocateAndIgnoresBadPoses) {
   EXPECT_EQ(dec.path_count, 0U);
   EXPECT_FALSE(dec.goal_override);
   EXPECT_EQ(heap_allocations_here(), before);
+}
+
+// --- With a map: the frontier search decides where a dead end leads ---
+
+// A T of tunnels 2 m wide on a 0.05 m map: the stem along y = 0 from x = 0 to 20 m, the
+// bar along x = 20 m from y = -10 to 10 m. Everything is known (mapped) except what the
+// test leaves unknown.
+struct TMap {
+  static constexpr double kRes = 0.05;
+  static constexpr int32_t kNx = 500;  // 25 m
+  static constexpr int32_t kNy = 500;  // -12.5 .. 12.5 m
+  std::vector<uint8_t> cells = std::vector<uint8_t>(static_cast<std::size_t>(kNx * kNy), 100);
+  uint8_t& at(int32_t ix, int32_t iy) { return cells[static_cast<std::size_t>(iy * kNx + ix)]; }
+  static int32_t cx(double x) { return static_cast<int32_t>(std::floor(x / kRes)); }
+  static int32_t cy(double y) { return static_cast<int32_t>(std::floor((y + 12.5) / kRes)); }
+  void set(double x0, double y0, double x1, double y1, uint8_t v) {
+    for (int32_t iy = cy(y0); iy < cy(y1); ++iy)
+      for (int32_t ix = cx(x0); ix < cx(x1); ++ix) at(ix, iy) = v;
+  }
+  TMap() {
+    set(0.5, -1.0, 21.0, 1.0, 0);    // stem
+    set(19.0, -10.0, 21.0, 10.0, 0); // bar
+  }
+};
+
+uint8_t tmap_value(const void* context, double x_m, double y_m) noexcept {
+  const auto* m = static_cast<const TMap*>(context);
+  const int32_t ix = TMap::cx(x_m);
+  const int32_t iy = TMap::cy(y_m);
+  if (ix < 0 || iy < 0 || ix >= TMap::kNx || iy >= TMap::kNy) return 255;
+  return m->cells[static_cast<std::size_t>(iy * TMap::kNx + ix)];
+}
+
+ExplorerConfig map_config() {
+  ExplorerConfig c;
+  c.frontier.map_origin_m = {0.0, -12.5};
+  c.frontier.map_size_x_m = TMap::kNx * TMap::kRes;
+  c.frontier.map_size_y_m = TMap::kNy * TMap::kRes;
+  c.frontier.map_resolution_m = TMap::kRes;
+  return c;
+}
+
+ExplorerDecision map_step(Driver& d, const TMap& m, const Eigen::Vector2d& p, double yaw,
+                          EndpointStatus ep) {
+  const LaserScan closed = closed_scan();
+  ExplorerInput in;
+  in.time_s = d.t;
+  in.pose.position_m = Eigen::Vector3d(p.x(), p.y(), 0.5);
+  in.pose.yaw_rad = yaw;
+  in.scan = &closed;
+  in.endpoint.status = ep;
+  in.endpoint.filtered_m = p;
+  in.has_plan = true;
+  in.plan_status = AstarStatus::kFound;
+  in.map.context = &m;
+  in.map.value_at = &tmap_value;
+  in.map.resolution_m = TMap::kRes;
+  d.t += 0.1;
+  return d.explorer.step(in);
+}
+
+TEST(Explorer, WithAMapADeadEndLeadsToTheNearestFrontierThenHome) {
+  TMap m;
+  m.set(19.0, 6.0, 21.0, 10.0, 255);  // the bar's north end is still unknown
+  Driver d = make_driver(map_config());
+  ASSERT_TRUE(d.explorer.uses_frontier_search());
+  // Fly the stem and into the bar's south arm, then hit its (known) end.
+  for (double x = 1.0; x <= 20.0; x += 0.2) map_step(d, m, {x, 0.0}, 0.0, EndpointStatus::kOk);
+  // Heading south into the known arm there is no frontier ahead, and at its end no
+  // candidate: either makes the dead end.
+  ExplorerDecision dec;
+  double y = 0.0;
+  for (; y >= -9.0 && !dec.dead_end; y -= 0.2) {
+    dec = map_step(d, m, {20.0, y}, -90.0 * kDeg, EndpointStatus::kOk);
+  }
+  int steps = 0;
+  while (!dec.dead_end && ++steps < 50) {
+    dec = map_step(d, m, {20.0, -9.0}, -90.0 * kDeg, EndpointStatus::kNoCandidate);
+  }
+  ASSERT_TRUE(dec.dead_end);
+  const double dead_end_y = y;
+  ASSERT_EQ(dec.mode, ExplorerMode::kReturn);
+  ASSERT_GE(dec.path_count, 2U);
+  EXPECT_FALSE(dec.path_is_trail);  // a map route: flown through plans only
+  const Eigen::Vector3d target = dec.path_m[dec.path_count - 1];
+  EXPECT_NEAR(target.x(), 20.0, 0.8);
+  EXPECT_NEAR(target.y(), 5.9, 0.4);  // the edge of the unknown north end
+  ASSERT_TRUE(dec.goal_override);
+  EXPECT_NEAR(dec.goal_m.y() - dead_end_y, 3.0, 0.3);  // 3 m on along the route, north
+  // Fly the route: at the frontier the explorer commits on into the unknown (north).
+  for (y = dead_end_y; y <= target.y() + 1e-9 && dec.mode == ExplorerMode::kReturn; y += 0.2) {
+    dec = map_step(d, m, {20.0, y}, 90.0 * kDeg, EndpointStatus::kOk);
+  }
+  ASSERT_EQ(dec.mode, ExplorerMode::kExplore);
+  ASSERT_TRUE(dec.goal_override);
+  EXPECT_GT(dec.goal_m.y(), target.y() + 3.0);
+  EXPECT_EQ(d.explorer.frontiers_given_up(), 1U);
+  // The north end turns out to be a dead end too; now nothing is left: home by the map.
+  m.set(19.0, 6.0, 21.0, 10.0, 0);
+  steps = 0;
+  do {
+    dec = map_step(d, m, {20.0, 9.0}, 90.0 * kDeg, EndpointStatus::kNoCandidate);
+  } while (!dec.dead_end && ++steps < 100);
+  ASSERT_TRUE(dec.dead_end);
+  ASSERT_EQ(dec.mode, ExplorerMode::kHome);
+  ASSERT_GE(dec.path_count, 2U);
+  EXPECT_LT((dec.path_m[dec.path_count - 1].head<2>() - Eigen::Vector2d(1.0, 0.0)).norm(), 1.0);
+  // Fly home along the route's points: done there, hovering over the start.
+  const std::vector<Eigen::Vector3d> route(dec.path_m, dec.path_m + dec.path_count);
+  for (std::size_t i = 1; i < route.size() && dec.mode == ExplorerMode::kHome; ++i) {
+    const Eigen::Vector2d a = route[i - 1].head<2>();
+    const Eigen::Vector2d b = route[i].head<2>();
+    const int n = static_cast<int>((b - a).norm() / 0.2) + 1;
+    for (int k = 1; k <= n && dec.mode == ExplorerMode::kHome; ++k) {
+      dec = map_step(d, m, a + (b - a) * (static_cast<double>(k) / n), 0.0, EndpointStatus::kOk);
+    }
+  }
+  EXPECT_EQ(dec.mode, ExplorerMode::kDone);
+  EXPECT_TRUE(dec.path_is_trail);
+  ASSERT_EQ(dec.path_count, 1U);
+  EXPECT_NEAR(dec.path_m[0].x(), 1.0, 1e-9);
 }
 
 }  // namespace
