@@ -164,8 +164,8 @@ TEST(SimScriptedSource, ProducesFramesAlongTheRouteWithoutAllocating) {
     last_x = pose.position_m.x();
   }
   EXPECT_EQ(heap_allocations_here(), before);
-  EXPECT_GT(frames, 600);
-  EXPECT_GT(last_x, 100.0);
+  EXPECT_GT(frames, 300);     // the 110 m small mine's route: ~40 s at 2 m/s
+  EXPECT_GT(last_x, 50.0);
   EXPECT_FALSE(src->next(src->duration_s() + 1.0, grid.view(), frame, scan, pose));
   EXPECT_FALSE(src->next(std::nan(""), grid.view(), frame, scan, pose));
   Grid<uint8_t> wrong(GridShape{100, 100, 100});
