@@ -88,6 +88,8 @@ Flight fly(const std::string& world, uint64_t seed, double max_time_s) {
     }
   }
   f.result = f.driver->result();
+  f.result.world = world;
+  f.result.seed = seed;
   return f;
 }
 
@@ -109,7 +111,6 @@ void expect_explored_without_collision(const Flight& f, double min_explored) {
 
 TEST(ClosedLoop, SmallMineIsExploredThroughItsDeadEndArmsAndTheVehicleComesHome) {
   Flight f = fly("small", 1, 400.0);  // 110 m of tunnel: ~90 s
-  f.result.world = "small";
   expect_explored_without_collision(f, 0.95);
   EXPECT_GE(f.result.dead_ends, 1U);
   EXPECT_TRUE(f.driver->explorer().uses_frontier_search());
@@ -117,19 +118,16 @@ TEST(ClosedLoop, SmallMineIsExploredThroughItsDeadEndArmsAndTheVehicleComesHome)
 
 TEST(ClosedLoop, OfficeIsExploredRoomByRoomWithoutCollision) {
   Flight f = fly("office", 1, 400.0);
-  f.result.world = "office";
   expect_explored_without_collision(f, 0.95);
 }
 
 TEST(ClosedLoop, ForestIsExploredWithoutCollision) {
   Flight f = fly("forest", 1, 400.0);
-  f.result.world = "forest";
   expect_explored_without_collision(f, 0.95);
 }
 
 TEST(ClosedLoop, SubtFliesWithoutCollisionForNinetySeconds) {
   Flight f = fly("subt", 1, 90.0);
-  f.result.world = "subt";
   expect_explored_without_collision(f, 0.0);
   EXPECT_GT(f.result.distance_m, 90.0 * 1.5);  // at speed, not hovering
 }
@@ -147,7 +145,6 @@ TEST(ClosedLoop, DISABLED_OneWorld) {
   const char* seed = std::getenv("ADIT_DEBUG_SEED");
   Flight f = fly(world != nullptr ? world : "subt", seed != nullptr ? std::strtoull(seed, nullptr, 10) : 1,
                  900.0);
-  f.result.world = world != nullptr ? world : "subt";
   expect_explored_without_collision(f, 0.95);
 }
 }  // namespace
