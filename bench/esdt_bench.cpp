@@ -13,6 +13,7 @@
 
 #include "bench/cube_frame.h"
 #include "memory/grid.h"
+#include "runtime/esdt_chunks.h"
 #include "runtime/fork_join.h"
 #include "stages/esdt.h"
 #include "stages/threshold.h"
@@ -140,22 +141,9 @@ void BM_EsdtScripted(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(frames.shape.voxels()));
 }
 
-// The same frames shared with a helper thread as the executor does (runtime/fork_join.h).
+// The same frames shared with a helper thread as the executor does (runtime/esdt_chunks.h).
 // Unpinned and normal priority here, so on a busy machine the helper may take few chunks:
 // helper_share says which fraction it took.
-class EsdtChunks final : public adit::ChunkedTask {
- public:
-  explicit EsdtChunks(adit::EsdtStage& stage) : stage_(&stage) {}
-  int phases() const noexcept override { return adit::EsdtStage::kPhases; }
-  int chunks(int phase) const noexcept override { return stage_->chunks(phase); }
-  void run_chunk(int phase, int chunk, uint32_t participant) noexcept override {
-    stage_->run_chunk(phase, chunk, participant);
-  }
-
- private:
-  adit::EsdtStage* stage_;
-};
-
 void BM_EsdtScriptedSplit(benchmark::State& state) {
   ScriptedFrames frames;
   if (!scripted_frames(static_cast<int>(state.range(0)), frames)) {
@@ -171,7 +159,7 @@ void BM_EsdtScriptedSplit(benchmark::State& state) {
     state.SkipWithError("set-up failed");
     return;
   }
-  EsdtChunks task(*stage);
+  adit::EsdtChunks task(*stage);
   std::size_t f = 0;
   uint64_t chunks = 0;
   for (auto _ : state) {

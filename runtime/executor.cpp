@@ -13,6 +13,7 @@
 #include "platform/rt/clock.h"
 #include "platform/rt/memory_lock.h"
 #include "platform/rt/rt_thread.h"
+#include "runtime/esdt_chunks.h"
 #include "runtime/fork_join.h"
 #include "runtime/latency_histogram.h"
 #include "runtime/pipeline_counters.h"
@@ -35,20 +36,6 @@ struct alignas(kCacheLine) Counter {
     value.store(value.load(std::memory_order_relaxed) + n, std::memory_order_relaxed);
   }
   uint64_t get() const noexcept { return value.load(std::memory_order_relaxed); }
-};
-
-// The ESDT's split form as a ForkJoin task: its phases and chunks, participant = worker.
-class EsdtChunks final : public ChunkedTask {
- public:
-  explicit EsdtChunks(EsdtStage& stage) noexcept : stage_(&stage) {}
-  int phases() const noexcept override { return EsdtStage::kPhases; }
-  int chunks(int phase) const noexcept override { return stage_->chunks(phase); }
-  void run_chunk(int phase, int chunk, uint32_t participant) noexcept override {
-    stage_->run_chunk(phase, chunk, participant);
-  }
-
- private:
-  EsdtStage* stage_;
 };
 
 }  // namespace
