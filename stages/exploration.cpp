@@ -288,6 +288,7 @@ bool Explorer::start_route(const ExplorerInput& in, bool home) noexcept {
 void Explorer::start_return(const ExplorerInput& in) noexcept {
   committed_ = false;
   target_junction_ = -1;
+  route_count_ = 0;  // a new route, or the trail back
   if (frontier_ && in.map.valid()) {
     if (start_route(in, false)) {
       mode_ = ExplorerMode::kReturn;
@@ -385,11 +386,7 @@ void Explorer::follow_route(const ExplorerInput& in, ExplorerDecision& d) noexce
     reset_timers(t, p);
   } else if (mode_ == ExplorerMode::kReturn && (++route_tick_ % config_.route_refresh_every) == 0) {
     // The scans may have explored the target meanwhile, or shown a nearer frontier.
-    if (!start_route(in, false)) {
-      mode_ = ExplorerMode::kHome;
-      target_crumb_ = 0;
-      start_route(in, true);
-    }
+    start_return(in);  // a route to the nearest frontier again, else home
   }
 }
 
@@ -405,7 +402,9 @@ ExplorerDecision Explorer::step(const ExplorerInput& in) noexcept {
     crumbs_[crumb_count_++] = in.pose.position_m;
     reset_timers(t, p);
   }
-  update_taken(p);
+  // Junctions only matter without the map search (it decides where a dead end leads).
+  const bool map_search = frontier_ && in.map.valid();
+  if (!map_search) update_taken(p);
   // The trail grows wherever the vehicle flies except while it is being flown back, so
   // that it stays a continuous way home (the fallback when the map search finds none).
   const bool on_trail_back = (mode_ == ExplorerMode::kReturn || mode_ == ExplorerMode::kHome) &&
@@ -417,7 +416,7 @@ ExplorerDecision Explorer::step(const ExplorerInput& in) noexcept {
   }
 
   if (mode_ == ExplorerMode::kExplore) {
-    observe_openings(in);
+    if (!map_search) observe_openings(in);
     if (committed_ && (t >= commit_until_s_ || (commit_goal_m_ - p).norm() < config_.branch_visit_m)) {
       committed_ = false;
       reset_timers(t, p);
