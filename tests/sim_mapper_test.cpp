@@ -220,6 +220,16 @@ TEST(SimMapper, ExportAndFrameCutExtrudeTheMap) {
   EXPECT_FALSE(mapper->cut({std::nan(""), 0, 0}, frame_grid.view(), f));
 }
 
+// One beam along the pose's heading.
+LaserScan one_beam_scan(float range_m) {
+  LaserScan scan;
+  scan.angle_min_rad = 0.0;
+  scan.angle_increment_rad = 0.0;
+  scan.count = 1;
+  scan.ranges_m[0] = range_m;
+  return scan;
+}
+
 // A wall one map cell thick on either parity of the map lattice stays a wall in a frame
 // twice as coarse (sampling only the cell under each voxel centre would drop one of them).
 TEST(SimMapper, FrameCutKeepsOneCellWallsOfEitherParity) {
@@ -230,10 +240,7 @@ TEST(SimMapper, FrameCutKeepsOneCellWallsOfEitherParity) {
     auto mapper = OccupancyMapper::create(c);
     ASSERT_TRUE(mapper);
     // One beam per row straight along +x from x = 1 m: free up to the wall, hit on it.
-    LaserScan scan;
-    scan.angle_min_rad = 0.0F;
-    scan.angle_increment_rad = 0.0F;
-    scan.count = 1;
+    LaserScan scan = one_beam_scan(0.0F);
     for (int32_t row = 20; row < 100; ++row) {
       Pose p;
       p.position_m = {1.0, c.origin_m.y() + (row + 0.5) * c.resolution_m, 1.0};
@@ -253,11 +260,7 @@ TEST(SimMapper, FrameCutKeepsOneCellWallsOfEitherParity) {
 TEST(SimMapper, ValueIsTheRoundedPercentOfTheProbability) {
   auto mapper = OccupancyMapper::create(map_config());
   ASSERT_TRUE(mapper);
-  LaserScan scan;
-  scan.angle_min_rad = 0.0F;
-  scan.angle_increment_rad = 0.0F;
-  scan.count = 1;
-  scan.ranges_m[0] = 2.0F;
+  const LaserScan scan = one_beam_scan(2.0F);
   Pose p;
   p.position_m = {1.0, 3.0, 1.0};
   // Every number of hits and misses the clamp allows, on cells along the beam.
