@@ -6,15 +6,21 @@
 //   meta     uint32   generation stamp (26 bits) << 6 | closed (1) << 5 | parent dir (5) 4 B
 //   heap_pos uint32   position in the open heap while open                            4 B
 // and, only when epsilon > 0, a separate depth array (uint32, steps from the start).
-// A voxel whose stamp differs from the current query's is unvisited, so nothing is reset
-// between queries: plan() touches only the voxels it reaches.
+// Beside it a uint32 closed stamp per voxel (== the query's stamp: expanded), kept apart so
+// that the closed flags of 3 neighbours in a row are one 4-wide compare. A voxel whose stamp
+// differs from the current query's is unvisited, so nothing is reset between queries:
+// plan() touches only the voxels it reaches.
 //
 // The open list is a 4-ary min-heap of 16-byte entries {key, node} with decrease-key
 // through heap_pos (measured against lazy deletion, i.e. pushing a duplicate for a cheaper
 // path and skipping stale entries when popped: on 8-connected Moving AI maps a third of the
 // pushes are such improvements, and the extra pops cost more than heap_pos writes). The
 // heap starts so that the 4 children of a slot share one cache line, and the smallest of
-// them is chosen by selects, not branches.
+// them is chosen by selects, not branches. A pop descends bottom-up (the hole goes to a leaf,
+// then the last entry sifts up), which saves the unpredictable stop test of each level.
+// One entry is held out of the heap: a child whose key is no larger than the heap's top is
+// the next voxel expanded anyway, so it waits in a single slot, never entering the heap (on
+// open maps most expansions go straight on like this; in mazes few do).
 //
 // Heap key, one uint64 compared in one instruction: f quantised to a per-query power of two
 // (the quantum is 2^-48 of a bound on every f of the query, e.g. 2^-29 voxel units on a
@@ -28,9 +34,12 @@
 // quantisation can cost at most a few quanta of path cost.
 //
 // Traversability: per expansion the 8 (26) neighbours' ESDF values are compared once into a
-// bit mask (branch-free), the legal moves are the directions whose whole box is in the mask
-// (a 256-entry table in 2D), the parent's direction and, inside the grid, every closed
-// neighbour are masked off without a branch each, and the loop runs over the set bits only.
+// bit mask (branch-free, one 4-wide compare per row of 3), the legal moves are the
+// directions whose whole box is in the mask (a 256-entry table in 2D), the parent's
+// direction and, inside the grid, every closed neighbour are masked off without a branch
+// each, and the loop runs over the set bits only. The rows of the neighbours' nodes are
+// prefetched as soon as a voxel is popped: on a 512 x 512 map their first read was the
+// costliest line of the search.
 //
 // f_dist(d) = obstacle_weight * max(0, (clearance_ref - d) / clearance_ref)^2, d the ESDF
 // (metres) of the voxel entered: 0 at or beyond the reference clearance, rising smoothly to
@@ -49,6 +58,12 @@
 #include <string>
 #include <utility>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#elif defined(__aarch64__)
+#include <arm_neon.h>
+#endif
+
 namespace adit {
 namespace {
 
@@ -58,7 +73,6 @@ constexpr uint32_t kNoParent = kDirMask;
 constexpr uint32_t kClosedBit = 1u << kDirBits;
 constexpr uint32_t kStampShift = kDirBits + 1;
 constexpr uint32_t kSeenMask = ~(kDirMask | kClosedBit);  // meta & this == stamp_hi: seen
-constexpr uint32_t kOpenMask = ~kDirMask;                  // meta & this == stamp_hi: open
 constexpr uint32_t kMaxStamp = (1u << (32 - kStampShift)) - 1;
 constexpr std::size_t kMaxVoxels = 0xFFFFFFFEu;  // uint32 indices, with room for n + offset
 constexpr double kSqrt2 = 1.41421356237309504880;
@@ -164,12 +178,76 @@ void prefault(T* p, std::size_t n) {
   std::memset(static_cast<void*>(p), 0, n * sizeof(T));
 }
 
+// Row tests for the neighbourhood masks: 3 bits, bit k for voxel p[k] (k = 0, 1, 2), in one
+// 4-wide compare where the target has one. above3 may read p[3], above3_back p[-1]: the
+// caller picks the one that stays inside the array.
+inline uint32_t above3(const float* p, float r) noexcept {
+#if defined(__SSE2__)
+  return static_cast<uint32_t>(_mm_movemask_ps(_mm_cmpgt_ps(_mm_loadu_ps(p), _mm_set1_ps(r)))) &
+         7u;
+#elif defined(__aarch64__)
+  const uint32x4_t bit = {1, 2, 4, 8};
+  return vaddvq_u32(vandq_u32(vcgtq_f32(vld1q_f32(p), vdupq_n_f32(r)), bit)) & 7u;
+#else
+  return static_cast<uint32_t>(p[0] > r) | static_cast<uint32_t>(p[1] > r) << 1 |
+         static_cast<uint32_t>(p[2] > r) << 2;
+#endif
+}
+inline uint32_t above3_back(const float* p, float r) noexcept {
+#if defined(__SSE2__)
+  return static_cast<uint32_t>(
+             _mm_movemask_ps(_mm_cmpgt_ps(_mm_loadu_ps(p - 1), _mm_set1_ps(r)))) >> 1 & 7u;
+#elif defined(__aarch64__)
+  const uint32x4_t bit = {0, 1, 2, 4};
+  return vaddvq_u32(vandq_u32(vcgtq_f32(vld1q_f32(p - 1), vdupq_n_f32(r)), bit));
+#else
+  return above3(p, r);
+#endif
+}
+// Bits of p[0..2] == v; may read p[3] (the closed-stamp array is padded).
+inline uint32_t equal3(const uint32_t* p, uint32_t v) noexcept {
+#if defined(__SSE2__)
+  const __m128i eq = _mm_cmpeq_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)),
+                                     _mm_set1_epi32(static_cast<int>(v)));
+  return static_cast<uint32_t>(_mm_movemask_ps(_mm_castsi128_ps(eq))) & 7u;
+#elif defined(__aarch64__)
+  const uint32x4_t bit = {1, 2, 4, 8};
+  return vaddvq_u32(vandq_u32(vceqq_u32(vld1q_u32(p), vdupq_n_u32(v)), bit)) & 7u;
+#else
+  return static_cast<uint32_t>(p[0] == v) | static_cast<uint32_t>(p[1] == v) << 1 |
+         static_cast<uint32_t>(p[2] == v) << 2;
+#endif
+}
+
+// The neighbourhood mask of interior voxel n in DirTable order (bits 0-7 the plane of n,
+// 8-16 the plane below, 17-25 the plane above) from row tests: front(i) gives the bits of
+// voxels i-1, i, i+1 and may read i+2; back(i) the same bits and may read i-2. Rows at
+// dy = +1 use back(), so no read passes the last voxel; the others use front(), so none
+// passes the first (an interior voxel has y >= 1).
+template <int D, class Front, class Back>
+inline uint32_t neighbour_bits(int64_t n, int64_t nx, int64_t plane, Front front,
+                               Back back) noexcept {
+  const uint32_t mid = front(n);
+  uint32_t bits = front(n - nx) | (mid & 1u) << 3 | (mid >> 2) << 4 | back(n + nx) << 5;
+  if (D == 3) {
+    bits |= (front(n - plane - nx) | front(n - plane) << 3 | back(n - plane + nx) << 6) << 8;
+    bits |= (front(n + plane - nx) | front(n + plane) << 3 | back(n + plane + nx) << 6) << 17;
+  }
+  return bits;
+}
+
 }  // namespace
 
 struct AstarStage::Nodes {
   std::size_t capacity = 0;
   CArray<Node> node;
   CArray<uint32_t> depth;  // null when epsilon == 0 (depth only feeds Pohl's weight)
+  // closed[v] == stamp: voxel v was expanded by the current query. Apart from the nodes so
+  // that the 3 closed flags of a row are one 4-wide compare; kClosedPad spare entries on
+  // each side let that compare read one past either end.
+  static constexpr std::size_t kClosedPad = 4;
+  CArray<uint32_t> closed_storage;
+  uint32_t* closed = nullptr;
   // The heap's storage starts 3 entries before a 64-byte boundary, so that the 4 children
   // 4i+1..4i+4 of every heap slot i share one cache line.
   CArray<HeapEntry> heap_storage;
@@ -223,10 +301,43 @@ struct AstarStage::Nodes {
     }
     place(i, e);
   }
+  // Removes the minimum. Bottom-up: the hole at the root descends along the smaller children
+  // to a leaf without comparing against the entry that fills it (the old last one, which
+  // nearly always belongs near the bottom), then that entry sifts up from there. The descent
+  // runs a predictable number of levels; the classic sift-down mispredicts where it stops.
   HeapEntry pop() noexcept {
     const HeapEntry top = heap[0];
     --heap_size;
-    if (heap_size > 0) sift_down(0, heap[heap_size]);
+    if (heap_size == 0) return top;
+    const HeapEntry last = heap[heap_size];
+    uint32_t i = 0;
+    for (;;) {
+      const uint32_t first = 4 * i + 1;
+      if (first + 4 <= heap_size) {
+        const HeapEntry* c = heap + first;
+        const bool b1 = c[1].key < c[0].key;
+        const uint32_t i01 = b1 ? 1 : 0;
+        const uint64_t k01 = b1 ? c[1].key : c[0].key;
+        const bool b3 = c[3].key < c[2].key;
+        const uint32_t i23 = b3 ? 3 : 2;
+        const uint64_t k23 = b3 ? c[3].key : c[2].key;
+        const uint32_t m23 = 0u - static_cast<uint32_t>(k23 < k01);
+        const uint32_t best = (i23 & m23) | (i01 & ~m23);
+        place(i, c[best]);
+        i = first + best;
+        continue;
+      }
+      if (first < heap_size) {  // the last, partial group: leaves
+        uint32_t best = first;
+        for (uint32_t c = first + 1; c < heap_size; ++c) {
+          if (heap[c].key < heap[best].key) best = c;
+        }
+        place(i, heap[best]);
+        i = best;
+      }
+      break;
+    }
+    sift_up(i, last);
     return top;
   }
   // Capacity: one entry per voxel, and a voxel is at most once on the heap.
@@ -286,10 +397,12 @@ Expected<AstarStage> AstarStage::create(const AstarConfig& config) {
   nodes->capacity = n;
   nodes->node = calloc_array<Node>(n);
   nodes->heap_storage = calloc_array<HeapEntry>(entries + 7);  // + room for the alignment
+  nodes->closed_storage = calloc_array<uint32_t>(n + 2 * Nodes::kClosedPad);
   const bool with_depth = config.epsilon > 0.0;
   if (with_depth) nodes->depth = calloc_array<uint32_t>(n);
-  if (!nodes->node || !nodes->heap_storage || (with_depth && !nodes->depth)) {
-    const std::size_t bytes = n * (sizeof(Node) + (with_depth ? sizeof(uint32_t) : 0)) +
+  if (!nodes->node || !nodes->heap_storage || !nodes->closed_storage ||
+      (with_depth && !nodes->depth)) {
+    const std::size_t bytes = n * (sizeof(Node) + (with_depth ? 8 : 4)) +
                               entries * sizeof(HeapEntry);
     return make_error("astar: cannot allocate " + std::to_string(bytes) +
                       " bytes of node arrays for " + std::to_string(n) + " voxels");
@@ -298,9 +411,11 @@ Expected<AstarStage> AstarStage::create(const AstarConfig& config) {
   const auto addr = reinterpret_cast<std::uintptr_t>(nodes->heap_storage.get());
   const std::size_t skip = ((64 - addr % 64) % 64) / sizeof(HeapEntry);
   nodes->heap = nodes->heap_storage.get() + skip + 3;  // heap[1] starts a cache line
+  nodes->closed = nodes->closed_storage.get() + Nodes::kClosedPad;
   if (config.prefault) {
     prefault(nodes->node.get(), n);
     prefault(nodes->heap_storage.get(), entries + 7);
+    prefault(nodes->closed_storage.get(), n + 2 * Nodes::kClosedPad);
     if (with_depth) prefault(nodes->depth.get(), n);
   }
   return AstarStage(config, std::move(nodes));
@@ -319,6 +434,7 @@ struct Query {
   double tie_scale;  // tie-break units per unit of h
   uint32_t start;
   uint32_t goal;
+  uint32_t voxels;
   Index3 goal_xyz;
   uint32_t max_expansions;  // 0 = none
   const AstarBudget* budget;
@@ -359,14 +475,11 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
   const uint32_t ny = static_cast<uint32_t>(s.ny);
   const int64_t plane = int64_t{s.nx} * s.ny;
   // Offsets as uint32: n + off wraps modulo 2^32 to the right index for in-grid moves.
-  int32_t soff[kDirsZ];  // the same as signed offsets, for interior voxels (|offset| < 2^31:
-                         // an interior voxel needs >= 3 voxels on every axis used)
   uint32_t box[kDirsZ];
   double step[kDirsZ];
   for (int d = 0; d < kDirs; ++d) {
     const Dir& dir = kDirTable.dirs[static_cast<std::size_t>(d)];
     off[d] = static_cast<uint32_t>(dir.dz * plane + int64_t{dir.dy} * s.nx + dir.dx);
-    soff[d] = static_cast<int32_t>(dir.dz * plane + int64_t{dir.dy} * s.nx + dir.dx);
     box[d] = dir.box;
     step[d] = kStepLength[dir.kind];
   }
@@ -382,6 +495,7 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
   const double weight = q.weight;
   const double ref = q.ref;
   Node* node = nodes.node.get();
+  uint32_t* closed_at = nodes.closed;
   uint32_t* depth = nodes.depth.get();  // null when epsilon == 0
   const uint32_t stamp_hi = nodes.stamp << kStampShift;
 
@@ -411,6 +525,8 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
   const AstarBudget& budget = *q.budget;
   AstarStatus status = AstarStatus::kNoPath;
   uint32_t target = q.start;
+  HeapEntry next{};
+  bool has_next = false;
 
   for (;;) {
     if ((q.max_expansions != 0 && expansions >= q.max_expansions) ||
@@ -420,15 +536,30 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
       target = best_node;
       break;
     }
-    if (nodes.heap_size == 0) break;  // kNoPath
-    const uint32_t n = nodes.pop().node;
+    uint32_t n;
+    if (has_next) {
+      n = next.node;
+      has_next = false;
+    } else {
+      if (nodes.heap_size == 0) break;  // kNoPath
+      n = nodes.pop().node;
+    }
     node[n].meta |= kClosedBit;
+    closed_at[n] = nodes.stamp;
     if (n == q.goal) {
       status = AstarStatus::kFound;
       target = n;
       break;
     }
     ++expansions;
+    if (n > nx && uint64_t{n} + nx + 1 < q.voxels) {
+      // The neighbours' nodes are read only in the move loop below: start loading their rows
+      // now, so that the masks and the heuristic overlap the misses.
+      for (const Node* r : {node + (n - nx), node + (n + nx)}) {
+        __builtin_prefetch(r - 1);
+        __builtin_prefetch(r + 1);
+      }
+    }
     const uint32_t row = n / nx;
     const int x = static_cast<int>(n - row * nx);
     const int y = static_cast<int>(D == 2 ? row : row % ny);
@@ -446,10 +577,9 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
     const bool interior = x > 0 && y > 0 && x + 1 < s.nx && y + 1 < s.ny &&
                           (D == 2 || (z > 0 && z + 1 < s.nz));
     if (interior) {
-      const float* e = esdf + n;
-      for (std::size_t d = 0; d < kDirsZ; ++d) {  // a fixed count: unrolled
-        nbr |= static_cast<uint32_t>(e[soff[d]] > radius_f) << d;
-      }
+      nbr = neighbour_bits<D>(
+          n, nx, plane, [&](int64_t i) noexcept { return above3(esdf + i - 1, radius_f); },
+          [&](int64_t i) noexcept { return above3_back(esdf + i - 1, radius_f); });
     } else {
       for (int d = 0; d < kDirs; ++d) {
         const Dir& dir = kDirTable.dirs[static_cast<std::size_t>(d)];
@@ -464,6 +594,7 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
     if (D == 2) {
       moves = kDirTable.moves2[nbr];
     } else {
+#pragma GCC unroll 26
       for (int d = 0; d < kDirs; ++d) {
         moves |= static_cast<uint32_t>((nbr & box[d]) == box[d]) << d;
       }
@@ -473,13 +604,10 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
     if (interior) {
       // Drop the closed neighbours up front, without a branch per neighbour (whether one is
       // closed is the least predictable test of the loop). Every neighbour is in the grid.
-      const Node* c = node + n;
-      uint32_t closed = 0;
-      for (std::size_t d = 0; d < kDirsZ; ++d) {
-        closed |= static_cast<uint32_t>((c[soff[d]].meta & kOpenMask) ==
-                                        (stamp_hi | kClosedBit))
-                  << d;
-      }
+      auto closed_row = [&](int64_t i) noexcept {
+        return equal3(closed_at + i - 1, nodes.stamp);
+      };
+      const uint32_t closed = neighbour_bits<D>(n, nx, plane, closed_row, closed_row);
       moves &= ~closed;
     }
 
@@ -511,6 +639,20 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
       const HeapEntry e{make_key(g_new + hw * h, h, q), nb, 0};
       if (seen) {
         nodes.update(v.heap_pos, e);
+        if (has_next && nodes.heap[0].key < next.key) {  // the update undercut the held one
+          nodes.push(next);
+          has_next = false;
+        }
+      } else if (!has_next) {
+        if (nodes.heap_size == 0 || e.key <= nodes.heap[0].key) {
+          next = e;
+          has_next = true;
+        } else {
+          nodes.push(e);
+        }
+      } else if (e.key < next.key) {
+        nodes.push(next);
+        next = e;
       } else {
         nodes.push(e);
       }
@@ -609,6 +751,7 @@ AstarResult AstarStage::plan(GridView<const float> esdf_m, double resolution_m, 
   if (nodes.stamp == kMaxStamp) {
     // Once every 67 M queries: forget all stamps so that they can be reused.
     std::memset(static_cast<void*>(nodes.node.get()), 0, nodes.capacity * sizeof(Node));
+    std::memset(nodes.closed, 0, nodes.capacity * sizeof(uint32_t));
     nodes.stamp = 0;
   }
   ++nodes.stamp;
@@ -635,6 +778,7 @@ AstarResult AstarStage::plan(GridView<const float> esdf_m, double resolution_m, 
           tie_scale,
           static_cast<uint32_t>(shape.index(start)),
           static_cast<uint32_t>(shape.index(goal)),
+          static_cast<uint32_t>(shape.voxels()),
           goal,
           budget.max_expansions != 0 ? budget.max_expansions : config_.max_expansions,
           &budget};
