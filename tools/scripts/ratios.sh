@@ -14,7 +14,8 @@
 #      distance_transform_edt (medians over --repeat runs; the outputs are compared).
 #   2. adit_bench --benchmark_filter=AstarVsBgl, then =Handoff, --benchmark_format=json:
 #      AstarStage vs boost::astar_search on the same Moving AI queries (path lengths must be
-#      identical), FrameRing vs boost::lockfree::spsc_queue hand-off latency.
+#      identical), FrameRing vs boost::lockfree::spsc_queue hand-off latency (one
+#      benchmark a placement, both sides in alternating rounds; ratio = boost/ring).
 #   3. adit profile --cyclictest --duration S (default 60 s, --quick 15 s): release jitter
 #      vs cyclictest on the same core and priority at the same time.
 # Then prints one table: pair, adit, reference, ratio, target, met; with --markdown the same
@@ -24,7 +25,7 @@
 set -u
 
 usage() {
-  sed -n '2,23p' "$0" | sed 's/^# \{0,1\}//'
+  sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'
 }
 
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -196,17 +197,27 @@ if astar_rows > 1:
 if not astar_rows and bench is not None:
     problems.append("no A* vs BGL results in bench.json")
 
+# One benchmark a placement times both sides in alternating rounds (bench/handoff_bench.cpp).
 for arg, where in (("0", "same CPU"), ("1", "other CPU")):
-    f = runs.get("BM_HandoffFrameRing/" + arg + "/iterations:1/real_time")
-    s = runs.get("BM_HandoffBoostSpsc/" + arg + "/iterations:1/real_time")
-    if err(f) or err(s):
+    h = runs.get("BM_HandoffRingVsBoost/" + arg + "/iterations:1/real_time")
+    if err(h) or "ring_p50_us" not in h:
+        msg = (h or {}).get("error_message") or "missing"
         rows.append((f"hand-off vs boost spsc_queue ({where})", "missing", "missing", "-",
-                     ">= 1x", "no"))
+                     ">= 1x", f"no ({msg})"))
         continue
-    for pct in ("p50_us", "p99_us"):
-        ratio = s[pct] / f[pct] if f[pct] > 0 else None
-        rows.append((f"hand-off vs boost spsc_queue, {where}, {pct[:-3]} latency",
-                     f"{f[pct]:.2f} us", f"{s[pct]:.2f} us", fmt_ratio(ratio), ">= 1x",
+    n = int(h.get("ring_handoffs", 0))
+    rounds = int(h.get("rounds", 0))
+    for pct in ("p50", "p99"):
+        f, s = h[f"ring_{pct}_us"], h[f"boost_{pct}_us"]
+        ratio = s / f if f > 0 else None
+        # The per-round figures say whether a difference is systematic: the median over
+        # rounds of boost - ring, and (p50) how many rounds each side won.
+        extra = (f", won ring/boost {int(h.get('ring_p50_wins', 0))}/"
+                 f"{int(h.get('boost_p50_wins', 0))}" if pct == "p50" else "")
+        rows.append((f"hand-off vs boost spsc_queue, {where}, {pct} ({n} each in {rounds} "
+                     f"rounds; median round boost-ring {h.get(f'round_{pct}_diff_us', 0):+.2f} us"
+                     f"{extra})",
+                     f"{f:.2f} us", f"{s:.2f} us", fmt_ratio(ratio), ">= 1x",
                      "yes" if ratio is not None and ratio >= 1 else "no"))
 
 # 3. jitter vs cyclictest
