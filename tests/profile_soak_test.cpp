@@ -310,12 +310,15 @@ TEST(AditSoak, BadOptionsExit2) {
   EXPECT_EQ(test::run_command(adit() + " soak --help >/dev/null").exit_code, 0);
 }
 
+// --break-deadline: A*'s overrun misses the deadline on purpose; the soak must find exactly
+// those misses.
 TEST(AditSoak, FifteenSecondsWithFaultsPass) {
   if (adit().empty()) GTEST_SKIP() << "ADIT_BIN unknown";
   std::string why;
   if (!pipeline_runs(why)) GTEST_SKIP() << why;
   const std::string dir = test::make_temp_dir();
-  const test::CommandResult r = test::run_command(adit() + " soak --duration 15 --out " + dir + " 2>&1");
+  const test::CommandResult r =
+      test::run_command(adit() + " soak --duration 15 --break-deadline --out " + dir + " 2>&1");
   EXPECT_NE(r.output.find("soak: "), std::string::npos) << "no progress line: " << r.output;
   Expected<JsonValue> j = read_json_file(dir + "/soak.json");
   ASSERT_TRUE(j.has_value()) << j.error().message << "\n" << r.output;
@@ -347,6 +350,31 @@ TEST(AditSoak, FifteenSecondsWithFaultsPass) {
     EXPECT_TRUE(fault.find("survived")->boolean) << fault.find("what")->text << ": " << fault.find("detail")->text;
   }
   EXPECT_GE(j->find("faults")->items.size(), 5u);
+  remove_tree(dir);
+}
+
+// The default plan: every overrun fits the deadline, so no miss is expected (any miss fails
+// the verdict); both stages' overruns are counted.
+TEST(AditSoak, DefaultOverrunsFitTheDeadline) {
+  if (adit().empty()) GTEST_SKIP() << "ADIT_BIN unknown";
+  std::string why;
+  if (!pipeline_runs(why)) GTEST_SKIP() << why;
+  const std::string dir = test::make_temp_dir();
+  const test::CommandResult r =
+      test::run_command(adit() + " soak --duration 10 --no-roudi --out " + dir + " 2>&1");
+  Expected<JsonValue> j = read_json_file(dir + "/soak.json");
+  ASSERT_TRUE(j.has_value()) << j.error().message << "\n" << r.output;
+  EXPECT_EQ(j->number_at("expected_misses"), 0.0);
+  int within = 0;
+  for (const JsonValue& fault : j->find("faults")->items) {
+    const std::string& what = fault.find("what")->text;
+    EXPECT_EQ(what.find("breaking the deadline"), std::string::npos) << what;
+    if (what.find("within the deadline") != std::string::npos) {
+      ++within;
+      EXPECT_TRUE(fault.find("survived")->boolean) << what << ": " << fault.find("detail")->text;
+    }
+  }
+  EXPECT_EQ(within, 2) << r.output;
   remove_tree(dir);
 }
 

@@ -2,8 +2,9 @@
 // load on both cores; exit 0 only if nothing was lost that should not have been
 // (tools/adit/soak_verdict.h). Every child is started and stopped by PID:
 //   t = 0       iox-roudi (so that adit run uses shared memory), stress-ng, adit run with
-//               --inject-overrun (one overrun that fits the deadline, one that breaks it),
-//               --inject-bad-scan, --inject-bad-map, --summary, --trace;
+//               --inject-overrun (two stages overrun their budgets within the deadline;
+//               with --break-deadline A*'s overrun breaks it instead), --inject-bad-scan,
+//               --inject-bad-map, --summary, --trace;
 //   per cycle   (one per 300 s of soak, at least one), at fractions of the cycle:
 //     0.10  a subscriber (adit monitor --json) joins;      0.30  it is SIGKILLed;
 //     0.45  RouDi is SIGKILLed;                            0.55  its stale /dev/shm segments
@@ -52,18 +53,22 @@ constexpr double kDeadlineMs = 100.0;
 void print_usage(std::FILE* out) {
   std::fputs(
       "usage: adit soak --duration S [--stress] [--resolution R] [--out DIR] [--no-roudi]\n"
-      "  --duration S    soak length in seconds (>= 10)\n"
-      "  --stress        stress-ng on both cores for the whole soak: --cpu 2 --vm 1\n"
-      "                  --vm-bytes 256M --io 1\n"
-      "  --resolution R  voxel edge in metres passed to adit run\n"
-      "  --out DIR       report directory (default reports/soak-<UTC time>)\n"
-      "  --no-roudi      no iox-roudi (no shared memory, no RouDi kill/restart faults)\n"
-      "Injected: a stage overrun that fits the deadline (endpoint +20 ms), one that breaks it\n"
-      "(astar +130 ms), malformed scans and maps, a telemetry subscriber joining and being\n"
+      "                 [--break-deadline]\n"
+      "  --duration S      soak length in seconds (>= 10)\n"
+      "  --stress          stress-ng on both cores for the whole soak: --cpu 2 --vm 1\n"
+      "                    --vm-bytes 256M --io 1\n"
+      "  --resolution R    voxel edge in metres passed to adit run\n"
+      "  --out DIR         report directory (default reports/soak-<UTC time>)\n"
+      "  --no-roudi        no iox-roudi (no shared memory, no RouDi kill/restart faults)\n"
+      "  --break-deadline  A*'s overrun is +130 ms, past the 100 ms deadline: those frames\n"
+      "                    must miss (and only those), which tests the miss accounting\n"
+      "Injected: stage overruns past their budgets that fit the deadline (endpoint +20 ms,\n"
+      "astar +45 ms), malformed scans and maps, a telemetry subscriber joining and being\n"
       "SIGKILLed, RouDi SIGKILLed and restarted. Prints a progress line every 10 s and a\n"
       "summary; writes DIR/soak.json. Exit 0 when every miss/drop/bad frame is explained by the\n"
-      "injection, no heap allocation after start, RSS growth < 1 MB, adit run exited 0 and\n"
-      "every fault was survived; 1 otherwise (with the reasons); 2 on bad options.\n",
+      "injection (without --break-deadline: 0 misses, 0 drops), no heap allocation after start,\n"
+      "RSS growth < 1 MB, adit run exited 0 and every fault was survived; 1 otherwise (with the\n"
+      "reasons); 2 on bad options.\n",
       out);
 }
 
@@ -71,6 +76,7 @@ struct Options {
   double duration_s = 0.0;
   bool stress = false;
   bool roudi = true;
+  bool break_deadline = false;
   std::string resolution;
   std::string out_dir;
 };
@@ -85,6 +91,10 @@ int parse(int argc, char** argv, Options& o) {
     }
     if (a == "--no-roudi") {
       o.roudi = false;
+      continue;
+    }
+    if (a == "--break-deadline") {
+      o.break_deadline = true;
       continue;
     }
     if (a != "--duration" && a != "--resolution" && a != "--out") {
@@ -323,12 +333,13 @@ int soak_main(int argc, char** argv) {
   };
   plan.bad_scan_every = every(23, 1);
   plan.bad_map_every = every(31, 3);
-  OverrunInjection fits, breaks;
-  fits.fault = FaultInjection{StageId::kEndpoint, every(29, 5), 20.0};  // 20 ms: over its 5 ms budget, within 100 ms
-  fits.breaks_deadline = false;
-  breaks.fault = FaultInjection{StageId::kAstar, every(37, 7), 130.0};  // 130 ms > the 100 ms deadline
-  breaks.breaks_deadline = breaks.fault.extra_ms > kDeadlineMs;
-  plan.overruns = {fits, breaks};
+  // Endpoint +20 ms is over its 5 ms budget, A* +45 ms over its 40 ms one; a frame takes
+  // under 10 ms, so both fit the 100 ms deadline. A* +130 ms does not.
+  OverrunInjection endpoint, astar;
+  endpoint.fault = FaultInjection{StageId::kEndpoint, every(29, 5), 20.0};
+  astar.fault = FaultInjection{StageId::kAstar, every(37, 7), o.break_deadline ? 130.0 : 45.0};
+  for (OverrunInjection* ov : {&endpoint, &astar}) ov->breaks_deadline = ov->fault.extra_ms > kDeadlineMs;
+  plan.overruns = {endpoint, astar};
   const auto spec = [](const FaultInjection& f) {
     return std::string(stage_name(f.stage)) + ":" + std::to_string(f.every) + ":" + num(f.extra_ms);
   };
@@ -611,24 +622,29 @@ int soak_main(int argc, char** argv) {
   // The overruns and malformed frames are faults too: survived when accounted exactly.
   const std::vector<uint64_t> want_bad = expected_bad_frames(plan, f.frames);
   const std::vector<uint64_t> want_miss = expected_miss_frames(plan, f.frames);
-  uint64_t fit_hits = 0;
-  for (uint64_t fr = 0; fr < f.frames; ++fr) fit_hits += plan.overruns[0].fault.hits(fr) ? 1u : 0u;
-  const uint64_t endpoint_overruns = static_cast<uint64_t>(s.number_at("overruns.endpoint"));
-  faults.push_back({"stage overrun within the deadline (" + spec(plan.overruns[0].fault) + "), " +
-                        std::to_string(fit_hits) + " frames",
-                    0.0, f.summary_read && endpoint_overruns >= fit_hits,
-                    "endpoint overruns counted " + std::to_string(endpoint_overruns)});
-  // Survived: every injected frame was accounted as it must be (a miss, a bad frame). Misses
-  // or bad frames the injection does not explain are the verdict's business, not this one's.
+  // Survived: every injected frame was accounted as it must be (a stage overrun, a miss, a bad
+  // frame). Misses or bad frames the injection does not explain are the verdict's business.
   const auto all_in = [](const std::vector<uint64_t>& want, std::vector<uint64_t> got) {
     std::sort(got.begin(), got.end());
     return std::includes(got.begin(), got.end(), want.begin(), want.end());
   };
-  faults.push_back({"stage overrun breaking the deadline (" + spec(plan.overruns[1].fault) + "), " +
-                        std::to_string(want_miss.size()) + " good frames",
-                    0.0,
-                    f.summary_read && (f.trace_read ? all_in(want_miss, f.miss_frames) : f.misses >= want_miss.size()),
-                    "misses counted " + std::to_string(f.misses)});
+  for (const OverrunInjection& ov : plan.overruns) {
+    if (ov.breaks_deadline) {
+      faults.push_back({"stage overrun breaking the deadline (" + spec(ov.fault) + "), " +
+                            std::to_string(want_miss.size()) + " good frames",
+                        0.0,
+                        f.summary_read && (f.trace_read ? all_in(want_miss, f.miss_frames) : f.misses >= want_miss.size()),
+                        "misses counted " + std::to_string(f.misses)});
+      continue;
+    }
+    uint64_t hits = 0;
+    for (uint64_t fr = 0; fr < f.frames; ++fr) hits += ov.fault.hits(fr) ? 1u : 0u;
+    const std::string stage = stage_name(ov.fault.stage);
+    const uint64_t counted = static_cast<uint64_t>(s.number_at("overruns." + stage));
+    faults.push_back({"stage overrun within the deadline (" + spec(ov.fault) + "), " + std::to_string(hits) +
+                          " frames",
+                      0.0, f.summary_read && counted >= hits, stage + " overruns counted " + std::to_string(counted)});
+  }
   faults.push_back({"malformed scans (every " + std::to_string(plan.bad_scan_every) + ") and maps (every " +
                         std::to_string(plan.bad_map_every) + "), " + std::to_string(want_bad.size()) + " frames",
                     0.0, f.summary_read && (f.trace_read ? all_in(want_bad, f.bad_frames) : f.bad >= want_bad.size()),
