@@ -238,6 +238,20 @@ inline uint32_t neighbour_bits(int64_t n, int64_t nx, int64_t plane, Front front
 
 }  // namespace
 
+// Index (0..3) of the smallest key of the 4 children c[0..3] (the key into `key`), by selects
+// and masks, not branches: which child wins is data-dependent (unpredictable).
+inline uint32_t smallest_of_four(const HeapEntry* c, uint64_t& key) noexcept {
+  const bool b1 = c[1].key < c[0].key;
+  const uint32_t i01 = b1 ? 1 : 0;
+  const uint64_t k01 = b1 ? c[1].key : c[0].key;
+  const bool b3 = c[3].key < c[2].key;
+  const uint32_t i23 = b3 ? 3 : 2;
+  const uint64_t k23 = b3 ? c[3].key : c[2].key;
+  const uint32_t m23 = 0u - static_cast<uint32_t>(k23 < k01);
+  key = std::min(k01, k23);
+  return (i23 & m23) | (i01 & ~m23);
+}
+
 struct AstarStage::Nodes {
   std::size_t capacity = 0;
   CArray<Node> node;
@@ -273,16 +287,9 @@ struct AstarStage::Nodes {
       const uint32_t first = 4 * i + 1;
       if (first + 4 <= heap_size) {  // a full group: the smallest of 4 by selects
         const HeapEntry* c = heap + first;
-        const bool b1 = c[1].key < c[0].key;
-        const uint32_t i01 = b1 ? 1 : 0;
-        const uint64_t k01 = b1 ? c[1].key : c[0].key;
-        const bool b3 = c[3].key < c[2].key;
-        const uint32_t i23 = b3 ? 3 : 2;
-        const uint64_t k23 = b3 ? c[3].key : c[2].key;
-        // Masks, not a branch: which pair wins is data-dependent (unpredictable).
-        const uint32_t m23 = 0u - static_cast<uint32_t>(k23 < k01);
-        const uint32_t best = (i23 & m23) | (i01 & ~m23);
-        if (std::min(k01, k23) >= e.key) break;
+        uint64_t key = 0;
+        const uint32_t best = smallest_of_four(c, key);
+        if (key >= e.key) break;
         place(i, c[best]);
         i = first + best;
         continue;
@@ -315,14 +322,8 @@ struct AstarStage::Nodes {
       const uint32_t first = 4 * i + 1;
       if (first + 4 <= heap_size) {
         const HeapEntry* c = heap + first;
-        const bool b1 = c[1].key < c[0].key;
-        const uint32_t i01 = b1 ? 1 : 0;
-        const uint64_t k01 = b1 ? c[1].key : c[0].key;
-        const bool b3 = c[3].key < c[2].key;
-        const uint32_t i23 = b3 ? 3 : 2;
-        const uint64_t k23 = b3 ? c[3].key : c[2].key;
-        const uint32_t m23 = 0u - static_cast<uint32_t>(k23 < k01);
-        const uint32_t best = (i23 & m23) | (i01 & ~m23);
+        uint64_t key = 0;
+        const uint32_t best = smallest_of_four(c, key);
         place(i, c[best]);
         i = first + best;
         continue;
