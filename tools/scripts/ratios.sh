@@ -78,7 +78,7 @@ if [ -n "$keep" ]; then
 else
   work="$(mktemp -d "${TMPDIR:-/tmp}/adit_ratios.XXXXXX")" || exit 2
 fi
-if [ "$quick" = 1 ]; then repeat=5; min_time=0.2; else repeat=11; min_time=1; fi
+if [ "$quick" = 1 ]; then repeat=5; min_time=0.2; reps=2; else repeat=11; min_time=0.5; reps=5; fi
 load_before="$(cut -d' ' -f1-3 /proc/loadavg)"
 status=0
 
@@ -89,8 +89,11 @@ echo "== 1/3 signed EDT vs scipy (repeat $repeat)" >&2
 echo "== 2/3 adit_bench: A* vs Boost Graph, hand-off vs boost spsc_queue" >&2
 # Two invocations, each bounded: a hung pair (the hand-off threads run at SCHED_FIFO) loses
 # only its own rows.
+# The A* pairs: $reps repetitions in random interleaved order, the fastest of each kept, so
+# that a slow spell of this shared machine does not land on one side only.
 timeout 1800 "$bench" --benchmark_filter='AstarVsBgl' --benchmark_format=json \
-  --benchmark_min_time="$min_time" > "$work/bench.json" 2> "$work/bench.err" || status=1
+  --benchmark_min_time="$min_time" --benchmark_repetitions="$reps" \
+  --benchmark_enable_random_interleaving=true > "$work/bench.json" 2> "$work/bench.err" || status=1
 timeout 300 "$bench" --benchmark_filter='Handoff' --benchmark_format=json \
   > "$work/handoff.json" 2>> "$work/bench.err" || status=1
 grep -v '^\*\*\*WARNING\*\*\*' "$work/bench.err" >&2
@@ -151,17 +154,23 @@ for r in (esdt or {}).get("rows", []):
 bench = load("bench.json")
 handoff = load("handoff.json")
 runs = {}
-for b in (bench or {}).get("benchmarks", []) + (handoff or {}).get("benchmarks", []):
-    if b.get("run_type", "iteration") != "iteration":
-        continue
-    runs[b["name"]] = b
 
 
 def err(b):
     return b is None or b.get("error_occurred")
 
 
+for b in (bench or {}).get("benchmarks", []) + (handoff or {}).get("benchmarks", []):
+    if b.get("run_type", "iteration") != "iteration":
+        continue
+    # Repetitions share a name: keep the fastest (an errored one only when nothing ran).
+    old = runs.get(b["name"])
+    if old is None or (err(old) and not err(b)) or (
+            not err(b) and b.get("cpu_time", 0) < old.get("cpu_time", 0)):
+        runs[b["name"]] = b
+
 tot_adit = tot_bgl = 0.0
+log_ratio_sum = 0.0
 all_same = True
 astar_rows = 0
 for name, b in sorted(runs.items()):
@@ -184,6 +193,8 @@ for name, b in sorted(runs.items()):
     tot_adit += a_ms
     tot_bgl += g_ms
     ratio = g_ms / a_ms if a_ms > 0 else None
+    if ratio:
+        log_ratio_sum += math.log(ratio)
     rows.append((f"A* vs BGL astar_search, {b.get('label', arg)} ({q} q, "
                  f"{mism} length mismatches, max|d| {b.get('max_abs_diff', 0):.1e})",
                  f"{b.get('us_per_query', 0):.1f} us/q", f"{g.get('us_per_query', 0):.1f} us/q",
@@ -194,6 +205,9 @@ if astar_rows > 1:
     rows.append(("A* vs BGL astar_search, all maps (total time)", f"{tot_adit:.1f} ms",
                  f"{tot_bgl:.1f} ms", fmt_ratio(ratio), ">= 3x, same lengths",
                  "yes" if ratio is not None and ratio >= 3 and all_same else "no"))
+    geo = math.exp(log_ratio_sum / astar_rows)
+    rows.append((f"A* vs BGL astar_search, geometric mean of the {astar_rows} maps' ratios", "-", "-",
+                 fmt_ratio(geo), ">= 3x, same lengths", "yes" if geo >= 3 and all_same else "no"))
 if not astar_rows and bench is not None:
     problems.append("no A* vs BGL results in bench.json")
 
