@@ -16,6 +16,7 @@
 #include "runtime/esdt_chunks.h"
 #include "runtime/fork_join.h"
 #include "runtime/latency_histogram.h"
+#include "runtime/pipeline_stages.h"
 #include "runtime/pipeline_counters.h"
 #include "runtime/plan_frame.h"
 
@@ -41,10 +42,10 @@ struct alignas(kCacheLine) Counter {
 }  // namespace
 
 struct Executor::Impl {
-  Impl(const PipelineConfig& c, FrameSource& src, TelemetrySink* snk, ThresholdStage th,
-       EsdtStage es, EndpointStage ep, AstarStage as)
-      : config(c), source(src), sink(snk), threshold(std::move(th)), esdt(std::move(es)),
-        endpoint(std::move(ep)), astar(std::move(as)), esdt_chunks(esdt),
+  Impl(const PipelineConfig& c, FrameSource& src, TelemetrySink* snk, PipelineStages stages)
+      : config(c), source(src), sink(snk), threshold(std::move(stages.threshold)),
+        esdt(std::move(stages.esdt)), endpoint(std::move(stages.endpoint)),
+        astar(std::move(stages.astar)), esdt_chunks(esdt),
         ring(c.slots, kStages,
              [&c](std::size_t) { return FrameSlot(c.max_shape(), c.path_capacity()); }),
         plans(c.plan_queue_capacity) {
@@ -378,20 +379,10 @@ void Executor::Impl::telemetry_loop() noexcept {
 Expected<std::unique_ptr<Executor>> Executor::create(const PipelineConfig& config,
                                                      FrameSource& source, TelemetrySink* sink) {
   if (Status s = config.validate(); !s) return s.error();
-  PipelineConfig c = config;
-  c.esdt.max_shape = c.max_shape();
-  c.astar.max_shape = c.max_shape();
-  c.esdt.workers = ForkJoin::kParticipants;  // one scratch set for the helper thread too
-  auto threshold = ThresholdStage::create(c.threshold);
-  if (!threshold) return threshold.error();
-  auto esdt = EsdtStage::create(c.esdt);
-  if (!esdt) return esdt.error();
-  auto endpoint = EndpointStage::create(c.endpoint);
-  if (!endpoint) return endpoint.error();
-  auto astar = AstarStage::create(c.astar);
-  if (!astar) return astar.error();
-  auto impl = std::make_unique<Impl>(c, source, sink, std::move(*threshold), std::move(*esdt),
-                                     std::move(*endpoint), std::move(*astar));
+  // One ESDT scratch set for the helper thread too.
+  auto stages = PipelineStages::create(config, ForkJoin::kParticipants);
+  if (!stages) return stages.error();
+  auto impl = std::make_unique<Impl>(config, source, sink, std::move(*stages));
   return std::unique_ptr<Executor>(new Executor(std::move(impl)));
 }
 

@@ -33,12 +33,9 @@ Flight fly(const std::string& world, uint64_t seed, double max_time_s) {
   EXPECT_TRUE(created) << created.error().message;
   Flight f;
   f.driver = std::move(*created);
-  pc.esdt.max_shape = pc.max_shape();
-  pc.astar.max_shape = pc.max_shape();
-  auto th = ThresholdStage::create(pc.threshold);
-  auto es = EsdtStage::create(pc.esdt);
-  auto ep = EndpointStage::create(pc.endpoint);
-  auto as = AstarStage::create(pc.astar);
+  auto stages = PipelineStages::create(pc);
+  EXPECT_TRUE(stages) << stages.error().message;
+  if (!stages) return f;
   FrameSlot slot(pc.max_shape(), pc.path_capacity());
   const bool debug = std::getenv("ADIT_EXPLORE_DEBUG") != nullptr;
   ExplorerMode last_mode = ExplorerMode::kExplore;
@@ -50,10 +47,10 @@ Flight fly(const std::string& world, uint64_t seed, double max_time_s) {
     if (!f.driver->fill(slot, static_cast<double>(n) * 0.1)) {
       slot.mark_bad(BadReason::kSource);
     } else {
-      th->step(slot.occupancy.view(), slot.occupied.view());
-      es->step(slot.occupied.view(), slot.frame.resolution_m, slot.esdf_m.view());
-      slot.endpoint = ep->step(slot.scan, slot.pose, 0.1);
-      slot.astar = plan_frame(*as, slot, AstarBudget{});
+      stages->threshold.step(slot.occupancy.view(), slot.occupied.view());
+      stages->esdt.step(slot.occupied.view(), slot.frame.resolution_m, slot.esdf_m.view());
+      slot.endpoint = stages->endpoint.step(slot.scan, slot.pose, 0.1);
+      slot.astar = plan_frame(stages->astar, slot, AstarBudget{});
     }
     f.driver->accept_plan(slot);
     if (debug && f.driver->sim().scores().collisions != last_collisions) {

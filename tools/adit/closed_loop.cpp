@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "runtime/pipeline_stages.h"
 #include "runtime/plan_frame.h"
 #include "stages/astar.h"
 #include "stages/esdt.h"
@@ -229,17 +230,13 @@ Expected<ClosedLoopResult> run_fast(const FastRunOptions& o) {
   if (!created) return created.error();
   ClosedLoopDriver& driver = **created;
 
-  // The stages exactly as the executor creates them (runtime/executor.cpp).
-  pc.esdt.max_shape = pc.max_shape();
-  pc.astar.max_shape = pc.max_shape();
-  auto threshold = ThresholdStage::create(pc.threshold);
-  if (!threshold) return threshold.error();
-  auto esdt = EsdtStage::create(pc.esdt);
-  if (!esdt) return esdt.error();
-  auto endpoint = EndpointStage::create(pc.endpoint);
-  if (!endpoint) return endpoint.error();
-  auto astar = AstarStage::create(pc.astar);
-  if (!astar) return astar.error();
+  // The stages exactly as the executor creates them.
+  auto stages = PipelineStages::create(pc);
+  if (!stages) return stages.error();
+  ThresholdStage& threshold = stages->threshold;
+  EsdtStage& esdt = stages->esdt;
+  EndpointStage& endpoint = stages->endpoint;
+  AstarStage& astar = stages->astar;
   FrameSlot slot(pc.max_shape(), pc.path_capacity());
 
   const double period_s = pc.period_ms * 1e-3;
@@ -254,19 +251,19 @@ Expected<ClosedLoopResult> run_fast(const FastRunOptions& o) {
     slot.path.count = 0;
     if (!driver.fill(slot, static_cast<double>(n) * period_s)) {
       slot.mark_bad(BadReason::kSource);
-    } else if (threshold->step(slot.occupancy.view(), slot.occupied.view()).status !=
+    } else if (threshold.step(slot.occupancy.view(), slot.occupied.view()).status !=
                ThresholdStatus::kOk) {
       slot.mark_bad(BadReason::kThreshold);
-    } else if (esdt->step(slot.occupied.view(), slot.frame.resolution_m, slot.esdf_m.view()) !=
+    } else if (esdt.step(slot.occupied.view(), slot.frame.resolution_m, slot.esdf_m.view()) !=
                EsdtStatus::kOk) {
       slot.mark_bad(BadReason::kEsdt);
     } else {
-      slot.endpoint = endpoint->step(slot.scan, slot.pose, period_s);
+      slot.endpoint = endpoint.step(slot.scan, slot.pose, period_s);
       if (slot.endpoint.status == EndpointStatus::kBadScan ||
           slot.endpoint.status == EndpointStatus::kBadPose) {
         slot.mark_bad(BadReason::kEndpoint);
       } else {
-        slot.astar = plan_frame(*astar, slot, AstarBudget{});
+        slot.astar = plan_frame(astar, slot, AstarBudget{});
       }
     }
     driver.accept_plan(slot);
