@@ -21,6 +21,7 @@
 #include "tools/adit/child_process.h"
 #include "tools/adit/commands.h"
 #include "tools/adit/json_value.h"
+#include "tools/adit/report_files.h"
 #include "tools/adit/plot.h"
 #include "tools/adit/run_records.h"
 
@@ -133,25 +134,9 @@ int parse(int argc, char** argv, Options& o) {
   return 0;
 }
 
-std::string utc_stamp() {
-  const time_t now = time(nullptr);
-  tm t{};
-  gmtime_r(&now, &t);
-  char buf[32];
-  strftime(buf, sizeof buf, "%Y%m%dT%H%M%SZ", &t);
-  return buf;
-}
-
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
 std::string pct_json(const SamplePercentiles& p) {
-  return "{\"p50\": " + num(p.p50) + ", \"p99\": " + num(p.p99) + ", \"p999\": " + num(p.p999) +
-         ", \"max\": " + num(p.max) + ", \"count\": " + std::to_string(p.count) + "}";
+  return "{\"p50\": " + json_number(p.p50) + ", \"p99\": " + json_number(p.p99) + ", \"p999\": " + json_number(p.p999) +
+         ", \"max\": " + json_number(p.max) + ", \"count\": " + std::to_string(p.count) + "}";
 }
 
 std::string member_or_null(const JsonValue& root, const char* key) {
@@ -282,18 +267,19 @@ int profile_main(int argc, char** argv) {
     std::fprintf(stderr, "adit profile: --cyclictest: cyclictest is not on PATH (Debian package rt-tests)\n");
     return 2;
   }
-  const std::string dir = o.out_dir.empty() ? "reports/profile-" + utc_stamp() : o.out_dir;
-  if (Status made = make_dirs(dir); !made) {
-    std::fprintf(stderr, "adit profile: --out: %s\n", made.error().message.c_str());
+  Expected<std::string> report_dir = make_report_dir(o.out_dir, "profile");
+  if (!report_dir) {
+    std::fprintf(stderr, "adit profile: --out: %s\n", report_dir.error().message.c_str());
     return 2;
   }
+  const std::string dir = *report_dir;
   const double run_s = o.frames > 0 ? static_cast<double>(o.frames) * 0.1 : o.duration_s;
 
   std::vector<std::string> run_argv = {self_exe(), "run"};
   if (o.frames > 0) {
     run_argv.insert(run_argv.end(), {"--frames", std::to_string(o.frames)});
   } else {
-    run_argv.insert(run_argv.end(), {"--duration", num(o.duration_s)});
+    run_argv.insert(run_argv.end(), {"--duration", json_number(o.duration_s)});
   }
   if (!o.resolution.empty()) run_argv.insert(run_argv.end(), {"--resolution", o.resolution});
   if (!o.config.empty()) run_argv.insert(run_argv.end(), {"--config", o.config});
@@ -430,7 +416,7 @@ int profile_main(int argc, char** argv) {
 
   // profile.json
   std::string j = "{\n";
-  j += "  \"duration_s\": " + num(run_s) + ",\n";
+  j += "  \"duration_s\": " + json_number(run_s) + ",\n";
   j += "  \"resolution_m\": " + member_or_null(s, "resolution_m") + ",\n";
   j += "  \"period_ms\": " + member_or_null(s, "period_ms") + ",\n";
   j += "  \"deadline_ms\": " + member_or_null(s, "deadline_ms") + ",\n";
@@ -449,7 +435,7 @@ int profile_main(int argc, char** argv) {
   j += "  \"summary_latency_ms\": " + member_or_null(s, "latency_ms") + ",\n";
   j += "  \"summary_jitter_us\": " + member_or_null(s, "jitter_us") + ",\n";
   j += "  \"threads\": " + member_or_null(s, "threads") + ",\n";
-  j += "  \"release_cpu_steal_ms\": " + num(steal_ms) +
+  j += "  \"release_cpu_steal_ms\": " + json_number(steal_ms) +
        ",\n  \"release_cpu_steal_note\": \"steal time of cpu " + std::to_string(kReleaseCpu) +
        " from /proc/stat over the run: the hypervisor ran something else while it wanted to run\",\n";
   j += "  \"process\": " + member_or_null(s, "process") + ",\n";
@@ -464,27 +450,22 @@ int profile_main(int argc, char** argv) {
       for (const std::string& a : ct_argv) cmd += (cmd.empty() ? "" : " ") + a;
       j += "{\"command\": \"" + cmd + "\", \"interval_us\": " + std::to_string(kCyclictestIntervalUs) +
            ", \"priority\": " + std::to_string(kReleasePriority) + ", \"cpu\": " + std::to_string(kReleaseCpu) +
-           ", \"latency_us\": " + pct_json(ctp) + ", \"min_us\": " + num(ct_result.min_us) +
-           ", \"avg_us\": " + num(ct_result.avg_us) + ", \"overflows\": " + std::to_string(ct_result.overflows) +
+           ", \"latency_us\": " + pct_json(ctp) + ", \"min_us\": " + json_number(ct_result.min_us) +
+           ", \"avg_us\": " + json_number(ct_result.avg_us) + ", \"overflows\": " + std::to_string(ct_result.overflows) +
            ", \"note\": \"adit's jitter is the release thread's wake-up lateness at its 100 ms period; "
            "cyclictest ran at a 1 ms interval for enough samples, same core and priority, at the same time\"},\n";
       const double r99 = ctp.p99 > 0 ? jit.p99 / ctp.p99 : kNaN;
       const double r999 = ctp.p999 > 0 ? jit.p999 / ctp.p999 : kNaN;
-      j += "  \"jitter_ratio\": {\"p99\": " + num(r99) + ", \"p999\": " + num(r999) +
-           ", \"p99_after_first_frame\": " + num(ctp.p99 > 0 ? jit_steady.p99 / ctp.p99 : kNaN) +
-           ", \"p999_after_first_frame\": " + num(ctp.p999 > 0 ? jit_steady.p999 / ctp.p999 : kNaN) +
+      j += "  \"jitter_ratio\": {\"p99\": " + json_number(r99) + ", \"p999\": " + json_number(r999) +
+           ", \"p99_after_first_frame\": " + json_number(ctp.p99 > 0 ? jit_steady.p99 / ctp.p99 : kNaN) +
+           ", \"p999_after_first_frame\": " + json_number(ctp.p999 > 0 ? jit_steady.p999 / ctp.p999 : kNaN) +
            ", \"definition\": \"adit jitter_us / cyclictest latency_us\"},\n";
     } else {
-      std::string quoted;
-      for (char c : ct_error) {
-        if (c == '"' || c == '\\') quoted += '\\';
-        if (static_cast<unsigned char>(c) >= 0x20) quoted += c;
-      }
-      j += "{\"error\": \"" + quoted + "\"},\n";
+      j += "{\"error\": " + json_quoted(ct_error) + "},\n";
     }
   }
   j += "  \"files\": [";
-  for (std::size_t i = 0; i < pngs.size(); ++i) j += (i ? ", \"" : "\"") + pngs[i] + "\"";
+  for (std::size_t i = 0; i < pngs.size(); ++i) j += (i ? ", " : "") + json_quoted(pngs[i]);
   j += "]\n}\n";
   {
     std::ofstream out(dir + "/profile.json");
