@@ -466,7 +466,10 @@ inline uint64_t make_key(double f, double h, const Query& q) noexcept {
 
 // The search proper, templated on the dimension so that 2D runs the 8-move loop. Nodes is
 // deduced (it is private to AstarStage).
-template <int D, class NodesT>
+// kWeighted: obstacle_weight > 0 (f_dist is added per step); kPohl: epsilon > 0 (h is scaled
+// by Pohl's weight, and the depth array exists). Fixed per stage, so they are template
+// parameters: the move loop carries no test of either.
+template <int D, bool kWeighted, bool kPohl, class NodesT>
 AstarResult search(NodesT& nodes, const Query& q, PathView& path,
                    uint32_t (&off)[26]) noexcept {
   constexpr int kDirs = D == 2 ? 8 : 26;
@@ -510,14 +513,14 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
     return octile(goal.x - x, goal.y - y, goal.z - z);
   };
   auto hweight = [&](uint32_t dep) noexcept {
-    if (eps == 0.0 || dep >= static_cast<uint32_t>(n_steps)) return 1.0;
+    if (!kPohl || dep >= static_cast<uint32_t>(n_steps)) return 1.0;
     return 1.0 + eps * (1.0 - static_cast<double>(dep) * inv_n);
   };
 
   const double h_start = h_of(st.x, st.y, st.z);
   node[q.start].g = 0.0;
   node[q.start].meta = stamp_hi | kNoParent;
-  if (depth != nullptr) depth[q.start] = 0;
+  if (kPohl) depth[q.start] = 0;
   nodes.push(HeapEntry{make_key(hweight(0) * h_start, h_start, q), q.start, 0});
 
   uint32_t best_node = q.start;
@@ -613,7 +616,7 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
     }
 
     const double gn = node[n].g;
-    const uint32_t child_depth = depth != nullptr ? depth[n] + 1 : 0;
+    const uint32_t child_depth = kPohl ? depth[n] + 1 : 0;
     const double hw = hweight(child_depth);
     for (; moves != 0; moves &= moves - 1) {
       const int d = __builtin_ctz(moves);
@@ -623,7 +626,7 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
       const bool seen = (m & kSeenMask) == stamp_hi;
       if (seen && (m & kClosedBit) != 0) continue;
       double cost = step[d];
-      if (weight > 0.0) {
+      if (kWeighted) {
         const double clearance = static_cast<double>(esdf[nb]);
         if (clearance < ref) {
           const double t = (ref - clearance) / ref;
@@ -634,7 +637,7 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
       if (seen && !(g_new < v.g)) continue;
       v.g = g_new;
       v.meta = stamp_hi | static_cast<uint32_t>(d);
-      if (depth != nullptr) depth[nb] = child_depth;
+      if (kPohl) depth[nb] = child_depth;
       const Dir& dir = kDirTable.dirs[static_cast<std::size_t>(d)];
       const double h = h_of(x + dir.dx, y + dir.dy, z + dir.dz);
       const HeapEntry e{make_key(g_new + hw * h, h, q), nb, 0};
@@ -784,7 +787,20 @@ AstarResult AstarStage::plan(GridView<const float> esdf_m, double resolution_m, 
           budget.max_expansions != 0 ? budget.max_expansions : config_.max_expansions,
           &budget};
   uint32_t off[26];
-  AstarResult r = shape.nz == 1 ? search<2>(nodes, q, path, off) : search<3>(nodes, q, path, off);
+  const bool weighted = config_.obstacle_weight > 0.0;
+  const bool pohl = nodes.depth != nullptr;  // allocated exactly when epsilon > 0
+  AstarResult r;
+  if (shape.nz == 1) {
+    r = weighted ? (pohl ? search<2, true, true>(nodes, q, path, off)
+                         : search<2, true, false>(nodes, q, path, off))
+                 : (pohl ? search<2, false, true>(nodes, q, path, off)
+                         : search<2, false, false>(nodes, q, path, off));
+  } else {
+    r = weighted ? (pohl ? search<3, true, true>(nodes, q, path, off)
+                         : search<3, true, false>(nodes, q, path, off))
+                 : (pohl ? search<3, false, true>(nodes, q, path, off)
+                         : search<3, false, false>(nodes, q, path, off));
+  }
   r.goal = goal;
   if (moved && r.status == AstarStatus::kFound) r.status = AstarStatus::kGoalMoved;
   return r;
