@@ -178,6 +178,26 @@ void prefault(T* p, std::size_t n) {
   std::memset(static_cast<void*>(p), 0, n * sizeof(T));
 }
 
+// a / d for 32-bit a by one 64 x 64 -> 128-bit multiply instead of a division (20-40 cycles
+// of latency on the critical path of every expansion): with M = floor((2^64 - 1) / d) + 1,
+// a / d == (M * a) >> 64 exactly for every a, d < 2^32, d >= 2 (Lemire, Kaser and Kurz,
+// "Faster remainder by direct computation", 2019). d == 1 gives M == 0: divide() handles it.
+__extension__ typedef unsigned __int128 Uint128;  // GCC and Clang on 64-bit targets
+
+class ExactDivider {
+ public:
+  explicit ExactDivider(uint32_t d) noexcept
+      : m_(d > 1 ? ~uint64_t{0} / d + 1 : 0), one_(d == 1) {}
+  uint32_t divide(uint32_t a) const noexcept {
+    if (one_) return a;
+    return static_cast<uint32_t>((static_cast<Uint128>(m_) * a) >> 64);
+  }
+
+ private:
+  uint64_t m_;
+  bool one_;
+};
+
 // Row tests for the neighbourhood masks: 3 bits, bit k for voxel p[k] (k = 0, 1, 2), in one
 // 4-wide compare where the target has one. above3 may read p[3], above3_back p[-1]: the
 // caller picks the one that stays inside the array.
@@ -477,6 +497,7 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
   const GridShape s = q.shape;
   const uint32_t nx = static_cast<uint32_t>(s.nx);
   const uint32_t ny = static_cast<uint32_t>(s.ny);
+  const ExactDivider by_nx(nx), by_ny(ny);
   const int64_t plane = int64_t{s.nx} * s.ny;
   // Offsets as uint32: n + off wraps modulo 2^32 to the right index for in-grid moves.
   uint32_t box[kDirsZ];
@@ -564,10 +585,11 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
         __builtin_prefetch(r + 1);
       }
     }
-    const uint32_t row = n / nx;
+    const uint32_t row = by_nx.divide(n);
     const int x = static_cast<int>(n - row * nx);
-    const int y = static_cast<int>(D == 2 ? row : row % ny);
-    const int z = D == 2 ? 0 : static_cast<int>(row / ny);
+    const uint32_t zz = D == 2 ? 0 : by_ny.divide(row);
+    const int y = static_cast<int>(row - zz * ny);
+    const int z = static_cast<int>(zz);
     const double hn = h_of(x, y, z);
     if (hn < best_h) {
       best_h = hn;
