@@ -548,6 +548,7 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
   double best_h = h_start;
   uint32_t expansions = 0;
   const AstarBudget& budget = *q.budget;
+  const bool budgeted = q.max_expansions != 0 || budget.deadline_ns != 0;
   AstarStatus status = AstarStatus::kNoPath;
   uint32_t target = q.start;
   HeapEntry next{};
@@ -590,10 +591,12 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
     const uint32_t zz = D == 2 ? 0 : by_ny.divide(row);
     const int y = static_cast<int>(row - zz * ny);
     const int z = static_cast<int>(zz);
-    const double hn = h_of(x, y, z);
-    if (hn < best_h) {
-      best_h = hn;
-      best_node = n;
+    if (budgeted) {  // the node closest to the goal is needed only for a kPartial result
+      const double hn = h_of(x, y, z);
+      if (hn < best_h) {
+        best_h = hn;
+        best_node = n;
+      }
     }
 
     // Traversability of the 8 (26) neighbours, one bit per direction, without branches
