@@ -266,6 +266,13 @@ TEST(AditProfile, BadOptionsExit2) {
     EXPECT_EQ(test::run_command(adit() + args + " 2>/dev/null").exit_code, 2) << args;
   }
   EXPECT_EQ(test::run_command(adit() + " profile --help >/dev/null").exit_code, 0);
+  // An option adit run refuses: exit 2, in adit run's words.
+  const std::string dir = test::make_temp_dir();
+  const test::CommandResult r =
+      test::run_command(adit() + " profile --frames 10 --world nowhere --out " + dir + " 2>&1");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("adit run: nowhere:"), std::string::npos) << r.output;
+  remove_tree(dir);
 }
 
 TEST(AditProfile, ThreeSecondsGiveJsonAndPngs) {
@@ -307,6 +314,13 @@ TEST(AditSoak, BadOptionsExit2) {
   for (const char* args : {" soak", " soak --duration 5", " soak --duration x", " soak --duration 20 --bogus"}) {
     EXPECT_EQ(test::run_command(adit() + args + " 2>/dev/null").exit_code, 2) << args;
   }
+  // An option adit run refuses: exit 2, in adit run's words.
+  const std::string dir = test::make_temp_dir();
+  const test::CommandResult r =
+      test::run_command(adit() + " soak --duration 10 --no-roudi --world nowhere --out " + dir + " 2>&1");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("adit run: nowhere:"), std::string::npos) << r.output;
+  remove_tree(dir);
   EXPECT_EQ(test::run_command(adit() + " soak --help >/dev/null").exit_code, 0);
 }
 
@@ -350,6 +364,32 @@ TEST(AditSoak, FifteenSecondsWithFaultsPass) {
     EXPECT_TRUE(fault.find("survived")->boolean) << fault.find("what")->text << ": " << fault.find("detail")->text;
   }
   EXPECT_GE(j->find("faults")->items.size(), 5u);
+  remove_tree(dir);
+}
+
+// A soak outlives builds: with its program file removed after the start, it still starts its
+// subscribers (from /proc/self/exe, not from the path, which now ends in " (deleted)").
+TEST(AditSoak, StartsItsChildrenAfterItsProgramFileIsRemoved) {
+  if (adit().empty()) GTEST_SKIP() << "ADIT_BIN unknown";
+  std::string why;
+  if (!pipeline_runs(why)) GTEST_SKIP() << why;
+  const std::string dir = test::make_temp_dir();
+  // The subscriber joins at 10 % of the soak (1.2 s): the copy is gone by then.
+  const test::CommandResult r = test::run_command(
+      "cp " + adit() + " " + dir + "/adit && { " + dir + "/adit soak --duration 12 --no-roudi --out " + dir +
+      "/report > " + dir + "/soak.out 2>&1 & sleep 0.4; rm " + dir + "/adit; wait; }; cat " + dir + "/soak.out");
+  Expected<JsonValue> j = read_json_file(dir + "/report/soak.json");
+  ASSERT_TRUE(j.has_value()) << j.error().message << "\n" << r.output;
+  int subscribers = 0;
+  for (const JsonValue& fault : j->find("faults")->items) {
+    const std::string& what = fault.find("what")->text;
+    if (what.find("subscriber") == std::string::npos) continue;
+    ++subscribers;
+    EXPECT_TRUE(fault.find("survived")->boolean) << what << ": " << fault.find("detail")->text << "\n" << r.output;
+  }
+  if (r.output.find("built without DDS") == std::string::npos) {
+    EXPECT_GE(subscribers, 2) << r.output;
+  }
   remove_tree(dir);
 }
 

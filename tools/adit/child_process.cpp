@@ -176,13 +176,7 @@ bool program_on_path(const std::string& name) {
   return false;
 }
 
-std::string self_exe() {
-  char buf[4096];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return "adit";
-  buf[n] = '\0';
-  return buf;
-}
+std::string self_exe() { return "/proc/self/exe"; }
 
 std::string read_text_file(const std::string& path) {
   std::string text;

@@ -55,7 +55,9 @@ class ChildProcess {
 
 // True when `name` is an executable on PATH (or a path that is executable).
 bool program_on_path(const std::string& name);
-// The path of this program (/proc/self/exe), to run `adit run` as a child.
+// This program, to start `adit run` or `adit monitor` as a child: "/proc/self/exe", which
+// names the very binary that is running even after its file was rebuilt or removed (a soak
+// outlives builds; the readlink of it would then end in " (deleted)" and fail to start).
 std::string self_exe();
 // Reads a whole text file ("" when missing).
 std::string read_text_file(const std::string& path);

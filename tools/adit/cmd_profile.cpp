@@ -42,18 +42,21 @@ extern "C" void on_profile_signal(int signo) { g_profile_signal.store(signo); }
 void print_usage(std::FILE* out) {
   std::fputs(
       "usage: adit profile [--duration S | --frames N] [--resolution R] [--config FILE]\n"
-      "                    [--cyclictest] [--hist-max-us US] [--out DIR]\n"
+      "                    [--world W] [--scripted] [--cyclictest] [--hist-max-us US] [--out DIR]\n"
       "  --duration S     run length in seconds (default 60)\n"
       "  --frames N       run N frames instead (10 Hz: N / 10 seconds)\n"
       "  --resolution R   voxel edge in metres (default: the config's, 0.1)\n"
       "  --config FILE    pipeline config passed to adit run\n"
+      "  --world W        the world adit run explores (default small: explored in ~90 s, then\n"
+      "                   it hovers and still plans every frame; subt explores ~12 min)\n"
+      "  --scripted       adit run --scripted: fly the mine centreline (small or subt)\n"
       "  --cyclictest     run cyclictest (rt-tests) alongside: -t1 -p80 -a1 -i1000 -m -q\n"
       "  --hist-max-us US cyclictest histogram range (default 20000)\n"
       "  --out DIR        report directory (default reports/profile-<UTC time>)\n"
       "Writes DIR/profile.json, latency_histograms.png, latency_over_time.png and, with\n"
       "--cyclictest, jitter_vs_cyclictest.png; the child's files run_summary.json, trace.csv,\n"
       "run.log (and cyclictest.txt). Exit 0 when the run succeeded, 1 when a child failed,\n"
-      "2 on bad options.\n",
+      "2 on bad options (also those adit run refuses, e.g. an unknown --world).\n",
       out);
 }
 
@@ -62,6 +65,8 @@ struct Options {
   uint64_t frames = 0;
   std::string resolution;  // passed through as text
   std::string config;
+  std::string world;  // passed through; adit run checks it
+  bool scripted = false;
   bool cyclictest = false;
   int hist_max_us = 20000;
   std::string out_dir;
@@ -85,8 +90,12 @@ int parse(int argc, char** argv, Options& o) {
       o.cyclictest = true;
       continue;
     }
+    if (a == "--scripted") {
+      o.scripted = true;
+      continue;
+    }
     if (a != "--duration" && a != "--frames" && a != "--resolution" && a != "--config" &&
-        a != "--out" && a != "--hist-max-us") {
+        a != "--out" && a != "--hist-max-us" && a != "--world") {
       std::fprintf(stderr, "adit profile: unknown option '%s' (see adit profile --help)\n", a.c_str());
       return 2;
     }
@@ -123,6 +132,8 @@ int parse(int argc, char** argv, Options& o) {
       o.hist_max_us = static_cast<int>(d);
     } else if (a == "--config") {
       o.config = v;
+    } else if (a == "--world") {
+      o.world = v;
     } else {
       o.out_dir = v;
     }
@@ -283,6 +294,8 @@ int profile_main(int argc, char** argv) {
   }
   if (!o.resolution.empty()) run_argv.insert(run_argv.end(), {"--resolution", o.resolution});
   if (!o.config.empty()) run_argv.insert(run_argv.end(), {"--config", o.config});
+  if (!o.world.empty()) run_argv.insert(run_argv.end(), {"--world", o.world});
+  if (o.scripted) run_argv.push_back("--scripted");
   run_argv.insert(run_argv.end(), {"--summary", dir + "/run_summary.json", "--trace", dir + "/trace.csv",
                                    "--quiet", "--no-dds"});
 
@@ -358,7 +371,7 @@ int profile_main(int argc, char** argv) {
   if (run_code != 0) {
     std::fprintf(stderr, "adit profile: adit run exited with status %d; its log: %s/run.log\n%s", run_code,
                  dir.c_str(), read_text_file(dir + "/run.log").substr(0, 2000).c_str());
-    return 1;
+    return run_code == 2 ? 2 : 1;  // 2: adit run refused its options, a usage error here too
   }
   Expected<JsonValue> summary = read_json_file(dir + "/run_summary.json");
   if (!summary) {

@@ -34,6 +34,7 @@
 #include "tools/adit/child_process.h"
 #include "tools/adit/commands.h"
 #include "tools/adit/json_value.h"
+#include "tools/adit/report_files.h"
 #include "tools/adit/run_records.h"
 #include "tools/adit/soak_verdict.h"
 
@@ -53,11 +54,14 @@ constexpr double kDeadlineMs = 100.0;
 void print_usage(std::FILE* out) {
   std::fputs(
       "usage: adit soak --duration S [--stress] [--resolution R] [--out DIR] [--no-roudi]\n"
-      "                 [--break-deadline]\n"
+      "                 [--break-deadline] [--world W] [--scripted]\n"
       "  --duration S      soak length in seconds (>= 10)\n"
       "  --stress          stress-ng on both cores for the whole soak: --cpu 2 --vm 1\n"
       "                    --vm-bytes 256M --io 1\n"
       "  --resolution R    voxel edge in metres passed to adit run\n"
+      "  --world W         the world adit run explores (default small: explored and home in\n"
+      "                    ~90 s, then it hovers and plans every frame; subt takes ~12 min)\n"
+      "  --scripted        adit run --scripted: fly the mine centreline (small or subt)\n"
       "  --out DIR         report directory (default reports/soak-<UTC time>)\n"
       "  --no-roudi        no iox-roudi (no shared memory, no RouDi kill/restart faults)\n"
       "  --break-deadline  A*'s overrun is +130 ms, past the 100 ms deadline: those frames\n"
@@ -77,6 +81,8 @@ struct Options {
   bool stress = false;
   bool roudi = true;
   bool break_deadline = false;
+  bool scripted = false;
+  std::string world;
   std::string resolution;
   std::string out_dir;
 };
@@ -97,7 +103,11 @@ int parse(int argc, char** argv, Options& o) {
       o.break_deadline = true;
       continue;
     }
-    if (a != "--duration" && a != "--resolution" && a != "--out") {
+    if (a == "--scripted") {
+      o.scripted = true;
+      continue;
+    }
+    if (a != "--duration" && a != "--resolution" && a != "--out" && a != "--world") {
       std::fprintf(stderr, "adit soak: unknown option '%s' (see adit soak --help)\n", a.c_str());
       return 2;
     }
@@ -108,6 +118,10 @@ int parse(int argc, char** argv, Options& o) {
     const char* v = argv[++i];
     if (a == "--out") {
       o.out_dir = v;
+      continue;
+    }
+    if (a == "--world") {
+      o.world = v;  // adit run checks the name and says what it accepts
       continue;
     }
     char* end = nullptr;
@@ -133,35 +147,10 @@ int parse(int argc, char** argv, Options& o) {
   return 0;
 }
 
-std::string utc_stamp() {
-  const time_t now = time(nullptr);
-  tm t{};
-  gmtime_r(&now, &t);
-  char buf[32];
-  strftime(buf, sizeof buf, "%Y%m%dT%H%M%SZ", &t);
-  return buf;
-}
-
 double mono_s() {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
-}
-
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) >= 0x20) out += c;
-  }
-  return out + "\"";
 }
 
 // The last progress line of adit run ("adit run: ... frame N ... misses M drops D bad B").
@@ -311,11 +300,12 @@ int soak_main(int argc, char** argv) {
     std::fprintf(stderr, "adit soak: --stress: stress-ng is not on PATH (Debian package stress-ng)\n");
     return 2;
   }
-  const std::string dir = o.out_dir.empty() ? "reports/soak-" + utc_stamp() : o.out_dir;
-  if (Status made = make_dirs(dir); !made) {
-    std::fprintf(stderr, "adit soak: --out: %s\n", made.error().message.c_str());
+  Expected<std::string> report_dir = make_report_dir(o.out_dir, "soak");
+  if (!report_dir) {
+    std::fprintf(stderr, "adit soak: --out: %s\n", report_dir.error().message.c_str());
     return 2;
   }
+  const std::string dir = *report_dir;
   struct sigaction sa {};
   sa.sa_handler = on_soak_signal;
   sigemptyset(&sa.sa_mask);
@@ -341,7 +331,7 @@ int soak_main(int argc, char** argv) {
   for (OverrunInjection* ov : {&endpoint, &astar}) ov->breaks_deadline = ov->fault.extra_ms > kDeadlineMs;
   plan.overruns = {endpoint, astar};
   const auto spec = [](const FaultInjection& f) {
-    return std::string(stage_name(f.stage)) + ":" + std::to_string(f.every) + ":" + num(f.extra_ms);
+    return std::string(stage_name(f.stage)) + ":" + std::to_string(f.every) + ":" + json_number(f.extra_ms);
   };
 
   std::vector<FaultRecord> faults;
@@ -386,12 +376,14 @@ int soak_main(int argc, char** argv) {
   }
 
   // ---- adit run -----------------------------------------------------------------------------
-  std::vector<std::string> run_argv = {self_exe(), "run", "--duration", num(o.duration_s),
+  std::vector<std::string> run_argv = {self_exe(), "run", "--duration", json_number(o.duration_s),
                                        "--summary", dir + "/run_summary.json", "--trace", dir + "/trace.csv",
                                        "--inject-bad-scan", std::to_string(plan.bad_scan_every),
                                        "--inject-bad-map", std::to_string(plan.bad_map_every)};
   for (const OverrunInjection& ov : plan.overruns) run_argv.insert(run_argv.end(), {"--inject-overrun", spec(ov.fault)});
   if (!o.resolution.empty()) run_argv.insert(run_argv.end(), {"--resolution", o.resolution});
+  if (!o.world.empty()) run_argv.insert(run_argv.end(), {"--world", o.world});
+  if (o.scripted) run_argv.push_back("--scripted");
   std::remove((dir + "/run_summary.json").c_str());
   Expected<ChildProcess> run = ChildProcess::start(run_argv, dir + "/run.out", dir + "/run.log");
   if (!run) {
@@ -459,7 +451,7 @@ int soak_main(int argc, char** argv) {
           std::vector<std::string> env;
           if (e.udp) env.push_back("ADIT_DDS_SHM=off");
           Expected<ChildProcess> m = ChildProcess::start(
-              {self_exe(), "monitor", "--json", "--duration", num(o.duration_s + 60.0)}, monitor_out,
+              {self_exe(), "monitor", "--json", "--duration", json_number(o.duration_s + 60.0)}, monitor_out,
               dir + "/monitor-" + std::to_string(monitors) + ".log", env);
           FaultRecord r{std::string("telemetry subscriber joined") + (e.udp ? " (UDP)" : " (SHM if RouDi)"), t, false, ""};
           if (m) {
@@ -481,7 +473,7 @@ int soak_main(int argc, char** argv) {
             const std::string out = read_text_file(monitor_out);
             const uint64_t stats = count_lines_with(out, "\"deadline_stats\"");
             r.detail = "it received " + std::to_string(stats) + " deadline_stats samples in " +
-                       num(t - monitor_joined_at) + " s";
+                       json_number(t - monitor_joined_at) + " s";
             if (!was_running) r.detail += "; it had exited by itself (status " + std::to_string(monitor->exit_code()) + ")";
             r.survived = run->running();
             if (!r.survived) r.detail += "; adit run was gone";
@@ -546,7 +538,7 @@ int soak_main(int argc, char** argv) {
                   "  bad %" PRIu64 "  faults injected %zu  RouDi %s  subscriber %s  rss %" PRId64 " kB\n",
                   t - t_run, o.duration_s, std::max(p.frames, monitor_frames),
                   monitor_frames > p.frames ? "from the subscriber"
-                                            : (p.seen ? ("adit's line at " + num(p.at_s) + " s").c_str() : "no line yet"),
+                                            : (p.seen ? ("adit's line at " + json_number(p.at_s) + " s").c_str() : "no line yet"),
                   p.misses, p.drops, p.bad, faults.size(),
 #ifdef ADIT_WITH_DDS
                   roudi_faults ? (roudi.running() ? "up" : "down") : "-",
@@ -576,6 +568,16 @@ int soak_main(int argc, char** argv) {
   SoakFacts f;
   f.child_started = true;
   f.child_exit_code = run->exit_code();
+  if (f.child_exit_code != 0) {
+    // Say why in adit run's own words: the first lines of its log.
+    const std::string log = read_text_file(dir + "/run.log");
+    std::size_t end = 0;
+    for (int line = 0; line < 3 && end != std::string::npos; ++line) end = log.find('\n', end + (line ? 1 : 0));
+    std::fprintf(stderr, "adit soak: adit run exited with status %d; %s/run.log begins:\n%s\n", f.child_exit_code,
+                 dir.c_str(), log.substr(0, end).c_str());
+    // Status 2: adit run refused its options (e.g. --world): a usage error of the soak too.
+    if (f.child_exit_code == 2) return 2;
+  }
   f.faults = faults;
   Expected<JsonValue> summary = read_json_file(dir + "/run_summary.json");
   JsonValue s;
@@ -707,9 +709,9 @@ int soak_main(int argc, char** argv) {
   std::printf("  verdict: %s\n", v.pass ? "PASS" : "FAIL");
   for (const std::string& r : v.reasons) std::printf("    - %s\n", r.c_str());
 
-  std::string j = "{\n  \"duration_s\": " + num(o.duration_s) + ",\n  \"stress\": " + (o.stress ? "true" : "false") +
+  std::string j = "{\n  \"duration_s\": " + json_number(o.duration_s) + ",\n  \"stress\": " + (o.stress ? "true" : "false") +
                   ",\n  \"pass\": " + (v.pass ? "true" : "false") + ",\n  \"reasons\": [";
-  for (std::size_t i = 0; i < v.reasons.size(); ++i) j += (i ? ", " : "") + quoted(v.reasons[i]);
+  for (std::size_t i = 0; i < v.reasons.size(); ++i) j += (i ? ", " : "") + json_quoted(v.reasons[i]);
   j += "],\n  \"frames\": " + std::to_string(f.frames) + ", \"completed\": " + std::to_string(f.completed) +
        ", \"misses\": " + std::to_string(f.misses) + ", \"drops\": " + std::to_string(f.drops) +
        ", \"bad\": " + std::to_string(f.bad) + ",\n  \"expected_misses\": " + std::to_string(v.expected_misses) +
@@ -717,13 +719,13 @@ int soak_main(int argc, char** argv) {
        ", \"expected_bad\": " + std::to_string(v.expected_bad) +
        ",\n  \"heap_allocs_after_start\": " + std::to_string(f.heap_allocs_after_start) +
        ",\n  \"rss_kb_start\": " + std::to_string(f.rss_kb_start) + ", \"rss_kb_end\": " + std::to_string(f.rss_kb_end) +
-       ", \"rss_source\": " + quoted(rss_source) + ",\n  \"child_exit_code\": " + std::to_string(f.child_exit_code) +
-       ",\n  \"cpu1_steal_ms\": " + num(steal_total_ms) + ", \"cpu1_steal_worst_1s_ms\": " + num(steal_worst_ms) +
-       ",\n  \"adit_run\": " + quoted(cmd) + ",\n  \"faults\": [";
+       ", \"rss_source\": " + json_quoted(rss_source) + ",\n  \"child_exit_code\": " + std::to_string(f.child_exit_code) +
+       ",\n  \"cpu1_steal_ms\": " + json_number(steal_total_ms) + ", \"cpu1_steal_worst_1s_ms\": " + json_number(steal_worst_ms) +
+       ",\n  \"adit_run\": " + json_quoted(cmd) + ",\n  \"faults\": [";
   for (std::size_t i = 0; i < f.faults.size(); ++i) {
     const FaultRecord& r = f.faults[i];
-    j += std::string(i ? ",\n    " : "\n    ") + "{\"what\": " + quoted(r.what) + ", \"at_s\": " + num(r.at_s) +
-         ", \"survived\": " + (r.survived ? "true" : "false") + ", \"detail\": " + quoted(r.detail) + "}";
+    j += std::string(i ? ",\n    " : "\n    ") + "{\"what\": " + json_quoted(r.what) + ", \"at_s\": " + json_number(r.at_s) +
+         ", \"survived\": " + (r.survived ? "true" : "false") + ", \"detail\": " + json_quoted(r.detail) + "}";
   }
   j += "\n  ],\n  \"transport\": " + (s.find("transport") ? to_json_text(*s.find("transport")) : "null") +
        ",\n  \"telemetry\": " + (s.find("telemetry") ? to_json_text(*s.find("telemetry")) : "null") + "\n}\n";
