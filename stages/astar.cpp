@@ -7,7 +7,10 @@
 //   heap_pos uint32   position in the open heap while open                            4 B
 // and, only when epsilon > 0, a separate depth array (uint32, steps from the start).
 // Beside it a uint32 closed stamp per voxel (== the query's stamp: expanded), kept apart so
-// that the closed flags of 3 neighbours in a row are one 4-wide compare. A voxel whose stamp
+// that the closed flags of 3 neighbours in a row are one 4-wide compare. Closed is thus
+// recorded twice on purpose: the move loop has the neighbour's meta loaded already, and
+// testing its bit there was measured 7-16 instructions an expansion cheaper than reading
+// the stamp array again. A voxel whose stamp
 // differs from the current query's is unvisited, so nothing is reset between queries:
 // plan() touches only the voxels it reaches.
 //
@@ -256,8 +259,6 @@ inline uint32_t neighbour_bits(int64_t n, int64_t nx, int64_t plane, Front front
   return bits;
 }
 
-}  // namespace
-
 // Index (0..3) of the smallest key of the 4 children c[0..3] (the key into `key`), by selects
 // and masks, not branches: which child wins is data-dependent (unpredictable).
 inline uint32_t smallest_of_four(const HeapEntry* c, uint64_t& key) noexcept {
@@ -271,6 +272,8 @@ inline uint32_t smallest_of_four(const HeapEntry* c, uint64_t& key) noexcept {
   key = std::min(k01, k23);
   return (i23 & m23) | (i01 & ~m23);
 }
+
+}  // namespace
 
 struct AstarStage::Nodes {
   std::size_t capacity = 0;
@@ -302,6 +305,14 @@ struct AstarStage::Nodes {
     }
     place(i, e);
   }
+  // The slot of the smallest key among heap[first .. heap_size), a partial last group.
+  uint32_t smallest_from(uint32_t first) const noexcept {
+    uint32_t best = first;
+    for (uint32_t c = first + 1; c < heap_size; ++c) {
+      if (heap[c].key < heap[best].key) best = c;
+    }
+    return best;
+  }
   void sift_down(uint32_t i, const HeapEntry& e) noexcept {
     for (;;) {
       const uint32_t first = 4 * i + 1;
@@ -316,10 +327,7 @@ struct AstarStage::Nodes {
       }
       // The last, partial group: its entries are leaves.
       if (first >= heap_size) break;
-      uint32_t best = first;
-      for (uint32_t c = first + 1; c < heap_size; ++c) {
-        if (heap[c].key < heap[best].key) best = c;
-      }
+      const uint32_t best = smallest_from(first);
       if (heap[best].key < e.key) {
         place(i, heap[best]);
         i = best;
@@ -349,10 +357,7 @@ struct AstarStage::Nodes {
         continue;
       }
       if (first < heap_size) {  // the last, partial group: leaves
-        uint32_t best = first;
-        for (uint32_t c = first + 1; c < heap_size; ++c) {
-          if (heap[c].key < heap[best].key) best = c;
-        }
+        const uint32_t best = smallest_from(first);
         place(i, heap[best]);
         i = best;
       }
