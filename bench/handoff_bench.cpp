@@ -79,6 +79,20 @@ void wait_until_running(const std::atomic<bool>& ready) {
   while (!ready.load(std::memory_order_acquire)) std::this_thread::yield();
 }
 
+// The producer's side of a block, the same for both: once the consumer runs, pin, then
+// publish(i) for i = 0 .. kWarmup + kPerRound - 1, one every kPaceNs.
+template <class Publish>
+void produce_paced(const std::atomic<bool>& consumer_ready, Publish publish) {
+  wait_until_running(consumer_ready);
+  pin(0);
+  int64_t next = rt::now_ns() + kPaceNs;
+  for (uint64_t i = 0; i < kWarmup + kPerRound; ++i) {
+    rt::sleep_until_ns(next);
+    next += kPaceNs;
+    publish(i);
+  }
+}
+
 struct StampSlot {
   int64_t stamp_ns = 0;
   uint8_t payload[192] = {};
@@ -99,18 +113,13 @@ void ring_block(int consumer_cpu, LatencyHistogram& h) {
       ring.publish(1, seq);
     }
   });
-  wait_until_running(consumer_ready);
-  pin(0);
-  int64_t next = rt::now_ns() + kPaceNs;
-  for (uint64_t seq = 0; seq < kWarmup + kPerRound; ++seq) {
-    rt::sleep_until_ns(next);
-    next += kPaceNs;
+  produce_paced(consumer_ready, [&](uint64_t seq) {
     // Yield, not spin: on the consumer's CPU at the same FIFO priority a spin never lets
     // it run.
     while (!ring.can_claim(seq)) std::this_thread::yield();
     ring.slot(seq).stamp_ns = rt::now_ns();
     ring.publish(0, seq);
-  }
+  });
   ring.close(0);
   consumer.join();
   unpin();
@@ -167,17 +176,12 @@ void boost_block(int consumer_cpu, LatencyHistogram& h) {
       if (i >= kWarmup) h.record(latency_ns);
     }
   });
-  wait_until_running(consumer_ready);
-  pin(0);
-  int64_t next = rt::now_ns() + kPaceNs;
-  for (uint64_t i = 0; i < kWarmup + kPerRound; ++i) {
-    rt::sleep_until_ns(next);
-    next += kPaceNs;
+  produce_paced(consumer_ready, [&](uint64_t) {
     StampSlot item;
     item.stamp_ns = rt::now_ns();
     while (!queue.push(item)) std::this_thread::yield();  // as above
     notifier.notify();
-  }
+  });
   // Wait for the consumer to drain, then tell it to leave.
   while (queue.read_available() != 0) std::this_thread::yield();
   done.store(true, std::memory_order_seq_cst);
