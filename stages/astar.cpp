@@ -3,16 +3,15 @@
 // Per voxel, indexed by the linear voxel index of the current shape, one 16-byte Node (kept
 // together because a neighbour test reads all of it: one cache miss, not three):
 //   g        double   cost from the start (voxel units + f_dist)                      8 B
-//   meta     uint32   generation stamp (26 bits) << 6 | closed (1) << 5 | parent dir (5) 4 B
+//   meta     uint32   generation stamp (27 bits) << 5 | parent dir (5)                  4 B
 //   heap_pos uint32   position in the open heap while open                            4 B
 // and, only when epsilon > 0, a separate depth array (uint32, steps from the start).
 // Beside it a uint32 closed stamp per voxel (== the query's stamp: expanded), kept apart so
-// that the closed flags of 3 neighbours in a row are one 4-wide compare. Closed is thus
-// recorded twice on purpose: the move loop has the neighbour's meta loaded already, and
-// testing its bit there was measured 7-16 instructions an expansion cheaper than reading
-// the stamp array again. A voxel whose stamp
-// differs from the current query's is unvisited, so nothing is reset between queries:
-// plan() touches only the voxels it reaches.
+// that the closed flags of 3 neighbours in a row are one 4-wide compare: the closed
+// neighbours leave the move mask before the move loop, which therefore never tests closed.
+// A voxel whose meta or closed stamp differs from the current query's is unvisited (open,
+// respectively), so nothing is reset between queries: plan() touches only the voxels it
+// reaches.
 //
 // The open list is a 4-ary min-heap of 16-byte entries {key, node} with decrease-key
 // through heap_pos (measured against lazy deletion, i.e. pushing a duplicate for a cheaper
@@ -73,11 +72,11 @@ namespace {
 constexpr uint32_t kDirBits = 5;
 constexpr uint32_t kDirMask = (1u << kDirBits) - 1;
 constexpr uint32_t kNoParent = kDirMask;
-constexpr uint32_t kClosedBit = 1u << kDirBits;
-constexpr uint32_t kStampShift = kDirBits + 1;
-constexpr uint32_t kSeenMask = ~(kDirMask | kClosedBit);  // meta & this == stamp_hi: seen
+constexpr uint32_t kStampShift = kDirBits;
+constexpr uint32_t kSeenMask = ~kDirMask;  // meta & this == stamp_hi: seen by this query
 constexpr uint32_t kMaxStamp = (1u << (32 - kStampShift)) - 1;
 constexpr std::size_t kMaxVoxels = 0xFFFFFFFEu;  // uint32 indices, with room for n + offset
+constexpr uint32_t kPrefetchMinVoxels = 16384;   // 256 KB of nodes: see search()
 constexpr double kSqrt2 = 1.41421356237309504880;
 constexpr double kSqrt3 = 1.73205080756887729353;
 constexpr double kStepLength[4] = {0.0, 1.0, kSqrt2, kSqrt3};
@@ -466,19 +465,27 @@ struct Query {
   const AstarBudget* budget;
 };
 
+// Octile distances, without a branch: which axis is the longest changes from one neighbour
+// to the next, and GCC turns std::min/std::max of the two into a compare and jump that then
+// mispredicts. min(a, b) = b + ((a - b) & ((a - b) >> 31)) for a, b >= 0 (an arithmetic
+// shift: all ones when a < b), and in 2D hi - lo = |a - b|, lo = (a + b - |a - b|) / 2.
+inline int min_nonneg(int a, int b) noexcept {
+  const int d = a - b;
+  return b + (d & (d >> 31));
+}
+
 inline double octile(int dx, int dy, int dz) noexcept {
-  int a = std::abs(dx), b = std::abs(dy), c = std::abs(dz);
-  // sort so that a <= b <= c
-  if (a > b) std::swap(a, b);
-  if (b > c) std::swap(b, c);
-  if (a > b) std::swap(a, b);
-  return a * kSqrt3 + (b - a) * kSqrt2 + (c - b);
+  const int a = std::abs(dx), b = std::abs(dy), c = std::abs(dz);
+  const int lo = min_nonneg(a, min_nonneg(b, c));
+  const int hi = a + b + c - min_nonneg(a + b, min_nonneg(b + c, a + c));  // the largest
+  const int mid = a + b + c - lo - hi;
+  return lo * kSqrt3 + (mid - lo) * kSqrt2 + (hi - mid);
 }
 
 inline double octile2(int dx, int dy) noexcept {
   const int a = std::abs(dx), b = std::abs(dy);
-  const int lo = std::min(a, b), hi = std::max(a, b);
-  return lo * kSqrt2 + (hi - lo);
+  const int spread = std::abs(a - b);  // hi - lo
+  return ((a + b - spread) >> 1) * kSqrt2 + spread;
 }
 
 inline uint64_t make_key(double f, double h, const Query& q) noexcept {
@@ -495,8 +502,7 @@ inline uint64_t make_key(double f, double h, const Query& q) noexcept {
 // by Pohl's weight, and the depth array exists). Fixed per stage, so they are template
 // parameters: the move loop carries no test of either.
 template <int D, bool kWeighted, bool kPohl, class NodesT>
-AstarResult search(NodesT& nodes, const Query& q, PathView& path,
-                   uint32_t (&off)[26]) noexcept {
+AstarResult search(NodesT& nodes, const Query& q, PathView& path) noexcept {
   constexpr int kDirs = D == 2 ? 8 : 26;
   constexpr std::size_t kDirsZ = D == 2 ? 8 : 26;
   const GridShape s = q.shape;
@@ -504,14 +510,22 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
   const uint32_t ny = static_cast<uint32_t>(s.ny);
   const ExactDivider by_nx(nx), by_ny(ny);
   const int64_t plane = int64_t{s.nx} * s.ny;
-  // Offsets as uint32: n + off wraps modulo 2^32 to the right index for in-grid moves.
+  // What the move loop needs of direction d, together in one local array (one base
+  // register for all of it). Offsets as uint32: n + off wraps modulo 2^32 to the right index
+  // for in-grid moves.
+  struct Move {
+    double step;  // length (voxels)
+    uint32_t off;
+    int32_t dx, dy, dz;
+  };
+  Move mv[kDirsZ];
+  uint32_t off[kDirsZ];  // the same offsets, for the scalar border test and the path walk
   uint32_t box[kDirsZ];
-  double step[kDirsZ];
   for (int d = 0; d < kDirs; ++d) {
     const Dir& dir = kDirTable.dirs[static_cast<std::size_t>(d)];
     off[d] = static_cast<uint32_t>(dir.dz * plane + int64_t{dir.dy} * s.nx + dir.dx);
+    mv[d] = Move{kStepLength[dir.kind], off[d], dir.dx, dir.dy, dir.dz};
     box[d] = dir.box;
-    step[d] = kStepLength[dir.kind];
   }
   const float* esdf = q.esdf;
   // A float threshold with exactly the double test's outcome (e > radius): the largest
@@ -558,11 +572,14 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
   uint32_t target = q.start;
   HeapEntry next{};
   bool has_next = false;
+  // Below kPrefetchMinVoxels the node array (16 B a voxel) stays in a 256 KB L2 and the
+  // prefetches below only cost instructions.
+  const bool prefetch_rows = q.voxels >= kPrefetchMinVoxels;
 
   for (;;) {
-    if ((q.max_expansions != 0 && expansions >= q.max_expansions) ||
-        (budget.deadline_ns != 0 && (expansions & 63u) == 0 &&
-         budget.now_ns() >= budget.deadline_ns)) {
+    if (budgeted && ((q.max_expansions != 0 && expansions >= q.max_expansions) ||
+                     (budget.deadline_ns != 0 && (expansions & 63u) == 0 &&
+                      budget.now_ns() >= budget.deadline_ns))) {
       status = AstarStatus::kPartial;
       target = best_node;
       break;
@@ -575,7 +592,6 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
       if (nodes.heap_size == 0) break;  // kNoPath
       n = nodes.pop().node;
     }
-    node[n].meta |= kClosedBit;
     closed_at[n] = nodes.stamp;
     if (n == q.goal) {
       status = AstarStatus::kFound;
@@ -583,7 +599,7 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
       break;
     }
     ++expansions;
-    if (n > nx && uint64_t{n} + nx + 1 < q.voxels) {
+    if (prefetch_rows && n > nx && uint64_t{n} + nx + 1 < q.voxels) {
       // The neighbours' nodes are read only in the move loop below: start loading their rows
       // now, so that the masks and the heuristic overlap the misses.
       for (const Node* r : {node + (n - nx), node + (n + nx)}) {
@@ -604,16 +620,24 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
       }
     }
 
-    // Traversability of the 8 (26) neighbours, one bit per direction, without branches
-    // inside the grid; then the legal moves: those whose whole box is traversable. The
-    // parent is closed: its direction is left out at once.
+    // Traversability and closedness of the 8 (26) neighbours, one bit per direction each,
+    // without a branch per neighbour inside the grid (whether one is closed is the least
+    // predictable test there is); then the legal moves: those whose whole box is
+    // traversable, less the closed neighbours (the parent among them). Unsigned compares:
+    // 1 <= x <= nx - 2 is x - 1 < nx - 2.
     uint32_t nbr = 0;
-    const bool interior = x > 0 && y > 0 && x + 1 < s.nx && y + 1 < s.ny &&
-                          (D == 2 || (z > 0 && z + 1 < s.nz));
+    uint32_t closed = 0;
+    const bool interior =
+        static_cast<uint32_t>(x - 1) < nx - 2 && static_cast<uint32_t>(y - 1) < ny - 2 &&
+        (D == 2 || static_cast<uint32_t>(z - 1) < static_cast<uint32_t>(s.nz) - 2);
     if (interior) {
       nbr = neighbour_bits<D>(
           n, nx, plane, [&](int64_t i) noexcept { return above3(esdf + i - 1, radius_f); },
           [&](int64_t i) noexcept { return above3_back(esdf + i - 1, radius_f); });
+      auto closed_row = [&](int64_t i) noexcept {
+        return equal3(closed_at + i - 1, nodes.stamp);
+      };
+      closed = neighbour_bits<D>(n, nx, plane, closed_row, closed_row);
     } else {
       for (int d = 0; d < kDirs; ++d) {
         const Dir& dir = kDirTable.dirs[static_cast<std::size_t>(d)];
@@ -622,6 +646,7 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
           continue;
         }
         nbr |= static_cast<uint32_t>(esdf[n + off[d]] > radius_f) << d;
+        closed |= static_cast<uint32_t>(closed_at[n + off[d]] == nodes.stamp) << d;
       }
     }
     uint32_t moves = 0;
@@ -633,29 +658,19 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
         moves |= static_cast<uint32_t>((nbr & box[d]) == box[d]) << d;
       }
     }
-    const uint32_t parent_dir = node[n].meta & kDirMask;
-    if (parent_dir != kNoParent) moves &= ~(1u << kDirTable.dirs[parent_dir].opposite);
-    if (interior) {
-      // Drop the closed neighbours up front, without a branch per neighbour (whether one is
-      // closed is the least predictable test of the loop). Every neighbour is in the grid.
-      auto closed_row = [&](int64_t i) noexcept {
-        return equal3(closed_at + i - 1, nodes.stamp);
-      };
-      const uint32_t closed = neighbour_bits<D>(n, nx, plane, closed_row, closed_row);
-      moves &= ~closed;
-    }
+    moves &= ~closed;
 
     const double gn = node[n].g;
     const uint32_t child_depth = kPohl ? depth[n] + 1 : 0;
     const double hw = hweight(child_depth);
     for (; moves != 0; moves &= moves - 1) {
       const int d = __builtin_ctz(moves);
-      const uint32_t nb = n + off[d];
+      const Move& move = mv[d];
+      const uint32_t nb = n + move.off;
       Node& v = node[nb];
       const uint32_t m = v.meta;
-      const bool seen = (m & kSeenMask) == stamp_hi;
-      if (seen && (m & kClosedBit) != 0) continue;
-      double cost = step[d];
+      const bool seen = (m & kSeenMask) == stamp_hi;  // open: closed ones left the mask
+      double cost = move.step;
       if (kWeighted) {
         const double clearance = static_cast<double>(esdf[nb]);
         if (clearance < ref) {
@@ -668,8 +683,7 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path,
       v.g = g_new;
       v.meta = stamp_hi | static_cast<uint32_t>(d);
       if (kPohl) depth[nb] = child_depth;
-      const Dir& dir = kDirTable.dirs[static_cast<std::size_t>(d)];
-      const double h = h_of(x + dir.dx, y + dir.dy, z + dir.dz);
+      const double h = h_of(x + move.dx, y + move.dy, z + move.dz);
       const HeapEntry e{make_key(g_new + hw * h, h, q), nb, 0};
       if (seen) {
         nodes.update(v.heap_pos, e);
@@ -816,20 +830,19 @@ AstarResult AstarStage::plan(GridView<const float> esdf_m, double resolution_m, 
           goal,
           budget.max_expansions != 0 ? budget.max_expansions : config_.max_expansions,
           &budget};
-  uint32_t off[26];
   const bool weighted = config_.obstacle_weight > 0.0;
   const bool pohl = nodes.depth != nullptr;  // allocated exactly when epsilon > 0
   AstarResult r;
   if (shape.nz == 1) {
-    r = weighted ? (pohl ? search<2, true, true>(nodes, q, path, off)
-                         : search<2, true, false>(nodes, q, path, off))
-                 : (pohl ? search<2, false, true>(nodes, q, path, off)
-                         : search<2, false, false>(nodes, q, path, off));
+    r = weighted ? (pohl ? search<2, true, true>(nodes, q, path)
+                         : search<2, true, false>(nodes, q, path))
+                 : (pohl ? search<2, false, true>(nodes, q, path)
+                         : search<2, false, false>(nodes, q, path));
   } else {
-    r = weighted ? (pohl ? search<3, true, true>(nodes, q, path, off)
-                         : search<3, true, false>(nodes, q, path, off))
-                 : (pohl ? search<3, false, true>(nodes, q, path, off)
-                         : search<3, false, false>(nodes, q, path, off));
+    r = weighted ? (pohl ? search<3, true, true>(nodes, q, path)
+                         : search<3, true, false>(nodes, q, path))
+                 : (pohl ? search<3, false, true>(nodes, q, path)
+                         : search<3, false, false>(nodes, q, path));
   }
   r.goal = goal;
   if (moved && r.status == AstarStatus::kFound) r.status = AstarStatus::kGoalMoved;
