@@ -11,6 +11,8 @@
 
 #include <cstdio>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "platform/image_io.h"
 #include "tests/tests_support/test_support.h"
@@ -265,6 +267,15 @@ TEST(AditProfile, BadOptionsExit2) {
                            " profile --duration 3 --frames 30", " profile --hist-max-us 5"}) {
     EXPECT_EQ(test::run_command(adit() + args + " 2>/dev/null").exit_code, 2) << args;
   }
+  // One line naming the command, the option and the value (ArgReader's wording).
+  for (const auto& [args, line] : std::vector<std::pair<std::string, std::string>>{
+           {" profile --resolution 0", "adit profile: --resolution 0 is out of range (0, 10]\n"},
+           {" profile --frames 2.5", "adit profile: --frames '2.5' is not a non-negative integer\n"},
+           {" profile --bogus", "adit profile: unknown option '--bogus' (try --help)\n"}}) {
+    const test::CommandResult bad = test::run_command(adit() + args + " 2>&1");
+    EXPECT_EQ(bad.exit_code, 2) << args;
+    EXPECT_EQ(bad.output, line) << args;
+  }
   EXPECT_EQ(test::run_command(adit() + " profile --help >/dev/null").exit_code, 0);
   // An option adit run refuses: exit 2, in adit run's words.
   const std::string dir = test::make_temp_dir();
@@ -313,6 +324,14 @@ TEST(AditSoak, BadOptionsExit2) {
   if (adit().empty()) GTEST_SKIP() << "ADIT_BIN unknown";
   for (const char* args : {" soak", " soak --duration 5", " soak --duration x", " soak --duration 20 --bogus"}) {
     EXPECT_EQ(test::run_command(adit() + args + " 2>/dev/null").exit_code, 2) << args;
+  }
+  for (const auto& [args, line] : std::vector<std::pair<std::string, std::string>>{
+           {" soak --duration 5", "adit soak: --duration 5 is out of range [10, 1000000]\n"},
+           {" soak --duration 20 --resolution x", "adit soak: --resolution 'x' is not a number\n"},
+           {" soak --duration 20 --bogus", "adit soak: unknown option '--bogus' (try --help)\n"}}) {
+    const test::CommandResult bad = test::run_command(adit() + args + " 2>&1");
+    EXPECT_EQ(bad.exit_code, 2) << args;
+    EXPECT_EQ(bad.output, line) << args;
   }
   // An option adit run refuses: exit 2, in adit run's words.
   const std::string dir = test::make_temp_dir();

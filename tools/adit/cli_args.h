@@ -19,6 +19,7 @@ class ArgReader {
   // Advances to the next argument; false at the end. argv[0] (the command) is skipped.
   bool next() { return ++index_ < argc_; }
   bool is(const char* option) const { return current() == option; }
+  // The argument at hand; after a *_value() call, that value's text.
   std::string current() const { return index_ < argc_ ? argv_[index_] : ""; }
 
   Expected<std::string> string_value() {
@@ -26,22 +27,11 @@ class ArgReader {
     if (index_ + 1 >= argc_) return make_error(command_ + ": " + option + " needs a value");
     return std::string(argv_[++index_]);
   }
-  Expected<double> double_value(double min, double max) {
-    const std::string option = current();
-    auto text = string_value();
-    if (!text) return text.error();
-    errno = 0;
-    char* end = nullptr;
-    const double v = std::strtod(text->c_str(), &end);
-    if (text->empty() || *end != '\0' || errno != 0 || !std::isfinite(v)) {
-      return make_error(command_ + ": " + option + " '" + *text + "' is not a number");
-    }
-    if (v < min || v > max) {
-      return make_error(command_ + ": " + option + " " + *text + " is out of range [" +
-                        trim(min) + ", " + trim(max) + "]");
-    }
-    return v;
-  }
+  // A value in [min, max].
+  Expected<double> double_value(double min, double max) { return bounded_double(min, false, max); }
+  // A value in (0, max]: lengths and durations that must be strictly positive, whose
+  // smallest sensible value is not worth naming (e.g. a voxel edge in metres).
+  Expected<double> positive_double_value(double max) { return bounded_double(0.0, true, max); }
   Expected<uint64_t> uint_value(uint64_t min, uint64_t max) {
     const std::string option = current();
     auto text = string_value();
@@ -63,6 +53,22 @@ class ArgReader {
   }
 
  private:
+  Expected<double> bounded_double(double min, bool min_exclusive, double max) {
+    const std::string option = current();
+    auto text = string_value();
+    if (!text) return text.error();
+    errno = 0;
+    char* end = nullptr;
+    const double v = std::strtod(text->c_str(), &end);
+    if (text->empty() || *end != '\0' || errno != 0 || !std::isfinite(v)) {
+      return make_error(command_ + ": " + option + " '" + *text + "' is not a number");
+    }
+    if (v < min || (min_exclusive && v == min) || v > max) {
+      return make_error(command_ + ": " + option + " " + *text + " is out of range " +
+                        (min_exclusive ? "(" : "[") + trim(min) + ", " + trim(max) + "]");
+    }
+    return v;
+  }
   static std::string trim(double v) {
     std::string s = std::to_string(v);
     while (!s.empty() && s.back() == '0') s.pop_back();

@@ -19,6 +19,7 @@
 
 #include "platform/proc_stats.h"
 #include "tools/adit/child_process.h"
+#include "tools/adit/cli_args.h"
 #include "tools/adit/commands.h"
 #include "tools/adit/json_value.h"
 #include "tools/adit/report_files.h"
@@ -70,79 +71,58 @@ struct Options {
   bool cyclictest = false;
   int hist_max_us = 20000;
   std::string out_dir;
+  bool help = false;  // --help: print the usage and exit 0
 };
 
-bool parse_positive(const char* text, double max, double& out) {
-  char* end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !(v > 0.0 && v <= max)) return false;
-  out = v;
-  return true;
-}
-
-// 0 run, 1 help, 2 usage error (reported).
-int parse(int argc, char** argv, Options& o) {
+Expected<Options> parse(int argc, char** argv) {
+  Options o;
   bool have_duration = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") return 1;
-    if (a == "--cyclictest") {
+  ArgReader args("adit profile", argc, argv);
+  while (args.next()) {
+    if (args.is("--help") || args.is("-h")) {
+      o.help = true;
+      return o;
+    } else if (args.is("--cyclictest")) {
       o.cyclictest = true;
-      continue;
-    }
-    if (a == "--scripted") {
+    } else if (args.is("--scripted")) {
       o.scripted = true;
-      continue;
-    }
-    if (a != "--duration" && a != "--frames" && a != "--resolution" && a != "--config" &&
-        a != "--out" && a != "--hist-max-us" && a != "--world") {
-      std::fprintf(stderr, "adit profile: unknown option '%s' (see adit profile --help)\n", a.c_str());
-      return 2;
-    }
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, "adit profile: %s needs a value\n", a.c_str());
-      return 2;
-    }
-    const char* v = argv[++i];
-    double d = 0.0;
-    if (a == "--duration") {
-      if (!parse_positive(v, 1e6, d)) {
-        std::fprintf(stderr, "adit profile: --duration '%s': expected seconds > 0\n", v);
-        return 2;
-      }
-      o.duration_s = d;
+    } else if (args.is("--duration")) {
+      auto v = args.positive_double_value(1e6);
+      if (!v) return v.error();
+      o.duration_s = *v;
       have_duration = true;
-    } else if (a == "--frames") {
-      if (!parse_positive(v, 1e9, d) || d != std::floor(d)) {
-        std::fprintf(stderr, "adit profile: --frames '%s': expected a whole number > 0\n", v);
-        return 2;
-      }
-      o.frames = static_cast<uint64_t>(d);
-    } else if (a == "--resolution") {
-      if (!parse_positive(v, 10.0, d)) {
-        std::fprintf(stderr, "adit profile: --resolution '%s': expected metres > 0\n", v);
-        return 2;
-      }
-      o.resolution = v;
-    } else if (a == "--hist-max-us") {
-      if (!parse_positive(v, 1e6, d) || d != std::floor(d) || d < 100) {
-        std::fprintf(stderr, "adit profile: --hist-max-us '%s': expected a whole number 100..1000000\n", v);
-        return 2;
-      }
-      o.hist_max_us = static_cast<int>(d);
-    } else if (a == "--config") {
-      o.config = v;
-    } else if (a == "--world") {
-      o.world = v;
+    } else if (args.is("--frames")) {
+      auto v = args.uint_value(1, 1000000000);
+      if (!v) return v.error();
+      o.frames = *v;
+    } else if (args.is("--resolution")) {
+      auto v = args.positive_double_value(10.0);
+      if (!v) return v.error();
+      o.resolution = args.current();  // the text as given, for adit run
+    } else if (args.is("--hist-max-us")) {
+      auto v = args.uint_value(100, 1000000);
+      if (!v) return v.error();
+      o.hist_max_us = static_cast<int>(*v);
+    } else if (args.is("--config")) {
+      auto v = args.string_value();
+      if (!v) return v.error();
+      o.config = *v;
+    } else if (args.is("--world")) {
+      auto v = args.string_value();
+      if (!v) return v.error();
+      o.world = *v;
+    } else if (args.is("--out")) {
+      auto v = args.string_value();
+      if (!v) return v.error();
+      o.out_dir = *v;
     } else {
-      o.out_dir = v;
+      return args.unknown();
     }
   }
   if (have_duration && o.frames > 0) {
-    std::fprintf(stderr, "adit profile: --duration and --frames exclude each other\n");
-    return 2;
+    return make_error("adit profile: --duration and --frames exclude each other");
   }
-  return 0;
+  return o;
 }
 
 std::string pct_json(const SamplePercentiles& p) {
@@ -267,13 +247,16 @@ void write_plots(const std::string& dir, const std::vector<TraceRow>& rows,
 }  // namespace
 
 int profile_main(int argc, char** argv) {
-  Options o;
-  const int parsed = parse(argc, argv, o);
-  if (parsed == 1) {
+  Expected<Options> parsed = parse(argc, argv);
+  if (!parsed) {
+    std::fprintf(stderr, "%s\n", parsed.error().message.c_str());
+    return 2;
+  }
+  const Options& o = *parsed;
+  if (o.help) {
     print_usage(stdout);
     return 0;
   }
-  if (parsed != 0) return 2;
   if (o.cyclictest && !program_on_path("cyclictest")) {
     std::fprintf(stderr, "adit profile: --cyclictest: cyclictest is not on PATH (Debian package rt-tests)\n");
     return 2;

@@ -32,6 +32,7 @@
 
 #include "platform/proc_stats.h"
 #include "tools/adit/child_process.h"
+#include "tools/adit/cli_args.h"
 #include "tools/adit/commands.h"
 #include "tools/adit/json_value.h"
 #include "tools/adit/report_files.h"
@@ -85,66 +86,46 @@ struct Options {
   std::string world;
   std::string resolution;
   std::string out_dir;
+  bool help = false;  // --help: print the usage and exit 0
 };
 
-int parse(int argc, char** argv, Options& o) {
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") return 1;
-    if (a == "--stress") {
+Expected<Options> parse(int argc, char** argv) {
+  Options o;
+  ArgReader args("adit soak", argc, argv);
+  while (args.next()) {
+    if (args.is("--help") || args.is("-h")) {
+      o.help = true;
+      return o;
+    } else if (args.is("--stress")) {
       o.stress = true;
-      continue;
-    }
-    if (a == "--no-roudi") {
+    } else if (args.is("--no-roudi")) {
       o.roudi = false;
-      continue;
-    }
-    if (a == "--break-deadline") {
+    } else if (args.is("--break-deadline")) {
       o.break_deadline = true;
-      continue;
-    }
-    if (a == "--scripted") {
+    } else if (args.is("--scripted")) {
       o.scripted = true;
-      continue;
-    }
-    if (a != "--duration" && a != "--resolution" && a != "--out" && a != "--world") {
-      std::fprintf(stderr, "adit soak: unknown option '%s' (see adit soak --help)\n", a.c_str());
-      return 2;
-    }
-    if (i + 1 >= argc) {
-      std::fprintf(stderr, "adit soak: %s needs a value\n", a.c_str());
-      return 2;
-    }
-    const char* v = argv[++i];
-    if (a == "--out") {
-      o.out_dir = v;
-      continue;
-    }
-    if (a == "--world") {
-      o.world = v;  // adit run checks the name and says what it accepts
-      continue;
-    }
-    char* end = nullptr;
-    const double d = std::strtod(v, &end);
-    if (a == "--duration") {
-      if (end == v || *end != '\0' || !(d >= 10.0 && d <= 1e6)) {
-        std::fprintf(stderr, "adit soak: --duration '%s': expected seconds, 10 or more\n", v);
-        return 2;
-      }
-      o.duration_s = d;
+    } else if (args.is("--duration")) {
+      auto v = args.double_value(10.0, 1e6);
+      if (!v) return v.error();
+      o.duration_s = *v;
+    } else if (args.is("--resolution")) {
+      auto v = args.positive_double_value(10.0);
+      if (!v) return v.error();
+      o.resolution = args.current();  // the text as given, for adit run
+    } else if (args.is("--out")) {
+      auto v = args.string_value();
+      if (!v) return v.error();
+      o.out_dir = *v;
+    } else if (args.is("--world")) {
+      auto v = args.string_value();
+      if (!v) return v.error();
+      o.world = *v;  // adit run checks the name and says what it accepts
     } else {
-      if (end == v || *end != '\0' || !(d > 0.0 && d <= 10.0)) {
-        std::fprintf(stderr, "adit soak: --resolution '%s': expected metres > 0\n", v);
-        return 2;
-      }
-      o.resolution = v;
+      return args.unknown();
     }
   }
-  if (o.duration_s <= 0.0) {
-    std::fprintf(stderr, "adit soak: --duration S is required\n");
-    return 2;
-  }
-  return 0;
+  if (o.duration_s <= 0.0) return make_error("adit soak: --duration S is required");
+  return o;
 }
 
 double mono_s() {
@@ -289,13 +270,16 @@ struct Event {
 }  // namespace
 
 int soak_main(int argc, char** argv) {
-  Options o;
-  const int parsed = parse(argc, argv, o);
-  if (parsed == 1) {
+  Expected<Options> parsed = parse(argc, argv);
+  if (!parsed) {
+    std::fprintf(stderr, "%s\n", parsed.error().message.c_str());
+    return 2;
+  }
+  const Options& o = *parsed;
+  if (o.help) {
     print_usage(stdout);
     return 0;
   }
-  if (parsed != 0) return 2;
   if (o.stress && !program_on_path("stress-ng")) {
     std::fprintf(stderr, "adit soak: --stress: stress-ng is not on PATH (Debian package stress-ng)\n");
     return 2;
