@@ -23,6 +23,12 @@
 // (the rest are ties). A systematic difference shows as a median away from 0 and one
 // side winning most rounds; histogram buckets are 0.25 us wide at 16-32 us and 0.5 us at
 // 32-64 us, so a per-round difference has that resolution.
+//
+// BM_HandoffSpinRingVsBoost takes the kernel out: the consumer, on the other CPU, polls
+// without ever sleeping (the ring's count, the queue's pop), and the producer paces by
+// busy-waiting, so the figure is the structures' own cost: the producer's publish and the
+// cache lines one hand-off moves between the cores. Both threads stay SCHED_OTHER (two
+// spinning FIFO threads would starve the machine); the same rounds and counters as above.
 //   adit_bench --benchmark_filter=Handoff
 #include <benchmark/benchmark.h>
 
@@ -50,15 +56,17 @@ constexpr std::size_t kRounds = 20;
 constexpr uint64_t kPerRound = 500;  // recorded hand-offs per side and round
 constexpr uint64_t kWarmup = 16;     // hand-offs before those in every block, not recorded
 constexpr int64_t kPaceNs = 200'000;
+constexpr int64_t kSpinPaceNs = 20'000;  // spinning blocks: one hand-off every 20 us
 
 // Pins the calling thread and, when permitted, makes it SCHED_FIFO 60 so the figures
 // show the hand-off mechanism rather than the normal scheduler's queueing (both threads
 // sleep most of the time, so this steals nothing from the machine). Restored by unpin().
-void pin(int cpu) {
+void pin(int cpu, bool fifo = true) {
   cpu_set_t set;
   CPU_ZERO(&set);
   CPU_SET(static_cast<std::size_t>(cpu), &set);
   pthread_setaffinity_np(pthread_self(), sizeof(set), &set);
+  if (!fifo) return;
   sched_param param{};
   param.sched_priority = 60;
   pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);  // best effort
@@ -91,6 +99,27 @@ void produce_paced(const std::atomic<bool>& consumer_ready, Publish publish) {
     next += kPaceNs;
     publish(i);
   }
+}
+
+// The spinning blocks' producer: pinned to CPU 0, normal priority, paced by busy-waiting.
+template <class Publish>
+void produce_spinning(const std::atomic<bool>& consumer_ready, Publish publish) {
+  wait_until_running(consumer_ready);
+  pin(0, false);
+  int64_t next = rt::now_ns() + kSpinPaceNs;
+  for (uint64_t i = 0; i < kWarmup + kPerRound; ++i) {
+    rt::busy_wait_until_ns(next);
+    next += kSpinPaceNs;
+    publish(i);
+  }
+}
+
+inline void cpu_relax() noexcept {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#elif defined(__aarch64__)
+  asm volatile("yield" ::: "memory");
+#endif
 }
 
 struct StampSlot {
@@ -146,7 +175,7 @@ class Notifier {
       const bool ok = ready();
       if (!ok) detail::futex_wait(epoch_, e);
       waiters_.fetch_sub(1, std::memory_order_seq_cst);
-      if (ok) return;
+      if (ok || ready()) return;  // as SequenceCursor: look once before registering again
     }
   }
 
@@ -190,6 +219,51 @@ void boost_block(int consumer_cpu, LatencyHistogram& h) {
   unpin();
 }
 
+// Spinning blocks (consumer on CPU 1): the same hand-offs, nobody sleeps.
+void ring_spin_block(int, LatencyHistogram& h) {
+  FrameRing<StampSlot> ring(4, 1, [](std::size_t) { return StampSlot{}; });
+  std::atomic<bool> consumer_ready{false};
+  std::thread consumer([&] {
+    pin(1, false);
+    consumer_ready.store(true, std::memory_order_release);
+    for (uint64_t seq = 0; seq < kWarmup + kPerRound; ++seq) {
+      while (ring.cursor(0).value() <= seq) cpu_relax();
+      const int64_t latency_ns = rt::now_ns() - ring.slot(seq).stamp_ns;
+      if (seq >= kWarmup) h.record(latency_ns);
+      ring.publish(1, seq);
+    }
+  });
+  produce_spinning(consumer_ready, [&](uint64_t seq) {
+    while (!ring.can_claim(seq)) cpu_relax();
+    ring.slot(seq).stamp_ns = rt::now_ns();
+    ring.publish(0, seq);
+  });
+  consumer.join();
+  unpin();
+}
+
+void boost_spin_block(int, LatencyHistogram& h) {
+  boost::lockfree::spsc_queue<StampSlot, boost::lockfree::capacity<4>> queue;
+  std::atomic<bool> consumer_ready{false};
+  std::thread consumer([&] {
+    pin(1, false);
+    consumer_ready.store(true, std::memory_order_release);
+    StampSlot item;
+    for (uint64_t i = 0; i < kWarmup + kPerRound; ++i) {
+      while (!queue.pop(item)) cpu_relax();
+      const int64_t latency_ns = rt::now_ns() - item.stamp_ns;
+      if (i >= kWarmup) h.record(latency_ns);
+    }
+  });
+  produce_spinning(consumer_ready, [&](uint64_t) {
+    StampSlot item;
+    item.stamp_ns = rt::now_ns();
+    while (!queue.push(item)) cpu_relax();
+  });
+  consumer.join();
+  unpin();
+}
+
 double us(int64_t ns) { return static_cast<double>(ns) / 1e3; }
 
 // Median of the per-round values (sorts its argument).
@@ -207,8 +281,10 @@ void report(benchmark::State& state, const char* side, const LatencyHistogram& h
   state.counters[s + "_handoffs"] = static_cast<double>(h.count());
 }
 
-void BM_HandoffRingVsBoost(benchmark::State& state) {
-  const int consumer_cpu = static_cast<int>(state.range(0));
+// kRounds rounds of one ring block and one boost block (AB BA AB ...), then the counters.
+template <class RingBlock, class BoostBlock>
+void compare_in_rounds(benchmark::State& state, int consumer_cpu, RingBlock ring_block,
+                       BoostBlock boost_block) {
   LatencyHistogram ring_all, boost_all, ring_round, boost_round;
   std::array<double, kRounds> p50_diff{}, p99_diff{};
   std::size_t ring_p50_wins = 0;
@@ -251,6 +327,16 @@ void BM_HandoffRingVsBoost(benchmark::State& state) {
   state.counters["boost_p50_wins"] = static_cast<double>(boost_p50_wins);
   state.counters["rounds"] = static_cast<double>(kRounds);
 }
+
+void BM_HandoffRingVsBoost(benchmark::State& state) {
+  compare_in_rounds(state, static_cast<int>(state.range(0)), ring_block, boost_block);
+}
+
+void BM_HandoffSpinRingVsBoost(benchmark::State& state) {
+  compare_in_rounds(state, 1, ring_spin_block, boost_spin_block);
+}
+
+BENCHMARK(BM_HandoffSpinRingVsBoost)->Iterations(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 BENCHMARK(BM_HandoffRingVsBoost)
     ->Arg(0)

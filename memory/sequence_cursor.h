@@ -3,11 +3,14 @@
 // producer has finished), on its own cache line, that consumers wait on without burning a
 // core: a short bounded spin, then a futex wait on a 32-bit epoch word beside the count.
 //
-// Memory order: publish() is a release of everything the producer wrote before it; a
-// wait that returns true is an acquire of it (the count is read with seq_cst, which is
-// stronger). The waiter/publisher handshake on `waiters_` and `epoch_` is seq_cst so that
-// a publish can never slip between a waiter's last check and its futex sleep (the futex
-// compares the epoch it read before that check, so a bump in between makes it return).
+// Memory order: publish() is a release of everything the producer wrote before it (the
+// count's store, and the epoch bump after it); a wait that returns true is an acquire of
+// it. The waiter/publisher handshake on `waiters_` and `epoch_` is seq_cst so that a
+// publish can never slip between a waiter's last check and its futex sleep: a waiter that
+// read the epoch before the bump is seen by the publisher's load of `waiters_` (and its
+// futex compares that old epoch, so a bump before the sleep makes it return); one that read
+// it after the bump sees the count, which the bump releases. So the count itself needs only
+// a release store, not a full fence on every publish.
 //
 // Thread-safety: one publisher thread per cursor (publish/close); any number of waiters.
 // Linux only (futex(2)); C++17, so no std::atomic::wait.
@@ -52,7 +55,7 @@ class alignas(kCacheLine) SequenceCursor {
   // Producer: marks sequences < count as done and wakes waiters. count must not decrease.
   // No syscall unless a waiter is asleep.
   void publish(uint64_t count) noexcept {
-    count_.store(count, std::memory_order_seq_cst);
+    count_.store(count, std::memory_order_release);
     notify();
   }
   // Producer: no more publishes will come (the producer stopped). Wakes every waiter.
@@ -80,6 +83,8 @@ class alignas(kCacheLine) SequenceCursor {
       if (state == 0) detail::futex_wait(epoch_, epoch);
       waiters_.fetch_sub(1, std::memory_order_seq_cst);
       if (state != 0) return state > 0;
+      // Woken: nearly always by the publish waited for, so look before registering again.
+      if (count_.load(std::memory_order_acquire) > seq) return true;
     }
   }
 

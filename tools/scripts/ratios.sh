@@ -211,9 +211,13 @@ if astar_rows > 1:
 if not astar_rows and bench is not None:
     problems.append("no A* vs BGL results in bench.json")
 
-# One benchmark a placement times both sides in alternating rounds (bench/handoff_bench.cpp).
-for arg, where in (("0", "same CPU"), ("1", "other CPU")):
-    h = runs.get("BM_HandoffRingVsBoost/" + arg + "/iterations:1/real_time")
+# One benchmark a placement times both sides in alternating rounds (bench/handoff_bench.cpp):
+# the consumer sleeping between hand-offs (the pipeline's case, mostly the futex wake-up) on
+# the same or the other CPU, and spinning on the other CPU (the structures alone).
+for name, where in (("BM_HandoffRingVsBoost/0", "same CPU"),
+                    ("BM_HandoffRingVsBoost/1", "other CPU"),
+                    ("BM_HandoffSpinRingVsBoost", "other CPU, consumer spinning")):
+    h = runs.get(name + "/iterations:1/real_time")
     if err(h) or "ring_p50_us" not in h:
         msg = (h or {}).get("error_message") or "missing"
         rows.append((f"hand-off vs boost spsc_queue ({where})", "missing", "missing", "-",
