@@ -727,10 +727,17 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path) noexcept {
     result.status = AstarStatus::kPathTooLong;
     return result;
   }
+  // Coordinates step back with the directions: one division for the whole path, not two a
+  // voxel (a 64-bit division is 40-90 cycles, and a path has hundreds of voxels).
   uint32_t cur = target;
+  Index3 p = s.unindex(target);
   for (uint32_t i = count; i-- > 0;) {
-    path.voxels[i] = s.unindex(cur);
-    if (i > 0) cur -= off[node[cur].meta & kDirMask];
+    path.voxels[i] = p;
+    if (i > 0) {
+      const Move& back = mv[node[cur].meta & kDirMask];
+      cur -= back.off;
+      p = Index3{p.x - back.dx, p.y - back.dy, p.z - back.dz};
+    }
   }
   path.count = count;
   return result;
