@@ -9,9 +9,9 @@
 // Beside it a uint32 closed stamp per voxel (== the query's stamp: expanded), kept apart so
 // that the closed flags of 3 neighbours in a row are one 4-wide compare: the closed
 // neighbours leave the move mask before the move loop, which therefore never tests closed.
-// A voxel whose meta or closed stamp differs from the current query's is unvisited (open,
-// respectively), so nothing is reset between queries: plan() touches only the voxels it
-// reaches.
+// A voxel whose meta stamp differs from the current query's is unvisited, and one whose
+// closed stamp differs is not closed, so nothing is reset between queries: plan() touches
+// only the voxels it reaches.
 //
 // The open list is a 4-ary min-heap of 16-byte entries {key, node} with decrease-key
 // through heap_pos (measured against lazy deletion, i.e. pushing a duplicate for a cheaper
@@ -102,7 +102,6 @@ struct Dir {
   uint32_t kind = 0;      // coordinates changed: 1, 2 or 3 (index into kStepLength)
   uint32_t box = 0;       // direction bits of every voxel of the box spanned (the moved-to
                           // voxel included, the centre not): all must be traversable
-  uint32_t opposite = 0;  // the direction back
 };
 
 // The 26 moves, those with dz == 0 first so that 2D grids use the first 8. Bit d of a
@@ -142,7 +141,6 @@ struct DirTable {
           }
         }
       }
-      d.opposite = find(-d.dx, -d.dy, -d.dz);
     }
     for (uint32_t m = 0; m < 256; ++m) {
       uint32_t legal = 0;
@@ -519,12 +517,11 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path) noexcept {
     int32_t dx, dy, dz;
   };
   Move mv[kDirsZ];
-  uint32_t off[kDirsZ];  // the same offsets, for the scalar border test and the path walk
   uint32_t box[kDirsZ];
   for (int d = 0; d < kDirs; ++d) {
     const Dir& dir = kDirTable.dirs[static_cast<std::size_t>(d)];
-    off[d] = static_cast<uint32_t>(dir.dz * plane + int64_t{dir.dy} * s.nx + dir.dx);
-    mv[d] = Move{kStepLength[dir.kind], off[d], dir.dx, dir.dy, dir.dz};
+    const auto off = static_cast<uint32_t>(dir.dz * plane + int64_t{dir.dy} * s.nx + dir.dx);
+    mv[d] = Move{kStepLength[dir.kind], off, dir.dx, dir.dy, dir.dz};
     box[d] = dir.box;
   }
   const float* esdf = q.esdf;
@@ -645,8 +642,9 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path) noexcept {
             z + dir.dz < 0 || z + dir.dz >= s.nz) {
           continue;
         }
-        nbr |= static_cast<uint32_t>(esdf[n + off[d]] > radius_f) << d;
-        closed |= static_cast<uint32_t>(closed_at[n + off[d]] == nodes.stamp) << d;
+        const uint32_t nb = n + mv[d].off;
+        nbr |= static_cast<uint32_t>(esdf[nb] > radius_f) << d;
+        closed |= static_cast<uint32_t>(closed_at[nb] == nodes.stamp) << d;
       }
     }
     uint32_t moves = 0;
@@ -718,7 +716,7 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path) noexcept {
   for (uint32_t cur = target; (node[cur].meta & kDirMask) != kNoParent;) {
     const uint32_t d = node[cur].meta & kDirMask;
     ++kinds[kDirTable.dirs[d].kind];
-    cur -= off[d];
+    cur -= mv[d].off;
     ++count;
   }
   result.cost = node[target].g;
