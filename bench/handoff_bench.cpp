@@ -87,29 +87,25 @@ void wait_until_running(const std::atomic<bool>& ready) {
   while (!ready.load(std::memory_order_acquire)) std::this_thread::yield();
 }
 
-// The producer's side of a block, the same for both: once the consumer runs, pin, then
-// publish(i) for i = 0 .. kWarmup + kPerRound - 1, one every kPaceNs.
+// The producer's side of a block, the same for both: once the consumer runs, pin to CPU 0,
+// then publish(i) for i = 0 .. kWarmup + kPerRound - 1. Sleeping blocks: SCHED_FIFO, one
+// every kPaceNs, sleeping in between; spinning blocks: normal priority, one every
+// kSpinPaceNs, busy-waiting in between.
+enum class Pace { kSleeping, kSpinning };
 template <class Publish>
-void produce_paced(const std::atomic<bool>& consumer_ready, Publish publish) {
+void produce(Pace pace, const std::atomic<bool>& consumer_ready, Publish publish) {
   wait_until_running(consumer_ready);
-  pin(0);
-  int64_t next = rt::now_ns() + kPaceNs;
+  const bool spinning = pace == Pace::kSpinning;
+  pin(0, !spinning);
+  const int64_t period_ns = spinning ? kSpinPaceNs : kPaceNs;
+  int64_t next = rt::now_ns() + period_ns;
   for (uint64_t i = 0; i < kWarmup + kPerRound; ++i) {
-    rt::sleep_until_ns(next);
-    next += kPaceNs;
-    publish(i);
-  }
-}
-
-// The spinning blocks' producer: pinned to CPU 0, normal priority, paced by busy-waiting.
-template <class Publish>
-void produce_spinning(const std::atomic<bool>& consumer_ready, Publish publish) {
-  wait_until_running(consumer_ready);
-  pin(0, false);
-  int64_t next = rt::now_ns() + kSpinPaceNs;
-  for (uint64_t i = 0; i < kWarmup + kPerRound; ++i) {
-    rt::busy_wait_until_ns(next);
-    next += kSpinPaceNs;
+    if (spinning) {
+      rt::busy_wait_until_ns(next);
+    } else {
+      rt::sleep_until_ns(next);
+    }
+    next += period_ns;
     publish(i);
   }
 }
@@ -142,7 +138,7 @@ void ring_block(int consumer_cpu, LatencyHistogram& h) {
       ring.publish(1, seq);
     }
   });
-  produce_paced(consumer_ready, [&](uint64_t seq) {
+  produce(Pace::kSleeping, consumer_ready, [&](uint64_t seq) {
     // Yield, not spin: on the consumer's CPU at the same FIFO priority a spin never lets
     // it run.
     while (!ring.can_claim(seq)) std::this_thread::yield();
@@ -165,9 +161,7 @@ class Notifier {
   void wait(Ready ready) noexcept {
     for (int i = 0; i < SequenceCursor::kSpinIterations; ++i) {
       if (ready()) return;
-#if defined(__x86_64__)
-      __builtin_ia32_pause();
-#endif
+      cpu_relax();
     }
     for (;;) {
       waiters_.fetch_add(1, std::memory_order_seq_cst);
@@ -205,7 +199,7 @@ void boost_block(int consumer_cpu, LatencyHistogram& h) {
       if (i >= kWarmup) h.record(latency_ns);
     }
   });
-  produce_paced(consumer_ready, [&](uint64_t) {
+  produce(Pace::kSleeping, consumer_ready, [&](uint64_t) {
     StampSlot item;
     item.stamp_ns = rt::now_ns();
     while (!queue.push(item)) std::this_thread::yield();  // as above
@@ -233,7 +227,7 @@ void ring_spin_block(int, LatencyHistogram& h) {
       ring.publish(1, seq);
     }
   });
-  produce_spinning(consumer_ready, [&](uint64_t seq) {
+  produce(Pace::kSpinning, consumer_ready, [&](uint64_t seq) {
     while (!ring.can_claim(seq)) cpu_relax();
     ring.slot(seq).stamp_ns = rt::now_ns();
     ring.publish(0, seq);
@@ -255,7 +249,7 @@ void boost_spin_block(int, LatencyHistogram& h) {
       if (i >= kWarmup) h.record(latency_ns);
     }
   });
-  produce_spinning(consumer_ready, [&](uint64_t) {
+  produce(Pace::kSpinning, consumer_ready, [&](uint64_t) {
     StampSlot item;
     item.stamp_ns = rt::now_ns();
     while (!queue.push(item)) cpu_relax();
