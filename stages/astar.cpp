@@ -637,12 +637,12 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path) noexcept {
       closed = neighbour_bits<D>(n, nx, plane, closed_row, closed_row);
     } else {
       for (int d = 0; d < kDirs; ++d) {
-        const Dir& dir = kDirTable.dirs[static_cast<std::size_t>(d)];
-        if (x + dir.dx < 0 || x + dir.dx >= s.nx || y + dir.dy < 0 || y + dir.dy >= s.ny ||
-            z + dir.dz < 0 || z + dir.dz >= s.nz) {
+        const Move& move = mv[d];
+        if (x + move.dx < 0 || x + move.dx >= s.nx || y + move.dy < 0 || y + move.dy >= s.ny ||
+            z + move.dz < 0 || z + move.dz >= s.nz) {
           continue;
         }
-        const uint32_t nb = n + mv[d].off;
+        const uint32_t nb = n + move.off;
         nbr |= static_cast<uint32_t>(esdf[nb] > radius_f) << d;
         closed |= static_cast<uint32_t>(closed_at[nb] == nodes.stamp) << d;
       }
