@@ -19,6 +19,9 @@ namespace {
 
 // Refuse images whose decoded size would be unreasonable (1 GiB); a map is a few MB.
 constexpr std::size_t kMaxDecodedBytes = std::size_t{1} << 30;
+// Longest side, in pixels, of a PGM or PNG: 52 km at 0.05 m a pixel, for long tunnel maps
+// (the area is bounded by kMaxDecodedBytes). libpng's own default is 10^6.
+constexpr long kMaxImageSide = 1 << 20;
 
 bool is_pnm_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f'; }
 
@@ -64,19 +67,29 @@ struct PngReadState {
   png_uint_32 height;
   int channels;           // 1 grey, 2 grey + alpha, 3 RGB, 4 RGBA after normalisation
   char message[256];
+  char last_warning[128];  // libpng warns with the reason, then errors with "Invalid IHDR data"
 };
 
 void png_error_to_state(png_structp png, png_const_charp message) {
   auto* state = static_cast<PngReadState*>(png_get_error_ptr(png));
-  std::snprintf(state->message, sizeof state->message, "%s", message);
+  if (state->last_warning[0] != '\0') {
+    std::snprintf(state->message, sizeof state->message, "%s (last warning: %s)", message, state->last_warning);
+  } else {
+    std::snprintf(state->message, sizeof state->message, "%s", message);
+  }
   png_longjmp(png, 1);
+}
+
+void png_keep_warning(png_structp png, png_const_charp message) {
+  auto* state = static_cast<PngReadState*>(png_get_error_ptr(png));
+  std::snprintf(state->last_warning, sizeof state->last_warning, "%s", message);
 }
 
 void png_ignore_warning(png_structp /*png*/, png_const_charp /*message*/) {}
 
 // Decodes into state->pixels. Only plain C data in this frame (see the file comment).
 bool png_decode(PngReadState* state) {
-  state->png = png_create_read_struct(PNG_LIBPNG_VER_STRING, state, png_error_to_state, png_ignore_warning);
+  state->png = png_create_read_struct(PNG_LIBPNG_VER_STRING, state, png_error_to_state, png_keep_warning);
   if (state->png == nullptr) {
     std::snprintf(state->message, sizeof state->message, "out of memory");
     return false;
@@ -88,6 +101,12 @@ bool png_decode(PngReadState* state) {
   }
   if (setjmp(png_jmpbuf(state->png)) != 0) return false;
   png_init_io(state->png, state->file);
+  png_set_user_limits(state->png, static_cast<png_uint_32>(kMaxImageSide), static_cast<png_uint_32>(kMaxImageSide));
+  // Skip every chunk but IHDR, PLTE, tRNS, IDAT and IEND unread: the others (text, ICC, gamma
+  // without png_set_gamma) do not change the stored values. libpng 1.6.39 would otherwise
+  // allocate and clear whatever a text chunk's length field declares, up to 2 GB, after only
+  // a warning: 1.8 s for a 66-byte file (found by fuzz_png).
+  png_set_keep_unknown_chunks(state->png, PNG_HANDLE_CHUNK_NEVER, nullptr, -1);
   png_read_info(state->png, state->info);
   png_set_expand(state->png);    // palette -> RGB, grey below 8 bits -> 8 bits, tRNS -> alpha
   png_set_strip_16(state->png);  // 16-bit -> 8-bit (high byte)
@@ -176,11 +195,11 @@ Expected<GrayImage> read_pgm(const std::string& path) {
     return make_error(path + ": malformed PGM header after 'P5'");
   }
   long width = 0, height = 0, maxval = 0;
-  if (!read_pnm_number(s, &pos, 1 << 20, &width) || width == 0) {
-    return make_error(path + ": PGM width is missing, zero or not a number below 2^20");
+  if (!read_pnm_number(s, &pos, kMaxImageSide, &width) || width == 0) {
+    return make_error(path + ": PGM width is missing, zero or not a number up to " + std::to_string(kMaxImageSide));
   }
-  if (!read_pnm_number(s, &pos, 1 << 20, &height) || height == 0) {
-    return make_error(path + ": PGM height is missing, zero or not a number below 2^20");
+  if (!read_pnm_number(s, &pos, kMaxImageSide, &height) || height == 0) {
+    return make_error(path + ": PGM height is missing, zero or not a number up to " + std::to_string(kMaxImageSide));
   }
   if (!read_pnm_number(s, &pos, 65535, &maxval)) return make_error(path + ": PGM maxval is missing or malformed");
   if (maxval != 255) {
@@ -216,25 +235,48 @@ Expected<GrayImage> read_png(const std::string& path) {
   std::free(state.rows);
   if (!ok) {
     std::free(state.pixels);
-    return make_error(path + ": PNG error: " + state.message);
+    std::string why = state.message;
+    if (why.find("exceeds user limit") != std::string::npos) {
+      why += " (images are read up to " + std::to_string(kMaxImageSide) + " pixels a side)";
+    }
+    return make_error(path + ": PNG error: " + why);
   }
   GrayImage image;
   image.width = static_cast<int32_t>(state.width);
   image.height = static_cast<int32_t>(state.height);
   const std::size_t n = std::size_t{state.width} * state.height;
   image.value.resize(n);
-  const auto channels = static_cast<std::size_t>(state.channels);
-  const bool has_alpha = channels == 2 || channels == 4;
-  const std::size_t colours = has_alpha ? channels - 1 : channels;
-  if (has_alpha) image.alpha.resize(n);
-  if (colours == 3) image.rgb_sum.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const unsigned char* px = state.pixels + i * channels;
-    unsigned sum = 0;
-    for (std::size_t c = 0; c < colours; ++c) sum += px[c];
-    image.value[i] = static_cast<uint8_t>(sum / colours);
-    if (colours == 3) image.rgb_sum[i] = static_cast<uint16_t>(sum);
-    if (has_alpha) image.alpha[i] = px[colours];
+  // One loop per layout, so the per-pixel work has no branch on the channel count.
+  const unsigned char* px = state.pixels;
+  switch (state.channels) {
+    case 1:
+      std::memcpy(image.value.data(), px, n);
+      break;
+    case 2:  // grey + alpha
+      image.alpha.resize(n);
+      for (std::size_t i = 0; i < n; ++i, px += 2) {
+        image.value[i] = px[0];
+        image.alpha[i] = px[1];
+      }
+      break;
+    case 3:  // RGB
+      image.rgb_sum.resize(n);
+      for (std::size_t i = 0; i < n; ++i, px += 3) {
+        const unsigned sum = unsigned{px[0]} + px[1] + px[2];
+        image.value[i] = static_cast<uint8_t>(sum / 3);
+        image.rgb_sum[i] = static_cast<uint16_t>(sum);
+      }
+      break;
+    default:  // 4, RGBA (png_decode refuses any other count)
+      image.rgb_sum.resize(n);
+      image.alpha.resize(n);
+      for (std::size_t i = 0; i < n; ++i, px += 4) {
+        const unsigned sum = unsigned{px[0]} + px[1] + px[2];
+        image.value[i] = static_cast<uint8_t>(sum / 3);
+        image.rgb_sum[i] = static_cast<uint16_t>(sum);
+        image.alpha[i] = px[3];
+      }
+      break;
   }
   std::free(state.pixels);
   return image;

@@ -2,6 +2,7 @@
 // (stored deflate blocks, own CRC and Adler), so the reader is checked against an encoder
 // it shares no code with.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -80,6 +81,13 @@ std::string make_png(uint32_t w, uint32_t h, int bit_depth, int colour_type, con
   chunk(&png, "IDAT", zlib_stored(raw));
   chunk(&png, "IEND", "");
   return png;
+}
+
+// Peak resident set of this process so far, in kB.
+long peak_rss_kb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss;
 }
 
 std::string bytes(std::initializer_list<int> values) {
@@ -213,6 +221,48 @@ TEST_F(ImageIoTest, CorruptPngIsAnErrorNotACrash) {
     v[i] = static_cast<char>(v[i] ^ 0xff);
     (void)read_png(write("flip.png", v));
   }
+}
+
+// Up to 2^20 pixels a side are read, from PGM and PNG alike; a longer side is refused at the
+// header, before any row is decoded, with the limit in the message.
+TEST_F(ImageIoTest, ImageSideIsLimitedTo2To20) {
+  Expected<GrayImage> taller = read_png(write("taller.png", make_png(1, (1u << 20) + 1, 8, 0, {bytes({7})})));
+  ASSERT_FALSE(taller.has_value());
+  EXPECT_NE(taller.error().message.find("height exceeds"), std::string::npos) << taller.error().message;
+  EXPECT_NE(taller.error().message.find("1048576 pixels a side"), std::string::npos) << taller.error().message;
+  Expected<GrayImage> wider = read_gray_image(write("wider.png", make_png((1u << 20) + 1, 1, 8, 0, {bytes({7})})));
+  ASSERT_FALSE(wider.has_value());
+  EXPECT_NE(wider.error().message.find("width exceeds"), std::string::npos) << wider.error().message;
+  Expected<GrayImage> wide = read_png(write("wide.png", make_png(1u << 20, 1, 8, 0, {std::string(1u << 20, 'a')})));
+  ASSERT_TRUE(wide.has_value()) << wide.error().message;
+  EXPECT_EQ(wide->width, 1 << 20);
+
+  EXPECT_TRUE(read_pgm(write("w.pgm", "P5\n1048576 1\n255\n" + std::string(1u << 20, 'a'))).has_value());
+  EXPECT_NE(pgm_error(write("w1.pgm", "P5\n1048577 1\n255\na")).find("up to 1048576"), std::string::npos);
+  EXPECT_NE(pgm_error(write("h1.pgm", "P5\n1 1048577\n255\na")).find("height"), std::string::npos);
+}
+
+// Only IHDR, PLTE, tRNS, IDAT and IEND are read: other chunks are skipped and change no value,
+// and a text chunk whose length field claims 1 GB is not allocated (libpng would clear that
+// much after only a warning: the fuzz_png regression input, 66 bytes, took 1.8 s).
+TEST_F(ImageIoTest, PngAncillaryChunksAreSkipped) {
+  const std::string good = make_png(3, 1, 8, 0, {bytes({0, 128, 255})});
+  const std::size_t after_ihdr = 8 + 12 + 13;
+  std::string text;
+  chunk(&text, "tEXt", std::string("Comment\0made by a test", 23));
+  chunk(&text, "gAMA", bytes({0, 0, 0x3a, 0x98}));
+  Expected<GrayImage> with_text = read_png(write("text.png", good.substr(0, after_ihdr) + text + good.substr(after_ihdr)));
+  ASSERT_TRUE(with_text.has_value()) << with_text.error().message;
+  EXPECT_EQ(with_text->value, (std::vector<uint8_t>{0, 128, 255}));
+
+  std::string huge = good.substr(0, after_ihdr);
+  put_be32(&huge, 1u << 30);
+  huge += "zTXtComment";
+  const long peak_before_kb = peak_rss_kb();
+  Expected<GrayImage> bomb = read_png(write("bomb.png", huge));
+  EXPECT_LT(peak_rss_kb() - peak_before_kb, 64 * 1024) << "the declared 1 GB was allocated";
+  ASSERT_FALSE(bomb.has_value());
+  EXPECT_NE(bomb.error().message.find("bomb.png: PNG error"), std::string::npos) << bomb.error().message;
 }
 
 TEST_F(ImageIoTest, WritePngRgbRoundtrip) {
