@@ -109,6 +109,14 @@ struct Dir {
 struct DirTable {
   std::array<Dir, 26> dirs{};
   std::array<uint8_t, 256> moves2{};  // 2D: legal moves for each 8-bit neighbourhood mask
+  // 2D: successors of n not worth generating when n was reached by move d from its parent p,
+  // for each 8-bit neighbourhood mask of n: those next to p too, with p -> v a legal move.
+  // p, expanded before n and never again, generated v then with g(p) + step(p, v), and the
+  // triangle inequality of the steps (with f_dist >= 0 of the voxel n) gives
+  // g(p) + step(p, v) < g(n) + step(n, v) by at least 2 - sqrt(2): the search would skip v
+  // (seen, g not lower) anyway. The box of p -> v lies in n's neighbourhood, so n's mask
+  // tells whether the move was legal.
+  std::array<std::array<uint8_t, 256>, 8> dominated2{};
 
   constexpr uint32_t find(int dx, int dy, int dz) const {
     for (uint32_t i = 0; i < 26; ++i) {
@@ -148,6 +156,31 @@ struct DirTable {
         if ((m & dirs[d].box) == dirs[d].box) legal |= 1u << d;
       }
       moves2[m] = static_cast<uint8_t>(legal);
+    }
+    for (uint32_t d = 0; d < 8; ++d) {
+      const Dir& in = dirs[d];  // n = p + in
+      uint32_t candidate[8] = {};  // bit e: v = n + dirs[e] is a candidate
+      uint32_t box[8] = {};        // the box of p -> v but p, as directions from n
+      for (uint32_t e = 0; e < 8; ++e) {
+        // v relative to p: a neighbour of p, or p itself.
+        const int ex = dirs[e].dx + in.dx, ey = dirs[e].dy + in.dy;
+        if (ex < -1 || ex > 1 || ey < -1 || ey > 1 || (ex == 0 && ey == 0)) continue;
+        candidate[e] = 1u << e;
+        for (int ax = 0; ax <= 1; ++ax) {
+          for (int ay = 0; ay <= 1; ++ay) {
+            if (ax * ex == 0 && ay * ey == 0) continue;  // p itself
+            const uint32_t i = find(ax * ex - in.dx, ay * ey - in.dy, 0);
+            if (i < 26) box[e] |= 1u << i;  // i == 26: n itself, traversable
+          }
+        }
+      }
+      for (uint32_t m = 0; m < 256; ++m) {
+        uint32_t pruned = 0;
+        for (uint32_t e = 0; e < 8; ++e) {
+          if ((m & box[e]) == box[e]) pruned |= candidate[e];
+        }
+        dominated2[d][m] = static_cast<uint8_t>(pruned);
+      }
     }
   }
 };
@@ -657,6 +690,13 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path) noexcept {
       }
     }
     moves &= ~closed;
+    if (D == 2) {
+      // Less the successors that n's parent offered a lower g (DirTable::dominated2). In 3D
+      // the 16 box tests a face parent needs cost more than the skipped successors did
+      // (callgrind, BM_AstarPillar: 3 % more instructions), so only 2D prunes.
+      const uint32_t in_dir = node[n].meta & kDirMask;
+      if (in_dir != kNoParent) moves &= ~uint32_t{kDirTable.dominated2[in_dir][nbr]};
+    }
 
     const double gn = node[n].g;
     const uint32_t child_depth = kPohl ? depth[n] + 1 : 0;

@@ -54,8 +54,9 @@ struct Oracle {
     }
     return true;
   }
-  // Shortest distances from `source` (voxel units), +inf where unreachable.
-  std::vector<double> dijkstra(Index3 source) const {
+  // Shortest distances from `source` (voxel units), +inf where unreachable; with
+  // `enter_cost`, a step into voxel q also costs enter_cost[q].
+  std::vector<double> dijkstra(Index3 source, const std::vector<double>* enter_cost = nullptr) const {
     std::vector<double> dist(shape.voxels(), std::numeric_limits<double>::infinity());
     using Item = std::pair<double, std::size_t>;
     std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
@@ -74,7 +75,8 @@ struct Oracle {
             if (k == 0) continue;
             const Index3 q{p.x + dx, p.y + dy, p.z + dz};
             if (!shape.contains(q) || !legal(p, q)) continue;
-            const double nd = d + (k == 1 ? 1.0 : k == 2 ? kRoot2 : kRoot3);
+            const double nd = d + (k == 1 ? 1.0 : k == 2 ? kRoot2 : kRoot3) +
+                              (enter_cost != nullptr ? (*enter_cost)[shape.index(q)] : 0.0);
             if (nd < dist[shape.index(q)]) {
               dist[shape.index(q)] = nd;
               open.push({nd, shape.index(q)});
@@ -461,6 +463,53 @@ double mean_clearance(const PathView& path, const std::vector<float>& esdf, Grid
   double sum = 0.0;
   for (uint32_t i = 0; i < path.count; ++i) sum += static_cast<double>(esdf[shape.index(path.voxels[i])]);
   return sum / path.count;
+}
+
+// With the ESDF cost the plan's cost is the least over all legal paths: Dijkstra with the
+// paper's penalty as the cost of entering a voxel, f_dist(d) = w * max(0, (ref - d) / ref)^2.
+TEST(AstarEsdfCost, CostIsTheWeightedDijkstraMinimum) {
+  std::mt19937 rng(2718);
+  const double res = 0.1, weight = 3.0, ref = 0.3;
+  int compared = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const bool three_d = trial % 3 == 2;
+    const GridShape shape = three_d ? GridShape{10, 10, 8} : GridShape{24, 20, 1};
+    const Oracle o = random_grid(rng, shape, three_d ? 0.2 : 0.3);
+    const std::vector<float> esdf = brute_esdf(o, res);
+    std::vector<double> enter(esdf.size());
+    for (std::size_t i = 0; i < esdf.size(); ++i) {
+      const double t = std::max(0.0, (ref - static_cast<double>(esdf[i])) / ref);
+      enter[i] = weight * t * t;
+    }
+    AstarConfig c = exact_config(shape);
+    c.obstacle_weight = weight;
+    c.clearance_ref_m = ref;
+    AstarStage stage = make_stage(c);
+    PathBuffer buffer(static_cast<uint32_t>(shape.voxels()));
+    for (int k = 0; k < 4; ++k) {
+      const Index3 s = random_free(rng, o);
+      const Index3 t = random_free(rng, o);
+      if (s.x < 0 || t.x < 0) continue;
+      const double expected = o.dijkstra(s, &enter)[shape.index(t)];
+      if (std::isinf(expected)) continue;
+      PathView path = buffer.view();
+      const AstarResult r =
+          stage.plan(GridView<const float>{esdf.data(), shape}, res, s, t, AstarBudget{}, path);
+      SCOPED_TRACE(::testing::Message() << "trial " << trial << " query " << k);
+      ASSERT_EQ(r.status, AstarStatus::kFound);
+      EXPECT_NEAR(r.cost, expected, 1e-9);
+      double walked = 0.0;  // the path's own cost, from the oracle's step and penalty
+      for (uint32_t i = 1; i < path.count; ++i) {
+        const Index3 a = path.voxels[i - 1], b = path.voxels[i];
+        const int moved = (a.x != b.x) + (a.y != b.y) + (a.z != b.z);
+        walked += (moved == 1 ? 1.0 : moved == 2 ? kRoot2 : kRoot3) + enter[shape.index(b)];
+      }
+      EXPECT_NEAR(walked, expected, 1e-9);
+      check_path(o, path, s, t);
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 100);
 }
 
 TEST(AstarEsdfCost, KeepsTheRadiusAndDoesNotLowerTheMeanClearance) {
