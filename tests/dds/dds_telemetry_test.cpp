@@ -631,6 +631,7 @@ class Roudi {
       why = "a RouDi is already running; this test must start and kill its own";
       return false;
     }
+    remove_stale_segments();  // of a RouDi SIGKILLed before (the lock is free: nobody uses them)
     dir_ = test::make_temp_dir();
     const std::string toml = dir_ + "/roudi.toml";
     std::ofstream(toml) << "[general]\nversion = 1\n[[segment]]\nmempool = [ "
@@ -657,12 +658,7 @@ class Roudi {
       kill(child_.pid, SIGTERM);
       finish(child_, 15.0);
     }
-    if (killed_ && !roudi_alive()) {
-      // A SIGKILLed RouDi leaves its shared-memory segments (~70 MB) behind; remove only
-      // those, once nobody holds the RouDi lock (the IPC files are reused by the next one).
-      std::remove("/dev/shm/iceoryx_mgmt");
-      if (const passwd* pw = getpwuid(geteuid())) std::remove(("/dev/shm/" + std::string(pw->pw_name)).c_str());
-    }
+    if (killed_ && !roudi_alive()) remove_stale_segments();
     if (!dir_.empty()) {
       std::remove((dir_ + "/roudi.toml").c_str());
       rmdir(dir_.c_str());
@@ -670,6 +666,12 @@ class Roudi {
   }
 
  private:
+  // A SIGKILLed RouDi leaves its shared-memory segments (~70 MB) behind; remove only those,
+  // and only while nobody holds the RouDi lock (the IPC files are reused by the next one).
+  static void remove_stale_segments() {
+    std::remove("/dev/shm/iceoryx_mgmt");
+    if (const passwd* pw = getpwuid(geteuid())) std::remove(("/dev/shm/" + std::string(pw->pw_name)).c_str());
+  }
   Child child_;
   std::string dir_;
   bool killed_ = false;
@@ -677,6 +679,8 @@ class Roudi {
 
 // One test, because there is one RouDi per machine: SHM across two processes, then RouDi
 // SIGKILLed while publishing: the publisher keeps going, reports roudi_lost, stops cleanly.
+// With a new RouDi up, `adit monitor` on shared memory matches the publisher's writers but
+// gets nothing through the dead RouDi, and goes over to UDP, where it gets the samples.
 TEST(DdsShm, TwoProcessesThenRoudiKilledMidRun) {
   clean_env();
   Roudi roudi;
@@ -713,6 +717,16 @@ TEST(DdsShm, TwoProcessesThenRoudiKilledMidRun) {
   while (!p.publisher->status().roudi_lost && Clock::now() < end) sleep_ms(50);
   const uint64_t written_at_loss = p.publisher->status().misses_written;
   sleep_ms(500);
+  if (!test::adit_binary().empty()) {
+    Roudi again;
+    ASSERT_TRUE(again.start(why)) << why;
+    const test::CommandResult r = test::run_command(
+        "'" + test::adit_binary() + "' monitor --domain 110 --json --duration 6 2>&1");
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("nothing came over shared memory"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("\"transport\":\"udp\",\"shm_fallback\":true"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("{\"type\":\"deadline_miss\""), std::string::npos) << r.output;
+  }
   run.store(false);
   producer.join();
   p.publisher->stop();

@@ -51,7 +51,9 @@ void print_usage(std::FILE* out) {
       "  --json        one JSON line per sample received, and a final summary line\n"
       "  --domain N    DDS domain 0..232 (default: ROS_DOMAIN_ID, or 0)\n"
       "Transport: CYCLONEDDS_URI if set, else adit's loopback configuration, with iceoryx\n"
-      "shared memory when a RouDi is running (ADIT_DDS_SHM=off disables it).\n",
+      "shared memory when a RouDi is running (ADIT_DDS_SHM=off disables it). When a\n"
+      "planner's writers match but nothing comes over shared memory in 3 s (the planner\n"
+      "started before RouDi was restarted), the monitor says so and goes over to UDP.\n",
       out);
 }
 
@@ -116,6 +118,10 @@ class MonitorView : public dds::TelemetryHandler {
  public:
   MonitorView(bool json, bool tty, const char* transport)
       : json_(json), tty_(tty), transport_(transport) {}
+  void set_transport(const char* transport) noexcept {
+    transport_ = transport;
+    dirty_ = true;
+  }
 
   void on_stats(const adit_msg_dds__DeadlineStats_& s) override {
     last_ = s;
@@ -299,26 +305,58 @@ int monitor_main(int argc, char** argv) {
   MonitorView view(o.json, tty, transport);
   const int64_t start = mono_ns();
   const int64_t end = o.duration_s > 0 ? start + static_cast<int64_t>(o.duration_s * 1e9) : INT64_MAX;
+  // A planner started before the running RouDi (RouDi restarted since) still offers shared
+  // memory, but through the RouDi that died: a shared-memory reader matches its writers and
+  // gets nothing, while UDP readers get everything. So when writers are matched and not one
+  // sample came over shared memory in the kShmSilence since they matched, the monitor starts
+  // over on UDP (which receives from every planner, so a wrong guess costs nothing).
+  constexpr int64_t kShmSilence = 3'000'000'000;
+  int64_t matched_at = -1;  // when a deadline_stats writer was first seen matched
+  bool fell_back = false;
+  auto received = [](const dds::SubscriberCounts& c) {
+    return c.stats + c.misses + c.plans + c.invalid + c.malformed + c.errors;
+  };
   while (g_stop == 0) {
     const int64_t now = mono_ns();
     if (now >= end) break;
     // Short waits so that a signal or the end of --duration is seen within 100 ms.
     const int64_t wait = std::min<int64_t>(DDS_MSECS(100), end - now);
     (*sub)->poll(wait, view);
+    if (!fell_back && (*sub)->shm() && matched_at < 0 && (*sub)->matched_writers(dds::Topic::kDeadlineStats) > 0) {
+      matched_at = mono_ns();
+    }
+    if (!fell_back && matched_at >= 0 && mono_ns() - matched_at >= kShmSilence && received((*sub)->counts()) == 0) {
+      fell_back = true;
+      std::fprintf(stderr,
+                   "adit monitor: a planner's writers are matched but nothing came over shared memory "
+                   "in %.0f s (that planner predates the running RouDi); receiving over UDP instead\n",
+                   static_cast<double>(kShmSilence) * 1e-9);
+      sub->reset();  // it received nothing: no count is lost with it
+      dc.shm = dds::ShmMode::kOff;
+      dc.log = false;  // the line above says why
+      auto udp = dds::TelemetrySubscriber::create(dc);
+      if (!udp) {
+        std::fprintf(stderr, "adit monitor: %s\n", udp.error().message.c_str());
+        return 1;
+      }
+      *sub = std::move(*udp);
+      transport = dds::transport_name(false);
+      view.set_transport(transport);
+    }
     view.maybe_redraw((*sub)->counts(), mono_ns());
     if (std::ferror(stdout)) return 0;  // the reader of our output went away
   }
   const dds::SubscriberCounts& c = (*sub)->counts();
   if (o.json) {
-    std::printf("{\"type\":\"summary\",\"domain\":%d,\"transport\":\"%s\",\"stats\":%" PRIu64
-                ",\"misses\":%" PRIu64 ",\"plans\":%" PRIu64 ",\"malformed\":%" PRIu64
+    std::printf("{\"type\":\"summary\",\"domain\":%d,\"transport\":\"%s\",\"shm_fallback\":%s,"
+                "\"stats\":%" PRIu64 ",\"misses\":%" PRIu64 ",\"plans\":%" PRIu64 ",\"malformed\":%" PRIu64
                 ",\"invalid\":%" PRIu64 ",\"errors\":%" PRIu64 "}\n",
-                (*sub)->participant().domain_id(), transport, c.stats, c.misses, c.plans,
-                c.malformed, c.invalid, c.errors);
+                (*sub)->participant().domain_id(), transport, fell_back ? "true" : "false", c.stats, c.misses,
+                c.plans, c.malformed, c.invalid, c.errors);
   } else {
     std::printf("adit monitor: %" PRIu64 " stats, %" PRIu64 " misses, %" PRIu64
-                " plans received; %" PRIu64 " malformed samples ignored; transport %s\n",
-                c.stats, c.misses, c.plans, c.malformed, transport);
+                " plans received; %" PRIu64 " malformed samples ignored; transport %s%s\n",
+                c.stats, c.misses, c.plans, c.malformed, transport, fell_back ? " (after shared memory stayed silent)" : "");
   }
   std::fflush(stdout);
   return 0;

@@ -9,7 +9,9 @@
 //     0.10  a subscriber (adit monitor --json) joins;      0.30  it is SIGKILLed;
 //     0.45  RouDi is SIGKILLed;                            0.55  its stale /dev/shm segments
 //           are removed once its lock is free, and a new RouDi is started;
-//     0.65  a subscriber joins over UDP (ADIT_DDS_SHM=off); 0.85  it is SIGKILLed.
+//     0.65  a subscriber joins: in the first, third, ... cycle on shared memory (it finds the
+//           planner's writers silent, their RouDi gone, and goes over to UDP), in the others
+//           and without RouDi faults over UDP (ADIT_DDS_SHM=off); 0.85  it is SIGKILLed.
 // RouDi faults are skipped (and said so) when iox-roudi is missing, adit has no DDS, or a
 // RouDi that this soak did not start is running.
 #include <dirent.h>
@@ -394,7 +396,9 @@ int soak_main(int argc, char** argv) {
       events.push_back({t0 + 0.45 * cycle_s, Event::kRoudiKill, false});
       events.push_back({t0 + 0.55 * cycle_s, Event::kRoudiRestart, false});
     }
-    events.push_back({t0 + 0.65 * cycle_s, Event::kMonitorJoin, true});
+    // After a RouDi restart: every other cycle on shared memory (the monitor finds it silent,
+    // this planner's writers predating the new RouDi, and goes over to UDP), else on UDP.
+    events.push_back({t0 + 0.65 * cycle_s, Event::kMonitorJoin, c % 2 == 1 || !roudi_faults});
     events.push_back({t0 + 0.85 * cycle_s, Event::kMonitorKill, true});
 #else
     (void)t0;
@@ -458,6 +462,10 @@ int soak_main(int argc, char** argv) {
             const uint64_t stats = count_lines_with(out, "\"deadline_stats\"");
             r.detail = "it received " + std::to_string(stats) + " deadline_stats samples in " +
                        json_number(t - monitor_joined_at) + " s";
+            const std::string log = read_text_file(dir + "/monitor-" + std::to_string(monitors) + ".log");
+            if (log.find("nothing came over shared memory") != std::string::npos) {
+              r.detail += " (over UDP, after shared memory stayed silent)";
+            }
             if (!was_running) r.detail += "; it had exited by itself (status " + std::to_string(monitor->exit_code()) + ")";
             r.survived = run->running();
             if (!r.survived) r.detail += "; adit run was gone";
