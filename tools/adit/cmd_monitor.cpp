@@ -329,7 +329,8 @@ int monitor_main(int argc, char** argv) {
       fell_back = true;
       std::fprintf(stderr,
                    "adit monitor: a planner's writers are matched but nothing came over shared memory "
-                   "in %.0f s (that planner predates the running RouDi); receiving over UDP instead\n",
+                   "in %.0f s, as when the planner started before the running RouDi; receiving over UDP "
+                   "instead\n",
                    static_cast<double>(kShmSilence) * 1e-9);
       sub->reset();  // it received nothing: no count is lost with it
       dc.shm = dds::ShmMode::kOff;
