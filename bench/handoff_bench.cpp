@@ -44,6 +44,7 @@
 #include <string>
 #include <thread>
 
+#include "memory/cpu_relax.h"
 #include "memory/frame_ring.h"
 #include "memory/sequence_cursor.h"
 #include "platform/rt/clock.h"
@@ -108,14 +109,6 @@ void produce(Pace pace, const std::atomic<bool>& consumer_ready, Publish publish
     next += period_ns;
     publish(i);
   }
-}
-
-inline void cpu_relax() noexcept {
-#if defined(__x86_64__) || defined(__i386__)
-  __builtin_ia32_pause();
-#elif defined(__aarch64__)
-  asm volatile("yield" ::: "memory");
-#endif
 }
 
 struct StampSlot {
@@ -213,12 +206,12 @@ void boost_block(int consumer_cpu, LatencyHistogram& h) {
   unpin();
 }
 
-// Spinning blocks (consumer on CPU 1): the same hand-offs, nobody sleeps.
-void ring_spin_block(int, LatencyHistogram& h) {
+// Spinning blocks: the same hand-offs, nobody sleeps.
+void ring_spin_block(int consumer_cpu, LatencyHistogram& h) {
   FrameRing<StampSlot> ring(4, 1, [](std::size_t) { return StampSlot{}; });
   std::atomic<bool> consumer_ready{false};
   std::thread consumer([&] {
-    pin(1, false);
+    pin(consumer_cpu, false);
     consumer_ready.store(true, std::memory_order_release);
     for (uint64_t seq = 0; seq < kWarmup + kPerRound; ++seq) {
       while (ring.cursor(0).value() <= seq) cpu_relax();
@@ -236,11 +229,11 @@ void ring_spin_block(int, LatencyHistogram& h) {
   unpin();
 }
 
-void boost_spin_block(int, LatencyHistogram& h) {
+void boost_spin_block(int consumer_cpu, LatencyHistogram& h) {
   boost::lockfree::spsc_queue<StampSlot, boost::lockfree::capacity<4>> queue;
   std::atomic<bool> consumer_ready{false};
   std::thread consumer([&] {
-    pin(1, false);
+    pin(consumer_cpu, false);
     consumer_ready.store(true, std::memory_order_release);
     StampSlot item;
     for (uint64_t i = 0; i < kWarmup + kPerRound; ++i) {

@@ -22,6 +22,7 @@
 #include <unistd.h>
 
 #include "memory/cache_line.h"
+#include "memory/cpu_relax.h"
 
 namespace adit {
 
@@ -99,14 +100,6 @@ class alignas(kCacheLine) SequenceCursor {
     if (stop != nullptr && stop->load(std::memory_order_seq_cst)) return -1;
     return 0;
   }
-  static void cpu_relax() noexcept {
-#if defined(__x86_64__) || defined(__i386__)
-    __builtin_ia32_pause();
-#elif defined(__aarch64__)
-    asm volatile("yield" ::: "memory");
-#endif
-  }
-
   std::atomic<uint64_t> count_{0};
   std::atomic<uint32_t> epoch_{0};    // futex word: bumped on every publish/close/notify
   std::atomic<uint32_t> waiters_{0};  // threads inside the sleeping part of wait_greater

@@ -1,5 +1,6 @@
 #include "runtime/fork_join.h"
 
+#include "memory/cpu_relax.h"
 #include "platform/rt/alloc_counter.h"
 
 namespace adit {
@@ -16,14 +17,6 @@ constexpr uint64_t pack(uint32_t gen, uint64_t total, uint64_t next) noexcept {
 constexpr uint32_t gen_of(uint64_t w) noexcept { return static_cast<uint32_t>(w >> 32); }
 constexpr uint64_t total_of(uint64_t w) noexcept { return (w >> 16) & 0xFFFF; }
 constexpr uint64_t next_of(uint64_t w) noexcept { return w & 0xFFFF; }
-
-void cpu_relax() noexcept {
-#if defined(__x86_64__) || defined(__i386__)
-  __builtin_ia32_pause();
-#elif defined(__aarch64__)
-  asm volatile("yield" ::: "memory");
-#endif
-}
 
 }  // namespace
 
