@@ -407,7 +407,8 @@ int soak_main(int argc, char** argv) {
 
   std::optional<ChildProcess> monitor;
   std::vector<pid_t> dead_children;  // whose iceoryx files are removed at the end
-  std::string monitor_out;
+  std::string monitor_out;  // its stdout (JSON lines)
+  std::string monitor_log;  // its stderr
   double monitor_joined_at = 0.0;
   int monitors = 0;
   int64_t rss_first = -1, rss_last = -1, anon_first = -1, anon_last = -1;
@@ -436,11 +437,12 @@ int soak_main(int argc, char** argv) {
         case Event::kMonitorJoin: {
           ++monitors;
           monitor_out = dir + "/monitor-" + std::to_string(monitors) + ".jsonl";
+          monitor_log = dir + "/monitor-" + std::to_string(monitors) + ".log";
           std::vector<std::string> env;
           if (e.udp) env.push_back("ADIT_DDS_SHM=off");
           Expected<ChildProcess> m = ChildProcess::start(
               {self_exe(), "monitor", "--json", "--duration", json_number(o.duration_s + 60.0)}, monitor_out,
-              dir + "/monitor-" + std::to_string(monitors) + ".log", env);
+              monitor_log, env);
           FaultRecord r{std::string("telemetry subscriber joined") + (e.udp ? " (UDP)" : " (SHM if RouDi)"), t, false, ""};
           if (m) {
             monitor = std::move(*m);
@@ -462,8 +464,7 @@ int soak_main(int argc, char** argv) {
             const uint64_t stats = count_lines_with(out, "\"deadline_stats\"");
             r.detail = "it received " + std::to_string(stats) + " deadline_stats samples in " +
                        json_number(t - monitor_joined_at) + " s";
-            const std::string log = read_text_file(dir + "/monitor-" + std::to_string(monitors) + ".log");
-            if (log.find("nothing came over shared memory") != std::string::npos) {
+            if (read_text_file(monitor_log).find("nothing came over shared memory") != std::string::npos) {
               r.detail += " (over UDP, after shared memory stayed silent)";
             }
             if (!was_running) r.detail += "; it had exited by itself (status " + std::to_string(monitor->exit_code()) + ")";
