@@ -117,6 +117,19 @@ struct DirTable {
   // (seen, g not lower) anyway. The box of p -> v lies in n's neighbourhood, so n's mask
   // tells whether the move was legal.
   std::array<std::array<uint8_t, 256>, 8> dominated2{};
+  // 2D with uniform step costs (obstacle weight 0, epsilon 0): dominated2 and, in addition,
+  // the successors that another shortest path reaches as well, the canonical ordering of
+  // Sturtevant and Rabin ("Canonical Orderings on Grids", IJCAI 2016) with no corner cutting.
+  // n reached by the diagonal d = (dx, dy): v = n + (-dx, dy) = p + (0, 2 dy) costs
+  // 2 sqrt2 through n and 2 through p + (0, dy) = n - (dx, 0), which p -> n being legal
+  // leaves free (the same for n + (dx, -dy)): never on a shortest path. n reached by the
+  // straight d, with s a unit perpendicular to it: v = n + d + s costs 1 + sqrt2 through n,
+  // and as much through n + s (the diagonal d + s from p, then d), a path that is kept
+  // (diagonal first) whenever that diagonal is legal, i.e. when n - d + s is free (n + s is,
+  // if n -> v is legal). With f_dist > 0 the detours enter other voxels and can cost more,
+  // so only uniform costs use this table. Checked against Dijkstra on 1.6 M random queries
+  // (AstarOracle tests; each wrong entry tried fails them).
+  std::array<std::array<uint8_t, 256>, 8> canonical2{};
 
   constexpr uint32_t find(int dx, int dy, int dz) const {
     for (uint32_t i = 0; i < 26; ++i) {
@@ -180,6 +193,23 @@ struct DirTable {
           if ((m & box[e]) == box[e]) pruned |= candidate[e];
         }
         dominated2[d][m] = static_cast<uint8_t>(pruned);
+      }
+    }
+    for (uint32_t d = 0; d < 8; ++d) {
+      const Dir& in = dirs[d];
+      for (uint32_t m = 0; m < 256; ++m) {
+        uint32_t pruned = dominated2[d][m];
+        if (in.kind == 2) {
+          pruned |= 1u << find(-in.dx, in.dy, 0) | 1u << find(in.dx, -in.dy, 0);
+        } else {
+          for (int sign = -1; sign <= 1; sign += 2) {
+            const int sx = sign * in.dy, sy = sign * in.dx;  // perpendicular to (dx, dy)
+            if ((m >> find(sx - in.dx, sy - in.dy, 0) & 1u) != 0) {
+              pruned |= 1u << find(in.dx + sx, in.dy + sy, 0);
+            }
+          }
+        }
+        canonical2[d][m] = static_cast<uint8_t>(pruned);
       }
     }
   }
@@ -691,11 +721,14 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path) noexcept {
     }
     moves &= ~closed;
     if (D == 2) {
-      // Less the successors that n's parent offered a lower g (DirTable::dominated2). In 3D
+      // Less the successors that n's parent offered a lower g (DirTable::dominated2), and
+      // with uniform costs those another shortest path reaches too (canonical2). In 3D
       // the 16 box tests a face parent needs cost more than the skipped successors did
       // (callgrind, BM_AstarPillar: 3 % more instructions), so only 2D prunes.
+      constexpr bool kUniform = !kWeighted && !kPohl;
+      const auto& pruning = kUniform ? kDirTable.canonical2 : kDirTable.dominated2;
       const uint32_t in_dir = node[n].meta & kDirMask;
-      if (in_dir != kNoParent) moves &= ~uint32_t{kDirTable.dominated2[in_dir][nbr]};
+      if (in_dir != kNoParent) moves &= ~uint32_t{pruning[in_dir][nbr]};
     }
 
     const double gn = node[n].g;

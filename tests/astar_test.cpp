@@ -176,7 +176,9 @@ AstarConfig exact_config(GridShape max_shape) {
 
 // ---- shortest paths vs the oracle --------------------------------------------------------
 
-void compare_random(int dims, int grids, int queries_per_grid, uint32_t seed) {
+// Obstacle densities are drawn from [0, max_density); the default is 0.45 in 2D, 0.35 in 3D.
+void compare_random(int dims, int grids, int queries_per_grid, uint32_t seed,
+                    double max_density = 0.0) {
   std::mt19937 rng(seed);
   const GridShape max_shape = dims == 2 ? GridShape{40, 40, 1} : GridShape{14, 14, 14};
   AstarStage stage = make_stage(exact_config(max_shape));
@@ -186,7 +188,8 @@ void compare_random(int dims, int grids, int queries_per_grid, uint32_t seed) {
   for (int g = 0; g < grids; ++g) {
     std::uniform_int_distribution<int> side(dims == 2 ? 3 : 2, dims == 2 ? 40 : 14);
     const GridShape shape{side(rng), side(rng), dims == 2 ? 1 : side(rng)};
-    const double density = std::uniform_real_distribution<double>(0.0, dims == 2 ? 0.45 : 0.35)(rng);
+    const double top = max_density > 0.0 ? max_density : dims == 2 ? 0.45 : 0.35;
+    const double density = std::uniform_real_distribution<double>(0.0, top)(rng);
     const Oracle o = random_grid(rng, shape, density);
     const std::vector<float> esdf = plus_minus_one(o);
     for (int k = 0; k < queries_per_grid; ++k) {
@@ -219,6 +222,11 @@ void compare_random(int dims, int grids, int queries_per_grid, uint32_t seed) {
 
 TEST(AstarOracle, ShortestPathsOnRandom2dGrids) { compare_random(2, 300, 4, 12345u); }
 TEST(AstarOracle, ShortestPathsOnRandom3dGrids) { compare_random(3, 200, 4, 777u); }
+// With uniform costs 2D prunes the successors another shortest path also reaches (the
+// canonical ordering, DirTable::canonical2): sparse grids are where such ties abound.
+TEST(AstarOracle, ShortestPathsThroughTiesOnSparse2dGrids) {
+  compare_random(2, 1500, 8, 4242u, 0.15);
+}
 
 TEST(AstarOracle, CornerCuttingIsForbidden) {
   // . #      a diagonal from (0,0) to (1,1) would pass between the two blocked cells'
