@@ -15,7 +15,9 @@
 // a-1 and b+1 are targets at distance 0 along this axis, so no site beyond them can win
 // (its parabola is at least the boundary's there). Each run thus gets its own envelope of
 // sites {a-1 (value 0), the run's own voxels, b+1 (value 0)}, queried only at the run.
-// Each parabola keeps the first integer where it is the minimum (one division per site).
+// Each parabola keeps the first integer where it is the minimum (one division per site),
+// and the query walks the envelope entry by entry, stepping g + d^2 by additions. Voxels with
+// no site yet (+-kInf: the rock above and below a tunnel) are skipped 4 at a time.
 // Cluttered columns first try a branch-free 5-voxel window (window_pass), exact whenever
 // its result is small; the envelope runs only where that test fails.
 //
@@ -38,6 +40,8 @@
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#elif defined(__aarch64__)
+#include <arm_neon.h>
 #endif
 
 namespace adit {
@@ -68,10 +72,10 @@ struct LineScratch {
   std::unique_ptr<int32_t[]> columns;  // kBlock columns of the longest axis, contiguous
   std::unique_ptr<float[]> metres;     // the same block converted to metres (last pass)
   std::unique_ptr<int32_t[]> window;   // one column: the window shortcut's result
-  // One envelope (the run plus its two boundary sites): site position, site value, and the
-  // first integer where the site is the minimum.
+  // One envelope (the run plus its two boundary sites): site position q, f = site value +
+  // q^2 (what the push compares), and the first integer where the site is the minimum.
   std::unique_ptr<int32_t[]> v;
-  std::unique_ptr<int32_t[]> g;
+  std::unique_ptr<int32_t[]> f;
   std::unique_ptr<int32_t[]> t;
 };
 
@@ -87,7 +91,7 @@ namespace {
 // Raw pointers into the scratch for one envelope (see Scratch).
 struct Envelope {
   int32_t* v;
-  int32_t* g;
+  int32_t* f;
   int32_t* t;
 };
 
@@ -143,9 +147,9 @@ bool pass_x(const uint8_t* occ, int32_t* h, int32_t nx, std::size_t rows) noexce
 
 // Lower envelope of the parabolas of one run on the integers: sites are added left to right,
 // queries follow. Entry j is the minimum on the integers [t[j], t[j+1]); an entry that would
-// own no integer is dropped at once, and the integer starts need one division per push
-// and no multiplication per query. Entry 0 starts at -infinity; the entry above the top is
-// a sentinel at +infinity, so the query walk needs no bounds check.
+// own no integer is dropped at once, and the integer starts need one division per push.
+// Entry 0 starts before the column (kBeforeColumn); the entry above the top is a sentinel at
+// +infinity, so the query walk needs no bounds check.
 class RunEnvelope {
  public:
   RunEnvelope(const Envelope& e, int32_t n) noexcept : e_(e), last_(n - 1) {}
@@ -155,7 +159,7 @@ class RunEnvelope {
   // Adds the parabola (x - q)^2 + gq, q greater than every site added so far.
   void push(int32_t q, int32_t gq) noexcept {
     int32_t* const v = e_.v;
-    int32_t* const g = e_.g;
+    int32_t* const f = e_.f;
     int32_t* const t = e_.t;
     // Every f = g + q^2 is in [0, 2^30], so differences fit int32 (see kMaxAxis).
     const int32_t fq = gq + q * q;
@@ -163,14 +167,15 @@ class RunEnvelope {
     int32_t num = 0;
     int32_t den = 1;
     while (k >= 0) {
-      num = fq - (g[k] + v[k] * v[k]);
+      num = fq - f[k];
       den = 2 * (q - v[k]);
       // The new parabola is lower for x > num/den, so from the integer ceil(num/den) on;
       // the top entry is hidden when that is <= its own start t[k], i.e. num <= t[k] * den.
-      if (k == 0 || int64_t{num} > int64_t{t[k]} * den) break;
+      // Starts are >= kBeforeColumn (-1) and < 2^14, den <= 2^15: the product fits int32.
+      if (num > t[k] * den) break;
       --k;
     }
-    int32_t start = kMinusInfinity;
+    int32_t start = kBeforeColumn;
     if (k >= 0) {
       const int32_t quotient = num / den;  // rounds toward zero; den > 0
       start = quotient + (num - quotient * den > 0 ? 1 : 0);
@@ -178,7 +183,7 @@ class RunEnvelope {
     }
     ++k;
     v[k] = q;
-    g[k] = gq;
+    f[k] = fq;
     t[k] = start;
     t[k + 1] = kPlusInfinity;
     k_ = k;
@@ -188,23 +193,61 @@ class RunEnvelope {
   template <class C>
   void query(C c, int32_t a, int32_t b, int32_t sign) const noexcept {
     const int32_t* const v = e_.v;
-    const int32_t* const g = e_.g;
+    const int32_t* const f = e_.f;
     const int32_t* const t = e_.t;
     int32_t j = 0;
-    for (int32_t u = a; u <= b; ++u) {
-      while (t[j + 1] <= u) ++j;
+    while (t[j + 1] <= a) ++j;
+    // Entry by entry over the integers each one owns: inside one, sign * (g + d^2) changes
+    // by sign * (2d + 1) a step, so a voxel costs two adds and a store instead of the entry
+    // test and two multiplies. One step more than stored may be computed; it stays below
+    // 2^31 in magnitude (see kMaxAxis).
+    for (int32_t u = a;; ++j) {
+      const int32_t end = std::min(b, t[j + 1] - 1);
       const int32_t d = u - v[j];
-      c[u] = sign * (g[j] + d * d);
+      int32_t value = sign * (f[j] + u * (u - 2 * v[j]));  // g + d^2 = f + u^2 - 2 u v
+      int32_t step = sign * (2 * d + 1);
+      const int32_t step_step = 2 * sign;
+      for (; u <= end; ++u) {
+        c[u] = value;
+        value += step;
+        step += step_step;
+      }
+      if (u > b) break;
     }
   }
 
  private:
-  static constexpr int32_t kMinusInfinity = std::numeric_limits<int32_t>::min();
+  // Entry 0's start. Any start below the column's first integer (0) gives the same
+  // minima there; -1 keeps every start * den within int32 (a start past an entry's start is
+  // larger, so all are >= -1). An entry 0 that a new parabola hides from -1 on owns no
+  // integer of the column and is dropped like any other.
+  static constexpr int32_t kBeforeColumn = -1;
   static constexpr int32_t kPlusInfinity = std::numeric_limits<int32_t>::max();
   Envelope e_;
   int32_t last_;
   int32_t k_ = -1;
 };
+
+// First index >= i whose value differs from v, or n. Voxels with no site of the other class
+// along the axes done so far (+-kInf) come in long runs: the rock above and below a tunnel.
+inline int32_t same_until(const int32_t* c, int32_t i, int32_t n, int32_t v) noexcept {
+#if defined(__SSE2__)
+  const __m128i vv = _mm_set1_epi32(v);
+  for (; i + 4 <= n; i += 4) {
+    const __m128i x = _mm_loadu_si128(reinterpret_cast<const __m128i*>(c + i));
+    const int same = _mm_movemask_ps(_mm_castsi128_ps(_mm_cmpeq_epi32(x, vv)));
+    if (same != 0xF) return i + __builtin_ctz(static_cast<unsigned>(~same));
+  }
+#elif defined(__aarch64__)
+  const uint32x4_t vv = vdupq_n_u32(static_cast<uint32_t>(v));
+  for (; i + 4 <= n; i += 4) {
+    const uint32x4_t eq = vceqq_u32(vld1q_u32(reinterpret_cast<const uint32_t*>(c + i)), vv);
+    if (vminvq_u32(eq) == 0) break;  // a lane differs: the loop below finds which
+  }
+#endif
+  while (i < n && c[i] == v) ++i;
+  return i;
+}
 
 // One column of length n, in place. Each run of one class is solved by its own envelope,
 // built while the run is scanned: a run's voxels are sites with their own squared distance
@@ -226,7 +269,11 @@ void column_pass(C c, int32_t n, const Envelope& e) noexcept {
       occupied = !occupied;
     }
     const int32_t m = cq < 0 ? -cq : cq;
-    if (m != kInf) env.push(q, m);
+    if (m != kInf) {
+      env.push(q, m);
+    } else {
+      q = same_until(c, q + 1, n, cq) - 1;  // a run of +-kInf adds no site
+    }
   }
   const int32_t sign = occupied ? -1 : 1;
   if (env.empty()) {
@@ -424,9 +471,9 @@ Expected<EsdtStage> EsdtStage::create(const EsdtConfig& config) {
     l.metres = allocate<float>(block);
     l.window = allocate<int32_t>(axis);
     l.v = allocate<int32_t>(axis + 3);
-    l.g = allocate<int32_t>(axis + 3);
+    l.f = allocate<int32_t>(axis + 3);
     l.t = allocate<int32_t>(axis + 3);
-    ok = ok && l.columns && l.metres && l.window && l.v && l.g && l.t;
+    ok = ok && l.columns && l.metres && l.window && l.v && l.f && l.t;
   }
   if (!ok) {
     return make_error("esdt: cannot allocate scratch for max_shape " + shape_text);
@@ -461,7 +508,7 @@ void EsdtStage::run_chunk(int phase, int chunk, uint32_t worker) noexcept {
   int32_t* const h = scratch_->h.get();
   const std::size_t nx = static_cast<std::size_t>(sh.nx);
   const std::size_t slice = nx * static_cast<std::size_t>(sh.ny);
-  const Envelope env{l.v.get(), l.g.get(), l.t.get()};
+  const Envelope env{l.v.get(), l.f.get(), l.t.get()};
   const bool do_y = sh.ny > 1;
   const bool do_z = sh.nz > 1;
   if (phase == 0) {
