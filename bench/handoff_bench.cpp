@@ -19,8 +19,9 @@
 // kWarmup hand-offs not recorded. Counters (us): ring_* and boost_* percentiles of the
 // pooled blocks; p50_ratio, p99_ratio = boost / ring (> 1: the ring is faster);
 // round_p50_diff_us, round_p99_diff_us = median over rounds of that round's boost - ring
-// percentile; ring_p50_wins / boost_p50_wins = rounds whose p50 was lower on that side
-// (the rest are ties). A systematic difference shows as a median away from 0 and one
+// percentile; ring_p50_wins / boost_p50_wins (ring_p99_wins / boost_p99_wins) = rounds whose
+// p50 (p99) was lower on that side (the rest are ties). The pooled p99 moves with a single
+// disturbed block (100 of its 500 samples are 1 % of the pool); the per-round figures do not. A systematic difference shows as a median away from 0 and one
 // side winning most rounds; histogram buckets are 0.25 us wide at 16-32 us and 0.5 us at
 // 32-64 us, so a per-round difference has that resolution.
 //
@@ -274,13 +275,11 @@ void compare_in_rounds(benchmark::State& state, int consumer_cpu, RingBlock ring
                        BoostBlock boost_block) {
   LatencyHistogram ring_all, boost_all, ring_round, boost_round;
   std::array<double, kRounds> p50_diff{}, p99_diff{};
-  std::size_t ring_p50_wins = 0;
-  std::size_t boost_p50_wins = 0;
+  std::size_t ring_p50_wins = 0, boost_p50_wins = 0, ring_p99_wins = 0, boost_p99_wins = 0;
   for (auto _ : state) {
     ring_all.reset();
     boost_all.reset();
-    ring_p50_wins = 0;
-    boost_p50_wins = 0;
+    ring_p50_wins = boost_p50_wins = ring_p99_wins = boost_p99_wins = 0;
     for (std::size_t r = 0; r < kRounds; ++r) {
       ring_round.reset();
       boost_round.reset();
@@ -295,10 +294,14 @@ void compare_in_rounds(benchmark::State& state, int consumer_cpu, RingBlock ring
       boost_all.merge(boost_round);
       const int64_t ring_p50 = ring_round.percentile(50);
       const int64_t boost_p50 = boost_round.percentile(50);
+      const int64_t ring_p99 = ring_round.percentile(99);
+      const int64_t boost_p99 = boost_round.percentile(99);
       p50_diff[r] = us(boost_p50 - ring_p50);
-      p99_diff[r] = us(boost_round.percentile(99) - ring_round.percentile(99));
+      p99_diff[r] = us(boost_p99 - ring_p99);
       if (ring_p50 < boost_p50) ++ring_p50_wins;
       if (boost_p50 < ring_p50) ++boost_p50_wins;
+      if (ring_p99 < boost_p99) ++ring_p99_wins;
+      if (boost_p99 < ring_p99) ++boost_p99_wins;
     }
   }
   report(state, "ring", ring_all);
@@ -312,6 +315,8 @@ void compare_in_rounds(benchmark::State& state, int consumer_cpu, RingBlock ring
   state.counters["round_p99_diff_us"] = median(p99_diff);
   state.counters["ring_p50_wins"] = static_cast<double>(ring_p50_wins);
   state.counters["boost_p50_wins"] = static_cast<double>(boost_p50_wins);
+  state.counters["ring_p99_wins"] = static_cast<double>(ring_p99_wins);
+  state.counters["boost_p99_wins"] = static_cast<double>(boost_p99_wins);
   state.counters["rounds"] = static_cast<double>(kRounds);
 }
 

@@ -229,9 +229,9 @@ for name, where in (("BM_HandoffRingVsBoost/0", "same CPU"),
         f, s = h[f"ring_{pct}_us"], h[f"boost_{pct}_us"]
         ratio = s / f if f > 0 else None
         # The per-round figures say whether a difference is systematic: the median over
-        # rounds of boost - ring, and (p50) how many rounds each side won.
-        extra = (f", won ring/boost {int(h.get('ring_p50_wins', 0))}/"
-                 f"{int(h.get('boost_p50_wins', 0))}" if pct == "p50" else "")
+        # rounds of boost - ring, and how many rounds each side won.
+        extra = (f", won ring/boost {int(h.get(f'ring_{pct}_wins', 0))}/"
+                 f"{int(h.get(f'boost_{pct}_wins', 0))}")
         rows.append((f"hand-off vs boost spsc_queue, {where}, {pct} ({n} each in {rounds} "
                      f"rounds; median round boost-ring {h.get(f'round_{pct}_diff_us', 0):+.2f} us"
                      f"{extra})",
