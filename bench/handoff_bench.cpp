@@ -21,9 +21,10 @@
 // round_p50_diff_us, round_p99_diff_us = median over rounds of that round's boost - ring
 // percentile; ring_p50_wins / boost_p50_wins (ring_p99_wins / boost_p99_wins) = rounds whose
 // p50 (p99) was lower on that side (the rest are ties). The pooled p99 moves with a single
-// disturbed block (100 of its 500 samples are 1 % of the pool); the per-round figures do not. A systematic difference shows as a median away from 0 and one
-// side winning most rounds; histogram buckets are 0.25 us wide at 16-32 us and 0.5 us at
-// 32-64 us, so a per-round difference has that resolution.
+// disturbed block (100 of its 500 samples are 1 % of the pool); the per-round figures do
+// not. A systematic difference shows as a median away from 0 and one side winning most
+// rounds; histogram buckets are 0.25 us wide at 16-32 us and 0.5 us at 32-64 us, so a
+// per-round difference has that resolution.
 //
 // BM_HandoffSpinRingVsBoost takes the kernel out: the consumer, on the other CPU, polls
 // without ever sleeping (the ring's count, the queue's pop), and the producer paces by
