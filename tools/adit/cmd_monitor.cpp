@@ -328,10 +328,9 @@ int monitor_main(int argc, char** argv) {
     if (!fell_back && matched_at >= 0 && mono_ns() - matched_at >= kShmSilence && received((*sub)->counts()) == 0) {
       fell_back = true;
       std::fprintf(stderr,
-                   "adit monitor: a planner's writers are matched but nothing came over shared memory "
-                   "in %.0f s, as when the planner started before the running RouDi; receiving over UDP "
-                   "instead\n",
-                   static_cast<double>(kShmSilence) * 1e-9);
+                   "adit monitor: a planner's writers are matched but %s in %.0f s, as when the planner "
+                   "started before the running RouDi; receiving over UDP instead\n",
+                   kMonitorShmSilent, static_cast<double>(kShmSilence) * 1e-9);
       sub->reset();  // it received nothing: no count is lost with it
       dc.shm = dds::ShmMode::kOff;
       dc.log = false;  // the line above says why

@@ -464,7 +464,7 @@ int soak_main(int argc, char** argv) {
             const uint64_t stats = count_lines_with(out, "\"deadline_stats\"");
             r.detail = "it received " + std::to_string(stats) + " deadline_stats samples in " +
                        json_number(t - monitor_joined_at) + " s";
-            if (read_text_file(monitor_log).find("nothing came over shared memory") != std::string::npos) {
+            if (read_text_file(monitor_log).find(kMonitorShmSilent) != std::string::npos) {
               r.detail += " (over UDP, after shared memory stayed silent)";
             }
             if (!was_running) r.detail += "; it had exited by itself (status " + std::to_string(monitor->exit_code()) + ")";

@@ -13,4 +13,8 @@ int soak_main(int argc, char** argv);        // adit soak
 int table_main(int argc, char** argv);       // adit table
 int replay_main(int argc, char** argv);      // adit replay LOG
 
+// Part of the line `adit monitor` writes to stderr when it goes over from a silent shared
+// memory to UDP; `adit soak` looks for it in each subscriber's log.
+constexpr const char kMonitorShmSilent[] = "nothing came over shared memory";
+
 }  // namespace adit::cli
