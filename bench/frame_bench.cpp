@@ -1,17 +1,13 @@
-// The whole frame, single thread: the default world's local map through threshold, signed
-// EDT, end-point selection and A* (runtime/plan_frame.h), at 0.1 m (50^3) and 0.05 m
-// (100^3). The frame source's own work (cut, scan) is outside the timing.
+// The whole frame, single thread, through the pipeline's one frame step
+// (runtime/frame_step.h: map, threshold, signed EDT, end-point selection, A*) on the
+// default world's scripted flight, at 0.1 m (50^3) and 0.05 m (100^3). The simulated
+// vehicle's own work (its scan) is outside the timing; the mapping stage is inside.
 #include <benchmark/benchmark.h>
 
-#include <cstdio>
-
 #include "runtime/frame_slot.h"
+#include "runtime/frame_step.h"
 #include "runtime/pipeline_config.h"
-#include "runtime/plan_frame.h"
-#include "stages/astar.h"
-#include "stages/endpoint.h"
-#include "stages/esdt.h"
-#include "stages/threshold.h"
+#include "runtime/pipeline_stages.h"
 #include "tools/sim/scripted_source.h"
 
 namespace adit {
@@ -20,32 +16,35 @@ namespace {
 void BM_Frame(benchmark::State& state) {
   PipelineConfig config;
   config.resolution_m = state.range(0) == 50 ? 0.1 : 0.05;
-  config.esdt.max_shape = config.max_shape();
-  config.astar.max_shape = config.max_shape();
   sim::ScriptedSourceConfig sc;
   sc.resolution_m = config.resolution_m;
   auto source = sim::ScriptedSource::create(sc);
-  auto threshold = ThresholdStage::create(config.threshold);
-  auto esdt = EsdtStage::create(config.esdt);
-  auto endpoint = EndpointStage::create(config.endpoint);
-  auto astar = AstarStage::create(config.astar);
-  if (!source || !threshold || !esdt || !endpoint || !astar) {
-    state.SkipWithError("set-up failed");
+  if (!source) {
+    state.SkipWithError("world set-up failed");
+    return;
+  }
+  const sim::Band band = source->world().flyable_band();
+  config.map.band_floor_m = static_cast<double>(band.floor_m);
+  config.map.band_ceiling_m = static_cast<double>(band.ceiling_m);
+  config.map.origin_m = source->world().origin_m();
+  auto stages = PipelineStages::create(config);
+  if (!stages) {
+    state.SkipWithError("stage set-up failed");
     return;
   }
   FrameSlot slot(config.max_shape(), config.path_capacity());
+  FrameStepState step;
   uint64_t frame = 0;
   uint64_t planned = 0;
   for (auto _ : state) {
     state.PauseTiming();
-    const double t = static_cast<double>(frame++ % 600) * 0.1;  // one minute of the route
-    slot.set_shape(source->frame_shape());
-    source->next(t, slot.occupancy.view(), slot.frame, slot.scan, slot.pose);
+    const double t = static_cast<double>(frame % 600) * 0.1;  // one minute of the route
+    slot.reset(frame, frame, 0, 0);
+    slot.sample_stamp_ns = static_cast<int64_t>(frame) * 100000000;
+    ++frame;
+    source->sample(t, slot.scan, slot.pose);
     state.ResumeTiming();
-    threshold->step(slot.occupancy.view(), slot.occupied.view());
-    esdt->step(slot.occupied.view(), slot.frame.resolution_m, slot.esdf_m.view());
-    slot.endpoint = endpoint->step(slot.scan, slot.pose, 0.1);
-    slot.astar = plan_frame(*astar, slot, AstarBudget{});
+    run_frame(*stages, slot, step);
     planned += slot.astar.status == AstarStatus::kFound || slot.astar.status == AstarStatus::kGoalMoved;
     benchmark::DoNotOptimize(slot.path.count);
   }

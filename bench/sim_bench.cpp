@@ -7,10 +7,11 @@
 #include <vector>
 
 #include "memory/grid.h"
+#include "stages/mapping.h"
+#include "stages/occupancy_map.h"
 #include "tools/sim/closed_loop_sim.h"
 #include "tools/sim/frame_cutter.h"
 #include "tools/sim/mine_world.h"
-#include "tools/sim/occupancy_mapper.h"
 #include "tools/sim/route_follower.h"
 #include "tools/sim/scanner.h"
 
@@ -70,19 +71,17 @@ void BM_Scan(benchmark::State& state) {
 }
 BENCHMARK(BM_Scan)->Unit(benchmark::kMicrosecond);
 
+// The pipeline's map (0.05 m cells, the default pool) on the world's lattice.
 OccupancyMapConfig map_for(const World& w, double frame_res) {
   OccupancyMapConfig c;
   c.origin_m = w.origin_m();
-  c.nx = w.nx();
-  c.ny = w.ny();
-  c.resolution_m = w.resolution_m();
   c.frame_resolution_m = frame_res;
   return c;
 }
 
 void BM_MapIntegrate(benchmark::State& state) {
   const MineWorld& m = bench_world();
-  auto mapper = OccupancyMapper::create(map_for(m.world, 0.1));
+  auto mapper = OccupancyMap::create(map_for(m.world, 0.1));
   auto scanner = Scanner::create({});
   const std::vector<Pose> poses = route_poses();
   std::vector<LaserScan> scans(poses.size());
@@ -98,7 +97,7 @@ BENCHMARK(BM_MapIntegrate)->Unit(benchmark::kMicrosecond);
 void BM_MapFrameCut(benchmark::State& state) {
   const MineWorld& m = bench_world();
   const auto n = static_cast<double>(state.range(0));
-  auto mapper = OccupancyMapper::create(map_for(m.world, 5.0 / n));
+  auto mapper = OccupancyMap::create(map_for(m.world, 5.0 / n));
   auto scanner = Scanner::create({});
   const std::vector<Pose> poses = route_poses();
   LaserScan scan;
@@ -117,15 +116,18 @@ void BM_MapFrameCut(benchmark::State& state) {
 }
 BENCHMARK(BM_MapFrameCut)->Arg(50)->Arg(100)->Unit(benchmark::kMicrosecond);
 
-// One closed-loop sensing tick on the small mine: scan, integrate into the map, cut the
-// frame from the map (what issue 5's frame source does every 100 ms), while flying the route.
+// One closed-loop sensing tick on the small mine while flying the route: the vehicle's
+// scan (the simulator), then the pipeline's mapping stage (integrate + frame cut).
 void BM_ClosedLoopSense(benchmark::State& state) {
   ClosedLoopConfig c;
-  c.frame_resolution_m = 5.0 / static_cast<double>(state.range(0));
   auto sim = ClosedLoopSim::create(c);
   std::vector<Eigen::Vector3d> path = bench_world().route_m;
   for (auto& p : path) p.z() = sim->flight_height_m();
-  Grid<uint8_t> grid(sim->frame_shape());
+  OccupancyMapConfig mc = map_for(sim->world(), 5.0 / static_cast<double>(state.range(0)));
+  mc.band_floor_m = sim->band_floor_m();
+  mc.band_ceiling_m = sim->band_ceiling_m();
+  auto map = MappingStage::create(mc);
+  Grid<uint8_t> grid(map->frame_shape());
   VoxelFrame frame;
   LaserScan scan;
   Pose pose;
@@ -138,7 +140,8 @@ void BM_ClosedLoopSense(benchmark::State& state) {
     }
     for (int k = 0; k < 10; ++k) sim->step(0.01);
     state.ResumeTiming();
-    sim->sense(grid.view(), frame, scan, pose);
+    sim->sense(scan, pose);
+    benchmark::DoNotOptimize(map->step(scan, pose, grid.view(), frame));
     benchmark::DoNotOptimize(grid.data());
   }
 }

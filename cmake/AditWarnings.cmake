@@ -17,11 +17,36 @@ endfunction()
 
 # adit_library(<name> SOURCES ... DEPS ...): a static library with alias adit::<name>,
 # its folder's parent on the include path (so headers are included as "memory/grid.h").
+# adit_expose_headers(TARGET SCOPE FOLDER): puts FOLDER's own headers (FOLDER/*.h and
+# *.inc, relative to the repository root, not its subfolders) on TARGET's include path as
+# "FOLDER/x.h", through a directory of links in the build tree that holds nothing else. So
+# a target reaches only the headers of the targets it links: a layering mistake (platform/
+# including runtime/) fails to compile instead of building through a repository-wide path.
+function(adit_expose_headers target scope folder)
+  set(root ${CMAKE_BINARY_DIR}/include/${target})
+  file(MAKE_DIRECTORY ${root}/${folder})
+  file(GLOB headers CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/${folder}/*.h ${PROJECT_SOURCE_DIR}/${folder}/*.inc)
+  foreach(header ${headers})
+    get_filename_component(leaf ${header} NAME)
+    if(NOT EXISTS ${root}/${folder}/${leaf})
+      file(CREATE_LINK ${header} ${root}/${folder}/${leaf} SYMBOLIC)
+    endif()
+  endforeach()
+  target_include_directories(${target} ${scope} ${root})
+endfunction()
+
+# The folder of the current CMakeLists.txt, relative to the repository root.
+function(adit_current_folder out)
+  file(RELATIVE_PATH folder ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  set(${out} ${folder} PARENT_SCOPE)
+endfunction()
+
 function(adit_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(adit_${name} STATIC ${ARG_SOURCES})
   add_library(adit::${name} ALIAS adit_${name})
-  target_include_directories(adit_${name} PUBLIC ${PROJECT_SOURCE_DIR})
+  adit_current_folder(folder)
+  adit_expose_headers(adit_${name} PUBLIC ${folder})
   target_link_libraries(adit_${name} PUBLIC ${ARG_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   adit_set_warnings(adit_${name})
 endfunction()
@@ -36,7 +61,7 @@ function(adit_test name)
   if(NOT TARGET adit_test_support)
     # Built once; OBJECT so that its static initialiser (exporting the paths) always links.
     add_library(adit_test_support OBJECT ${PROJECT_SOURCE_DIR}/tests/tests_support/test_support.cpp)
-    target_include_directories(adit_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+    adit_expose_headers(adit_test_support PUBLIC tests/tests_support)
     target_compile_definitions(adit_test_support PRIVATE
       ADIT_DEFAULT_SHARED_DATA_DIR="${ADIT_SHARED_DATA_DIR}"
       ADIT_DEFAULT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -45,7 +70,7 @@ function(adit_test name)
   endif()
   add_executable(${name} ${ARG_SOURCES} $<TARGET_OBJECTS:adit_test_support>)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_include_directories(${name} PRIVATE $<TARGET_PROPERTY:adit_test_support,INTERFACE_INCLUDE_DIRECTORIES>)
   adit_set_warnings(${name})
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
@@ -66,7 +91,8 @@ function(adit_glob_library name)
   else()
     add_library(adit_${name} INTERFACE)
     add_library(adit::${name} ALIAS adit_${name})
-    target_include_directories(adit_${name} INTERFACE ${PROJECT_SOURCE_DIR})
+    adit_current_folder(folder)
+    adit_expose_headers(adit_${name} INTERFACE ${folder})
     target_link_libraries(adit_${name} INTERFACE ${ARG_DEPS})
   endif()
 endfunction()

@@ -8,27 +8,33 @@
 #include <utility>
 
 #include "memory/frame_ring.h"
+#include "memory/latest_value.h"
 #include "memory/spsc_queue.h"
 #include "platform/rt/alloc_counter.h"
 #include "platform/rt/clock.h"
 #include "platform/rt/memory_lock.h"
 #include "platform/rt/rt_thread.h"
 #include "runtime/esdt_chunks.h"
+#include "runtime/explore_step.h"
 #include "runtime/fork_join.h"
+#include "runtime/frame_step.h"
 #include "runtime/latency_histogram.h"
 #include "runtime/pipeline_stages.h"
-#include "runtime/pipeline_counters.h"
-#include "runtime/plan_frame.h"
 
 namespace adit {
 namespace {
 
-constexpr std::size_t kStages = static_cast<std::size_t>(kStageCount);
-constexpr std::size_t kRtThreads = kStages + 1;  // release + stages; queue index = cursor index
+constexpr std::size_t kStages = kFrameStageCount;
+// Event queues: 0 release, 1..kStages the frame stages (queue index = ring cursor
+// index), then the explorer.
+constexpr std::size_t kExploreQueue = kStages + 1;
+constexpr std::size_t kQueues = kStages + 2;
+constexpr std::size_t kAstarPosition = stage_position(StageId::kAstar);
+static_assert(kAstarPosition + 1 == kStages, "A* is the last frame stage");
+// The explorer polls for a new frame this often (normal priority, off the RT core).
+constexpr int64_t kExplorePollNs = 2 * rt::kNsPerMs;
 
 int64_t ms_to_ns(double ms) noexcept { return static_cast<int64_t>(std::llround(ms * 1e6)); }
-
-std::size_t index_of(StageId s) noexcept { return static_cast<std::size_t>(s); }
 
 // A counter with one writing thread, on its own cache line, readable from anywhere.
 struct alignas(kCacheLine) Counter {
@@ -42,30 +48,36 @@ struct alignas(kCacheLine) Counter {
 }  // namespace
 
 struct Executor::Impl {
-  Impl(const PipelineConfig& c, FrameSource& src, TelemetrySink* snk, PipelineStages stages)
-      : config(c), source(src), sink(snk), threshold(std::move(stages.threshold)),
-        esdt(std::move(stages.esdt)), endpoint(std::move(stages.endpoint)),
-        astar(std::move(stages.astar)), esdt_chunks(esdt),
+  Impl(const PipelineConfig& c, FrameSource& src, PlanSink* plan_sink, TelemetrySink* snk,
+       PipelineStages st, std::optional<ExploreStep> ex)
+      : config(c), source(src), plans_out(plan_sink), sink(snk), stages(std::move(st)),
+        explore(std::move(ex)), esdt_chunks(stages.esdt),
         ring(c.slots, kStages,
              [&c](std::size_t) { return FrameSlot(c.max_shape(), c.path_capacity()); }),
         plans(c.plan_queue_capacity) {
     for (auto& q : events) q = std::make_unique<SpscQueue<TelemetryEvent>>(c.telemetry_queue_capacity);
+    if (explore) {
+      explore_outcome = explore->outcome_prototype();
+      explore_input = std::make_unique<LatestValue<ExploreInputRecord>>();
+      explore_goal = std::make_unique<LatestValue<ExplorerGoal>>();
+    }
     period_ns = ms_to_ns(c.period_ms);
     deadline_ns = ms_to_ns(c.deadline_ms);
-    budget_ns[index_of(StageId::kThreshold)] = ms_to_ns(c.budgets_ms.threshold_ms);
-    budget_ns[index_of(StageId::kEsdt)] = ms_to_ns(c.budgets_ms.esdt_ms);
-    budget_ns[index_of(StageId::kEndpoint)] = ms_to_ns(c.budgets_ms.endpoint_ms);
-    budget_ns[index_of(StageId::kAstar)] = ms_to_ns(c.budgets_ms.astar_ms);
+    for (std::size_t i = 0; i < kStages; ++i) budget_ns[i] = ms_to_ns(c.budgets_ms.stage_ms[i]);
+    explore_budget_ns = ms_to_ns(c.budgets_ms.explore_ms);
     for (const FaultInjection& f : c.inject_overruns) {
-      faults[index_of(f.stage)] = f;
-      fault_ns[index_of(f.stage)] = ms_to_ns(f.extra_ms);
+      const std::size_t i = stage_position(f.stage);
+      faults[i] = f;
+      fault_ns[i] = ms_to_ns(f.extra_ms);
     }
+    step_state.now_ns = &rt::now_ns;
+    step_state.deadline_ns = deadline_ns;
   }
 
   void release_loop() noexcept;
-  void stage_loop(StageId stage) noexcept;
+  void stage_loop(std::size_t position) noexcept;
+  void explore_loop() noexcept;
   void telemetry_loop() noexcept;
-  void run_stage(StageId stage, FrameSlot& slot) noexcept;
   void finish_frame(FrameSlot& slot) noexcept;
   void push(std::size_t queue, const TelemetryEvent& e) noexcept {
     push_or_count_lost(*events[queue], e, counters);
@@ -74,46 +86,55 @@ struct Executor::Impl {
 
   PipelineConfig config;
   FrameSource& source;
+  PlanSink* plans_out;
   TelemetrySink* sink;
-  ThresholdStage threshold;
-  EsdtStage esdt;
-  EndpointStage endpoint;
-  AstarStage astar;
-  EsdtChunks esdt_chunks;  // refers to esdt (a member above: same lifetime)
+  PipelineStages stages;
+  std::optional<ExploreStep> explore;
+  EsdtChunks esdt_chunks;  // refers to stages.esdt (a member above: same lifetime)
   ForkJoin esdt_split;     // the ESDT helper thread, when threads.esdt_helper_enabled
+  FrameStepState step_state;  // each field used by its own stage's thread
   FrameRing<FrameSlot> ring;
-  std::array<std::unique_ptr<SpscQueue<TelemetryEvent>>, kRtThreads> events;
+  std::array<std::unique_ptr<SpscQueue<TelemetryEvent>>, kQueues> events;
   SpscQueue<PlanEvent> plans;
   PlanEvent plan_scratch{};            // A* thread only: built here, copied into the queue
   PlanEvent plan_scratch_telemetry{};  // telemetry thread only
-  int64_t endpoint_previous_release_ns = 0;  // end-point thread only
+  // A* -> explorer (the finished frame) and explorer -> release (the next goal).
+  std::unique_ptr<LatestValue<ExploreInputRecord>> explore_input;
+  std::unique_ptr<LatestValue<ExplorerGoal>> explore_goal;
+  ExploreOutcome explore_outcome;      // explorer thread only
+  std::atomic<bool> astar_done{false}; // the A* thread has left: nothing more for the explorer
 
   std::array<LatencyHistogram, kStages> stage_hist;
+  LatencyHistogram explore_hist;
   LatencyHistogram frame_hist;
   LatencyHistogram jitter_hist;
 
   PipelineCounters counters;                     // frames/drops: release; the rest: A*
   std::array<Counter, kStages> misses_by_stage;  // A* thread
   std::array<Counter, kStages> overruns;         // each stage thread its own
+  Counter explore_overruns;                      // explorer thread
   std::array<Counter, 8> plan_status;            // A* thread, per AstarStatus
   std::array<Counter, 4> endpoint_status;        // A* thread, per EndpointStatus
+  Counter map_full_frames;                       // A* thread
   std::atomic<uint64_t> heap_allocs{0};          // summed by the RT threads as they end
 
   int64_t period_ns = 0;
   int64_t deadline_ns = 0;
   std::array<int64_t, kStages> budget_ns{};
+  int64_t explore_budget_ns = 0;
   std::array<FaultInjection, kStages> faults{};
   std::array<int64_t, kStages> fault_ns{};
 
   int64_t t0_ns = 0;  // release thread only: time of release 0
   uint64_t max_frames = 0;
   std::atomic<bool> stop{false};
-  std::atomic<int> rt_running{0};
+  std::atomic<int> rt_running{0};  // release, stages and explorer still in their loops
   bool started = false;
   bool joined = false;
   bool memory_locked = false;
   rt::RtThread release_thread;
   std::array<rt::RtThread, kStages> stage_threads;
+  rt::RtThread explore_thread;
   rt::RtThread telemetry_thread;
 };
 
@@ -145,28 +166,17 @@ void Executor::Impl::release_loop() noexcept {
       continue;
     }
     FrameSlot& slot = ring.slot(seq);
-    slot.seq = seq;
-    slot.frame_number = n;
-    slot.scheduled_release_ns = scheduled;
-    slot.actual_release_ns = actual;
-    slot.flags = 0;
-    slot.bad_reason = BadReason::kNone;
-    slot.endpoint = EndpointResult{};
-    slot.astar = AstarResult{};
-    slot.path.count = 0;
-    slot.goal_override = false;
-    slot.stage_start_ns.fill(0);
-    slot.stage_end_ns.fill(0);
-    slot.stage_status.fill(0);
-    if (!source.fill(slot, scheduled, n)) {
+    slot.reset(seq, n, scheduled, actual);
+    if (!source.take_latest(scheduled, slot.sample_stamp_ns, slot.pose, slot.scan)) {
       slot.mark_bad(BadReason::kSource);
-    } else if (slot.occupancy.shape() != slot.frame.shape || slot.frame.shape.empty() ||
-               !slot.frame.shape.fits_in(slot.occupancy.capacity()) ||
-               !(slot.frame.resolution_m > 0.0) || !std::isfinite(slot.frame.resolution_m)) {
-      slot.mark_bad(BadReason::kShape);
-    } else {
-      slot.occupied.reshape(slot.frame.shape);
-      slot.esdf_m.reshape(slot.frame.shape);
+    }
+    if (explore_goal) {
+      explore_goal->take();
+      if (explore_goal->has_value() && explore_goal->front().goal_override) {
+        const Eigen::Vector2d g = explore_goal->front().goal_m;
+        slot.goal_override = true;
+        slot.goal_override_m = Eigen::Vector3d(g.x(), g.y(), slot.pose.position_m.z());
+      }
     }
     ring.publish(0, seq);
     ++seq;
@@ -174,57 +184,6 @@ void Executor::Impl::release_loop() noexcept {
   ring.close(0);
   heap_allocs.fetch_add(rt::thread_heap_allocations() - allocs_at_start, std::memory_order_relaxed);
   rt_running.fetch_sub(1, std::memory_order_release);
-}
-
-// ---------------------------------------------------------------------------------------
-// One stage on one slot. Bad frames are skipped (times are still recorded as ~0).
-void Executor::Impl::run_stage(StageId stage, FrameSlot& slot) noexcept {
-  switch (stage) {
-    case StageId::kThreshold: {
-      if (slot.bad()) break;
-      const ThresholdResult r = threshold.step(slot.occupancy.view(), slot.occupied.view());
-      slot.stage_status[index_of(stage)] = static_cast<uint8_t>(r.status);
-      if (r.status != ThresholdStatus::kOk) slot.mark_bad(BadReason::kThreshold);
-      break;
-    }
-    case StageId::kEsdt: {
-      if (slot.bad()) break;
-      // prepare + every chunk, shared with the helper thread when it runs (else all here).
-      const EsdtStatus r = esdt.prepare(slot.occupied.view(), slot.frame.resolution_m, slot.esdf_m.view());
-      // run() refuses only a task of more than ForkJoin::kMaxChunks chunks, which a frame of
-      // at most 1024 voxels per edge never has; the ESDF would be unwritten, so bad then.
-      const bool ran = r != EsdtStatus::kOk || esdt_split.run(esdt_chunks);
-      slot.stage_status[index_of(stage)] = static_cast<uint8_t>(r);
-      if (r != EsdtStatus::kOk || !ran) slot.mark_bad(BadReason::kEsdt);
-      break;
-    }
-    case StageId::kEndpoint: {
-      // The filter's dt is the release interval of the frames this stage actually saw.
-      if (slot.bad()) break;
-      const int64_t dt_ns = endpoint_previous_release_ns == 0
-                                ? period_ns
-                                : slot.scheduled_release_ns - endpoint_previous_release_ns;
-      endpoint_previous_release_ns = slot.scheduled_release_ns;
-      slot.endpoint = endpoint.step(slot.scan, slot.pose, static_cast<double>(dt_ns) * 1e-9);
-      slot.stage_status[index_of(stage)] = static_cast<uint8_t>(slot.endpoint.status);
-      if (slot.endpoint.status == EndpointStatus::kBadScan ||
-          slot.endpoint.status == EndpointStatus::kBadPose) {
-        slot.mark_bad(BadReason::kEndpoint);
-      }
-      break;
-    }
-    case StageId::kAstar: {
-      if (slot.bad()) break;
-      AstarBudget budget;
-      budget.deadline_ns = slot.scheduled_release_ns + deadline_ns;
-      budget.now_ns = &rt::now_ns;
-      slot.astar = plan_frame(astar, slot, budget);
-      slot.stage_status[index_of(stage)] = static_cast<uint8_t>(slot.astar.status);
-      break;
-    }
-    case StageId::kRelease:
-      break;
-  }
 }
 
 TelemetryEvent Executor::Impl::event_for(const FrameSlot& slot, TelemetryKind kind,
@@ -252,6 +211,7 @@ void Executor::Impl::finish_frame(FrameSlot& slot) noexcept {
   constexpr std::size_t kQueue = kStages;  // the A* thread's queue
   if (slot.bad()) {
     PipelineCounters::add(counters.bad);
+    if (slot.mapping.status == MappingStatus::kMapFull) map_full_frames.add();
     push(kQueue, event_for(slot, TelemetryKind::kFrameBad, StageId::kRelease));
     return;
   }
@@ -259,7 +219,7 @@ void Executor::Impl::finish_frame(FrameSlot& slot) noexcept {
   if (plan < plan_status.size()) plan_status[plan].add();
   const auto ep = static_cast<std::size_t>(slot.endpoint.status);
   if (ep < endpoint_status.size()) endpoint_status[ep].add();
-  const int64_t end = slot.stage_end_ns[index_of(StageId::kAstar)];
+  const int64_t end = slot.stage_end_ns[kAstarPosition];
   const int64_t latency = end - slot.scheduled_release_ns;
   frame_hist.record(latency);
   if (latency > deadline_ns) {
@@ -277,7 +237,7 @@ void Executor::Impl::finish_frame(FrameSlot& slot) noexcept {
     }
     if (culprit == kStages) {
       const int64_t due = slot.scheduled_release_ns + deadline_ns;
-      culprit = index_of(StageId::kAstar);
+      culprit = kAstarPosition;
       for (std::size_t i = 0; i < kStages; ++i) {
         if (slot.stage_end_ns[i] > due) {
           culprit = i;
@@ -287,7 +247,7 @@ void Executor::Impl::finish_frame(FrameSlot& slot) noexcept {
     }
     PipelineCounters::add(counters.misses);
     misses_by_stage[culprit].add();
-    TelemetryEvent e = event_for(slot, TelemetryKind::kDeadlineMiss, static_cast<StageId>(culprit));
+    TelemetryEvent e = event_for(slot, TelemetryKind::kDeadlineMiss, kFrameStages[culprit].id);
     e.latency_ns = latency;
     e.budget_ns = deadline_ns;
     push(kQueue, e);
@@ -321,16 +281,16 @@ void Executor::Impl::finish_frame(FrameSlot& slot) noexcept {
 }
 
 // ---------------------------------------------------------------------------------------
-void Executor::Impl::stage_loop(StageId stage) noexcept {
+void Executor::Impl::stage_loop(std::size_t i) noexcept {
   const uint64_t allocs_at_start = rt::thread_heap_allocations();
-  const std::size_t i = index_of(stage);
   const std::size_t cursor = i + 1;
+  const StageId stage = kFrameStages[i].id;
   for (uint64_t seq = 0;; ++seq) {
     if (!ring.wait_upstream(cursor, seq)) break;
     FrameSlot& slot = ring.slot(seq);
     const int64_t start = rt::now_ns();
     slot.stage_start_ns[i] = start;
-    run_stage(stage, slot);
+    run_frame_stage(i, stages, slot, step_state);
     if (faults[i].hits(slot.frame_number)) rt::busy_wait_until_ns(rt::now_ns() + fault_ns[i]);
     const int64_t end = rt::now_ns();
     slot.stage_end_ns[i] = end;
@@ -343,13 +303,55 @@ void Executor::Impl::stage_loop(StageId stage) noexcept {
       e.budget_ns = budget_ns[i];
       push(cursor, e);
     }
-    if (stage == StageId::kAstar) {
+    if (i == kAstarPosition) {
       finish_frame(slot);
-      if (!slot.bad()) source.on_plan(slot);
+      if (plans_out != nullptr) plans_out->on_plan(slot);
+      // The explorer needs a pose and a scan: every frame the source gave one.
+      if (explore_input && slot.bad_reason != BadReason::kSource) {
+        record_for_explorer(slot, explore_input->back());
+        explore_input->publish();
+      }
     }
     ring.publish(cursor, seq);
   }
   ring.close(cursor);
+  if (i == kAstarPosition) astar_done.store(true, std::memory_order_release);
+  heap_allocs.fetch_add(rt::thread_heap_allocations() - allocs_at_start, std::memory_order_relaxed);
+  rt_running.fetch_sub(1, std::memory_order_release);
+}
+
+// Normal priority, off the frame path: one explorer step per finished frame it sees (it
+// skips frames when it falls behind: only the newest counts), its goal to the next
+// release, its decision to the PlanSink.
+void Executor::Impl::explore_loop() noexcept {
+  const uint64_t allocs_at_start = rt::thread_heap_allocations();
+  for (;;) {
+    const bool last_round = astar_done.load(std::memory_order_acquire);
+    if (explore_input->take()) {
+      const ExploreInputRecord& in = explore_input->front();
+      const int64_t start = rt::now_ns();
+      explore->run(in, stages.map.map(), explore_outcome);
+      ExplorerGoal& g = explore_goal->back();
+      g.frame = explore_outcome.frame;
+      g.goal_override = explore_outcome.goal_override;
+      g.goal_m = explore_outcome.goal_m;
+      explore_goal->publish();
+      if (plans_out != nullptr) plans_out->on_explore(explore_outcome);
+      const int64_t took = rt::now_ns() - start;
+      explore_hist.record(took);
+      TelemetryEvent e;
+      e.kind = TelemetryKind::kExploreStep;
+      e.stage = StageId::kExplore;
+      e.frame = in.frame;
+      e.latency_ns = took;
+      e.budget_ns = explore_budget_ns;
+      push(kExploreQueue, e);
+      if (took > explore_budget_ns) explore_overruns.add();
+      continue;
+    }
+    if (last_round) break;
+    rt::sleep_until_ns(rt::now_ns() + kExplorePollNs);
+  }
   heap_allocs.fetch_add(rt::thread_heap_allocations() - allocs_at_start, std::memory_order_relaxed);
   rt_running.fetch_sub(1, std::memory_order_release);
 }
@@ -377,12 +379,24 @@ void Executor::Impl::telemetry_loop() noexcept {
 
 // ---------------------------------------------------------------------------------------
 Expected<std::unique_ptr<Executor>> Executor::create(const PipelineConfig& config,
-                                                     FrameSource& source, TelemetrySink* sink) {
+                                                     FrameSource& source, PlanSink* plans,
+                                                     TelemetrySink* telemetry) {
   if (Status s = config.validate(); !s) return s.error();
   // One ESDT scratch set for the helper thread too.
   auto stages = PipelineStages::create(config, ForkJoin::kParticipants);
   if (!stages) return stages.error();
-  auto impl = std::make_unique<Impl>(config, source, sink, std::move(*stages));
+  std::optional<ExploreStep> explore;
+  if (config.explore_enabled) {
+    auto e = ExploreStep::create(config);
+    if (!e) return e.error();
+    explore.emplace(std::move(*e));
+  }
+  auto impl = std::make_unique<Impl>(config, source, plans, telemetry, std::move(*stages),
+                                     std::move(explore));
+  {  // The ESDT always runs through ForkJoin: without a helper thread it runs every chunk itself.
+    impl->step_state.esdt_split = &impl->esdt_split;
+    impl->step_state.esdt_chunks = &impl->esdt_chunks;
+  }
   return std::unique_ptr<Executor>(new Executor(std::move(impl)));
 }
 
@@ -399,38 +413,39 @@ Status Executor::start(uint64_t max_frames) {
   m.started = true;
   m.max_frames = max_frames;
   if (m.config.lock_memory) m.memory_locked = rt::lock_memory();
-  m.rt_running.store(static_cast<int>(kRtThreads), std::memory_order_relaxed);
+  const bool with_explorer = m.explore.has_value();
+  const int loops = static_cast<int>(1 + kStages) + (with_explorer ? 1 : 0);
+  m.rt_running.store(loops, std::memory_order_relaxed);
 
   const PipelineThreads& t = m.config.threads;
-  // Telemetry first so that nothing queued is ever without a reader; then the stages
-  // downstream-first, so every stage is waiting before its upstream can publish.
+  // Telemetry first so that nothing queued is ever without a reader; the explorer; then
+  // the stages downstream-first, so every stage is waiting before its upstream can publish.
   Status s = m.telemetry_thread.start(t.telemetry, [&m] { m.telemetry_loop(); });
   if (s && t.esdt_helper_enabled) {
-    const rt::ThreadConfig helper{"adit-esdt-help", t.esdt_helper_cpu, t.esdt.policy, t.esdt.priority};
+    const rt::ThreadConfig& esdt = t.stage(StageId::kEsdt);
+    const rt::ThreadConfig helper{"adit-esdt-help", t.esdt_helper_cpu, esdt.policy, esdt.priority};
     s = m.esdt_split.start(helper);
   }
-  const std::array<std::pair<StageId, const rt::ThreadConfig*>, kStages> stages{{
-      {StageId::kAstar, &t.astar},
-      {StageId::kEndpoint, &t.endpoint},
-      {StageId::kEsdt, &t.esdt},
-      {StageId::kThreshold, &t.threshold},
-  }};
-  int started_rt = 0;
-  for (const auto& [id, cfg] : stages) {
+  int started_loops = 0;
+  if (s && with_explorer) {
+    s = m.explore_thread.start(t.explore, [&m] { m.explore_loop(); });
+    if (s) ++started_loops;
+  }
+  for (std::size_t k = kStages; k-- > 0;) {
     if (!s) break;
-    const StageId stage = id;
-    s = m.stage_threads[index_of(stage)].start(*cfg, [&m, stage] { m.stage_loop(stage); });
-    if (s) ++started_rt;
+    s = m.stage_threads[k].start(t.stages[k], [&m, k] { m.stage_loop(k); });
+    if (s) ++started_loops;
   }
   if (s) {
     s = m.release_thread.start(t.release, [&m] { m.release_loop(); });
-    if (s) ++started_rt;
+    if (s) ++started_loops;
   }
   if (!s) {
     // Unwind: threads that never started will not decrement rt_running.
-    m.rt_running.fetch_sub(static_cast<int>(kRtThreads) - started_rt);
+    m.rt_running.fetch_sub(loops - started_loops);
     m.stop.store(true);
     m.ring.abort();
+    m.astar_done.store(true);
     join();
     return s;
   }
@@ -447,6 +462,7 @@ void Executor::join() {
   const bool helper = m.esdt_split.started();
   m.esdt_split.stop_and_join();  // after the ESDT thread: no run() is in progress
   if (helper) m.heap_allocs.fetch_add(m.esdt_split.helper_heap_allocs(), std::memory_order_relaxed);
+  m.explore_thread.join();
   m.telemetry_thread.join();
   m.joined = true;
 }
@@ -458,6 +474,12 @@ bool Executor::running() const noexcept {
 const PipelineConfig& Executor::config() const noexcept { return impl_->config; }
 
 PipelineCounters& Executor::counters() noexcept { return impl_->counters; }
+
+const OccupancyMap& Executor::map() const noexcept { return impl_->stages.map.map(); }
+
+const Explorer* Executor::explorer() const noexcept {
+  return impl_->explore ? &impl_->explore->explorer() : nullptr;
+}
 
 RunSummary Executor::summary() const {
   const Impl& m = *impl_;
@@ -472,6 +494,14 @@ RunSummary Executor::summary() const {
     s.overruns[i] = m.overruns[i].get();
     s.stage_latency_ms[i] = summarize(m.stage_hist[i], 1e6);
   }
+  s.explore_latency_ms = summarize(m.explore_hist, 1e6);
+  s.explore_steps = m.explore_hist.count();
+  s.explore_overruns = m.explore_overruns.get();
+  const OccupancyMap& map = m.stages.map.map();
+  s.map_blocks_used = map.blocks_used();
+  s.map_blocks_capacity = map.config().pool_blocks;
+  s.map_cells_dropped = m.joined ? m.stages.map.cells_dropped() : 0;
+  s.map_full_frames = m.map_full_frames.get();
   s.events_lost = PipelineCounters::get(m.counters.events_lost);
   for (std::size_t i = 0; i < s.plan_status.size(); ++i) s.plan_status[i] = m.plan_status[i].get();
   for (std::size_t i = 0; i < s.endpoint_status.size(); ++i) {
@@ -488,11 +518,11 @@ RunSummary Executor::summary() const {
   if (m.started) {
     s.realtime = m.release_thread.applied().realtime;
     s.threads.push_back(m.release_thread.applied());
-    for (StageId id : {StageId::kThreshold, StageId::kEsdt, StageId::kEndpoint, StageId::kAstar}) {
-      const rt::AppliedThread& a = m.stage_threads[index_of(id)].applied();
-      s.realtime = s.realtime && a.realtime;
-      s.threads.push_back(a);
+    for (const rt::RtThread& th : m.stage_threads) {
+      s.realtime = s.realtime && th.applied().realtime;
+      s.threads.push_back(th.applied());
     }
+    if (m.explore) s.threads.push_back(m.explore_thread.applied());
     s.threads.push_back(m.telemetry_thread.applied());
   }
   return s;

@@ -7,26 +7,10 @@
 namespace adit {
 
 bool parse_stage_name(const std::string& name, StageId& out) {
-  static constexpr StageId kStages[] = {StageId::kThreshold, StageId::kEsdt, StageId::kEndpoint,
-                                        StageId::kAstar};
-  for (StageId s : kStages) {
-    if (name == stage_name(s)) {
-      out = s;
-      return true;
-    }
-  }
-  return false;
-}
-
-const char* stage_name(StageId stage) noexcept {
-  switch (stage) {
-    case StageId::kThreshold: return "threshold";
-    case StageId::kEsdt: return "esdt";
-    case StageId::kEndpoint: return "endpoint";
-    case StageId::kAstar: return "astar";
-    case StageId::kRelease: return "release";
-  }
-  return "unknown";
+  const std::size_t i = stage_position(std::string_view(name));
+  if (i >= kFrameStageCount) return false;
+  out = kFrameStages[i].id;
+  return true;
 }
 
 Expected<FaultInjection> parse_fault_injection(const std::string& spec) {
@@ -39,7 +23,9 @@ Expected<FaultInjection> parse_fault_injection(const std::string& spec) {
   FaultInjection f;
   const std::string stage = spec.substr(0, a);
   if (!parse_stage_name(stage, f.stage)) {
-    return make_error(where + "stage \"" + stage + "\": must be threshold, esdt, endpoint or astar");
+    std::string names;
+    for (const StageInfo& st : kFrameStages) names += std::string(names.empty() ? "" : ", ") + st.name;
+    return make_error(where + "stage \"" + stage + "\": must be one of " + names);
   }
   const std::string every = spec.substr(a + 1, b - a - 1);
   errno = 0;

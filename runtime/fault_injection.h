@@ -6,7 +6,7 @@
 #include <string>
 
 #include "memory/expected.h"
-#include "runtime/telemetry_event.h"
+#include "memory/telemetry_event.h"
 
 namespace adit {
 
@@ -20,9 +20,9 @@ struct FaultInjection {
   }
 };
 
-// "threshold" | "esdt" | "endpoint" | "astar" -> StageId; false for anything else.
+// A frame stage's name (memory/stage_table.h) -> its StageId; false for anything else.
+// (stage_name(StageId), the other way, is in memory/stage_table.h.)
 bool parse_stage_name(const std::string& name, StageId& out);
-const char* stage_name(StageId stage) noexcept;  // "threshold" ... "release"
 
 // Parses "STAGE:EVERY:MS", e.g. "esdt:10:50". Errors name the bad part and the value.
 Expected<FaultInjection> parse_fault_injection(const std::string& spec);

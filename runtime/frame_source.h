@@ -1,9 +1,12 @@
 #pragma once
-// FrameSource: where the release thread gets each frame's inputs (the simulator in
-// `adit run`, a test source in tests, a real map later).
+// FrameSource: the one seam through which a frame's inputs enter the pipeline: a
+// time-stamped pose and scan, nothing else (no map, no world). The built-in simulator
+// (`--source sim`) is one; a DDS reader of a real vehicle's odometry and scans is another.
+// The mapping stage builds the map from these samples alone.
 #include <cstdint>
 
-#include "runtime/frame_slot.h"
+#include "memory/laser_scan.h"
+#include "memory/pose.h"
 
 namespace adit {
 
@@ -11,21 +14,15 @@ class FrameSource {
  public:
   virtual ~FrameSource() = default;
 
-  // Called on the release thread once per released frame, in order. Writes slot.pose,
-  // slot.frame (origin, resolution, shape), the occupancy grid (call
-  // slot.set_shape(frame.shape) before writing it) and slot.scan. Everything else in the
-  // slot belongs to the executor.
-  // release_ns: scheduled release time (CLOCK_MONOTONIC); frame: 0-based release count
-  // (it counts dropped frames too, so frame * period is the time since start).
-  // Returns false for a bad frame (counted and skipped by the executor).
-  // Must be noexcept, allocation-free and lock-free: it runs on a real-time thread.
-  virtual bool fill(FrameSlot& slot, int64_t release_ns, uint64_t frame) noexcept = 0;
-
-  // Called on the A* thread once a good frame has been planned (slot.astar, slot.path and
-  // slot.endpoint are final), in frame order: the closed loop hands the plan to the
-  // vehicle here. Same rules as fill(): noexcept, allocation-free, lock-free. The slot is
-  // read-only and must not be kept. Default: nothing.
-  virtual void on_plan(const FrameSlot& /*slot*/) noexcept {}
+  // Called on the release thread once per released frame: copies the newest sample into
+  // the slot's fields. stamp_ns: when pose and scan were taken (the source's clock, e.g.
+  // CLOCK_MONOTONIC or simulated time; only differences are used). release_ns: the
+  // scheduled release (CLOCK_MONOTONIC). Returns false when there is no usable sample (none
+  // yet, or a stale one): the frame is bad, counted and skipped.
+  // Must be noexcept, allocation-free, lock-free and quick (a copy): it runs on the
+  // highest-priority thread.
+  virtual bool take_latest(int64_t release_ns, int64_t& stamp_ns, Pose& pose,
+                           LaserScan& scan) noexcept = 0;
 };
 
 }  // namespace adit

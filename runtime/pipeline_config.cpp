@@ -53,12 +53,13 @@ Status PipelineConfig::validate() const {
     return make_error("local_map_size_m / resolution_m = " + num(local_map_size_m) + " / " +
                       num(resolution_m) + ": must give 2..1024 voxels per edge");
   }
-  if (Status s = non_negative("budgets_ms.threshold_ms", budgets_ms.threshold_ms); !s) return s;
-  if (Status s = non_negative("budgets_ms.esdt_ms", budgets_ms.esdt_ms); !s) return s;
-  if (Status s = non_negative("budgets_ms.endpoint_ms", budgets_ms.endpoint_ms); !s) return s;
-  if (Status s = non_negative("budgets_ms.astar_ms", budgets_ms.astar_ms); !s) return s;
-  for (const rt::ThreadConfig* t : {&threads.release, &threads.threshold, &threads.esdt,
-                                    &threads.endpoint, &threads.astar, &threads.telemetry}) {
+  for (std::size_t i = 0; i < kFrameStageCount; ++i) {
+    const std::string key = std::string("budgets.") + kFrameStages[i].budget_key;
+    if (Status s = non_negative(key.c_str(), budgets_ms.stage_ms[i]); !s) return s;
+    if (Status s = rt::validate(threads.stages[i]); !s) return make_error("threads: " + s.error().message);
+  }
+  if (Status s = non_negative("budgets.explore_ms", budgets_ms.explore_ms); !s) return s;
+  for (const rt::ThreadConfig* t : {&threads.release, &threads.explore, &threads.telemetry}) {
     if (Status s = rt::validate(*t); !s) return make_error("threads: " + s.error().message);
   }
   if (threads.esdt_helper_cpu < -1) {
@@ -69,11 +70,11 @@ Status PipelineConfig::validate() const {
     return make_error("telemetry_queue_capacity = 0: must be >= 1");
   }
   if (plan_queue_capacity < 1) return make_error("plan_queue_capacity = 0: must be >= 1");
-  bool seen[kStageCount] = {};
+  bool seen[kFrameStageCount] = {};
   for (const FaultInjection& f : inject_overruns) {
-    const auto i = static_cast<std::size_t>(f.stage);
-    if (i >= static_cast<std::size_t>(kStageCount)) {
-      return make_error("inject_overruns: stage must be threshold, esdt, endpoint or astar");
+    const std::size_t i = stage_position(f.stage);
+    if (i >= kFrameStageCount) {
+      return make_error("inject_overruns: stage must be one of the frame stages");
     }
     if (seen[i]) {
       return make_error(std::string("inject_overruns: stage ") + stage_name(f.stage) +

@@ -3,39 +3,81 @@
 // the names. The file loader (platform/) starts from these defaults. validate() names the
 // first bad field and its value. Thread table defaults follow the shared DESIGN.md
 // (2 cores: the release thread and the stages on core 1, telemetry on core 0).
+#include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "memory/expected.h"
 #include "memory/grid_shape.h"
+#include "memory/stage_table.h"
 #include "platform/rt/rt_thread.h"
 #include "runtime/fault_injection.h"
 #include "stages/astar.h"
 #include "stages/endpoint.h"
 #include "stages/esdt.h"
+#include "stages/exploration.h"
+#include "stages/occupancy_map.h"
 #include "stages/threshold.h"
 
 namespace adit {
 
-// Time each stage may take (ms). Exceeding it is a kStageOverrun event, not by itself a
-// miss; the sum should leave room within deadline_ms.
+// Time each frame stage may take (ms), by pipeline position (memory/stage_table.h), and
+// the explorer's. Exceeding it is a kStageOverrun event, not by itself a miss; the sum of
+// the frame stages should leave room within deadline_ms.
 struct StageBudgetsMs {
-  double threshold_ms = 10.0;
-  double esdt_ms = 30.0;
-  double endpoint_ms = 5.0;
-  double astar_ms = 40.0;
+  std::array<double, kFrameStageCount> stage_ms = default_stage_budgets_ms();
+  double explore_ms = kExploreStage.default_budget_ms;
+
+  double& operator[](StageId id) noexcept { return stage_ms[stage_position(id)]; }
+  double operator[](StageId id) const noexcept { return stage_ms[stage_position(id)]; }
+  static constexpr std::array<double, kFrameStageCount> default_stage_budgets_ms() noexcept {
+    std::array<double, kFrameStageCount> b{};
+    for (std::size_t i = 0; i < kFrameStageCount; ++i) b[i] = kFrameStages[i].default_budget_ms;
+    return b;
+  }
 };
 
 struct PipelineThreads {
   rt::ThreadConfig release{"adit-release", 1, rt::SchedPolicy::kFifo, 80};
-  rt::ThreadConfig threshold{"adit-threshold", 1, rt::SchedPolicy::kFifo, 70};
-  rt::ThreadConfig esdt{"adit-esdt", 1, rt::SchedPolicy::kFifo, 70};
-  rt::ThreadConfig endpoint{"adit-endpoint", 1, rt::SchedPolicy::kFifo, 70};
-  rt::ThreadConfig astar{"adit-astar", 1, rt::SchedPolicy::kFifo, 70};
+  // One thread per frame stage, by pipeline position, named as the stage table says.
+  std::array<rt::ThreadConfig, kFrameStageCount> stages = default_stage_threads();
+  // The explorer, off the frame path: normal priority on the non-RT core, so it never
+  // starves the stages nor the input reader.
+  rt::ThreadConfig explore{kExploreStage.thread_name, 0, rt::SchedPolicy::kOther, 0};
   rt::ThreadConfig telemetry{"adit-telemetry", 0, rt::SchedPolicy::kOther, 0};
+
+  // Every thread unpinned at normal priority (tests and runs without RT permission).
+  void make_all_normal_unpinned() noexcept {
+    for (rt::ThreadConfig* t : {&release, &explore, &telemetry}) {
+      t->cpu = -1;
+      t->policy = rt::SchedPolicy::kOther;
+    }
+    for (rt::ThreadConfig& t : stages) {
+      t.cpu = -1;
+      t.policy = rt::SchedPolicy::kOther;
+    }
+    esdt_helper_cpu = -1;
+  }
+  rt::ThreadConfig& stage(StageId id) noexcept { return stages[stage_position(id)]; }
+  const rt::ThreadConfig& stage(StageId id) const noexcept { return stages[stage_position(id)]; }
+  static std::array<rt::ThreadConfig, kFrameStageCount> default_stage_threads() {
+    return stage_threads_of(std::make_index_sequence<kFrameStageCount>{});
+  }
+
+ private:
+  // Each element constructed in place (assigning strings into a default-constructed array
+  // makes GCC 12 warn -Wmaybe-uninitialized wherever a config is destroyed).
+  template <std::size_t... I>
+  static std::array<rt::ThreadConfig, kFrameStageCount> stage_threads_of(std::index_sequence<I...>) {
+    return {{rt::ThreadConfig{kFrameStages[I].thread_name, 1, rt::SchedPolicy::kFifo, 70}...}};
+  }
+
+ public:
   // A second ESDT thread ("adit-esdt-help", runtime/fork_join.h) that takes a share of each
   // frame's EDT line passes on the other core, which is otherwise idle between frames. It
-  // runs with the policy and priority of `esdt`, pinned to esdt_helper_cpu (-1: unpinned).
+  // runs with the policy and priority of the ESDT stage's thread, pinned to
+  // esdt_helper_cpu (-1: unpinned).
   bool esdt_helper_enabled = true;
   int esdt_helper_cpu = 0;
 };
@@ -54,10 +96,17 @@ struct PipelineConfig {
   uint32_t plan_queue_capacity = 16;         // PlanEvents (about 3 KiB each)
   std::vector<FaultInjection> inject_overruns;  // at most one per stage
 
+  // The vehicle's own map (the mapping stage); its frame_resolution_m and frame_size_m
+  // are set from resolution_m and local_map_size_m by PipelineStages.
+  OccupancyMapConfig map{};
   ThresholdConfig threshold{};
   EsdtConfig esdt{};        // max_shape is set from max_shape() by the executor
   EndpointConfig endpoint{};
   AstarConfig astar{};      // max_shape is set from max_shape() by the executor
+  // The explorer (adit-explore, after A*). Its samples / horizon / max range are taken
+  // from `endpoint`; its frontier search reads the mapping stage's map.
+  bool explore_enabled = true;
+  ExplorerConfig explorer{};
 
   // Voxels per edge: round(local_map_size_m / resolution_m).
   int32_t voxels_per_edge() const noexcept;

@@ -10,6 +10,11 @@ Expected<PipelineStages> PipelineStages::create(const PipelineConfig& config, ui
   esdt_config.workers = esdt_workers;
   AstarConfig astar_config = config.astar;
   astar_config.max_shape = config.max_shape();
+  OccupancyMapConfig map_config = config.map;
+  map_config.frame_resolution_m = config.resolution_m;
+  map_config.frame_size_m = config.local_map_size_m;
+  auto map = MappingStage::create(map_config);
+  if (!map) return map.error();
   auto threshold = ThresholdStage::create(config.threshold);
   if (!threshold) return threshold.error();
   auto esdt = EsdtStage::create(esdt_config);
@@ -18,7 +23,7 @@ Expected<PipelineStages> PipelineStages::create(const PipelineConfig& config, ui
   if (!endpoint) return endpoint.error();
   auto astar = AstarStage::create(astar_config);
   if (!astar) return astar.error();
-  return PipelineStages{std::move(*threshold), std::move(*esdt), std::move(*endpoint),
+  return PipelineStages{std::move(*map), std::move(*threshold), std::move(*esdt), std::move(*endpoint),
                         std::move(*astar)};
 }
 

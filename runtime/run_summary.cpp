@@ -34,10 +34,9 @@ std::string quoted(const std::string& s) {
 template <class Array>
 std::string per_stage(const Array& a) {
   std::string out = "{";
-  for (int i = 0; i < kStageCount; ++i) {
+  for (std::size_t i = 0; i < kFrameStageCount; ++i) {
     if (i) out += ", ";
-    out += quoted(stage_name(static_cast<StageId>(i))) + ": " +
-           std::to_string(a[static_cast<std::size_t>(i)]);
+    out += quoted(kFrameStages[i].name) + ": " + std::to_string(a[i]);
   }
   return out + "}";
 }
@@ -75,6 +74,12 @@ std::string to_json(const RunSummary& s) {
     j += (i ? ", " : "") + quoted(kEnd[i]) + ": " + std::to_string(s.endpoint_status[i]);
   }
   j += "},\n";
+  j += "  \"explore_steps\": " + std::to_string(s.explore_steps) + ",\n";
+  j += "  \"explore_overruns\": " + std::to_string(s.explore_overruns) + ",\n";
+  j += "  \"map\": {\"blocks_used\": " + std::to_string(s.map_blocks_used) +
+       ", \"blocks_capacity\": " + std::to_string(s.map_blocks_capacity) +
+       ", \"cells_dropped\": " + std::to_string(s.map_cells_dropped) +
+       ", \"full_frames\": " + std::to_string(s.map_full_frames) + "},\n";
   j += "  \"events_lost\": " + std::to_string(s.events_lost) + ",\n";
   j += "  \"heap_allocs_after_start\": " + std::to_string(s.heap_allocs_after_start) + ",\n";
   j += std::string("  \"alloc_counting\": ") + (s.alloc_counting ? "true" : "false") + ",\n";
@@ -93,10 +98,10 @@ std::string to_json(const RunSummary& s) {
   }
   j += "\n  ],\n";
   j += "  \"latency_ms\": {\n";
-  for (int i = 0; i < kStageCount; ++i) {
-    j += "    " + quoted(stage_name(static_cast<StageId>(i))) + ": " +
-         percentiles(s.stage_latency_ms[static_cast<std::size_t>(i)]) + ",\n";
+  for (std::size_t i = 0; i < kFrameStageCount; ++i) {
+    j += "    " + quoted(kFrameStages[i].name) + ": " + percentiles(s.stage_latency_ms[i]) + ",\n";
   }
+  j += "    " + quoted(kExploreStage.name) + ": " + percentiles(s.explore_latency_ms) + ",\n";
   j += "    \"frame\": " + percentiles(s.frame_latency_ms) + "\n  },\n";
   j += "  \"jitter_us\": " + percentiles(s.jitter_us) + "\n";
   j += "}\n";

@@ -8,7 +8,7 @@
 
 #include "platform/rt/rt_thread.h"
 #include "runtime/latency_histogram.h"
-#include "runtime/telemetry_event.h"
+#include "memory/telemetry_event.h"
 
 namespace adit {
 
@@ -30,8 +30,9 @@ struct RunSummary {
   uint64_t misses = 0;        // frames finished after their deadline (counted once each)
   uint64_t drops = 0;         // no free slot at release
   uint64_t bad = 0;           // bad input data (source, occupancy, scan, pose)
-  std::array<uint64_t, kStageCount> misses_by_stage{};  // the stage blamed for each miss
-  std::array<uint64_t, kStageCount> overruns{};         // stage budget exceeded
+  // Per frame stage, index = pipeline position (memory/stage_table.h).
+  std::array<uint64_t, kFrameStageCount> misses_by_stage{};  // the stage blamed for each miss
+  std::array<uint64_t, kFrameStageCount> overruns{};         // stage budget exceeded
   std::array<uint64_t, 8> plan_status{};      // frames per AstarStatus (good frames only)
   std::array<uint64_t, 4> endpoint_status{};  // frames per EndpointStatus (good frames only)
   uint64_t events_lost = 0;   // telemetry events dropped because a queue was full
@@ -43,7 +44,15 @@ struct RunSummary {
   double period_ms = 0.0;
   double deadline_ms = 0.0;
   double resolution_m = 0.0;
-  std::array<Percentiles, kStageCount> stage_latency_ms{};  // index = StageId
+  std::array<Percentiles, kFrameStageCount> stage_latency_ms{};  // index = pipeline position
+  Percentiles explore_latency_ms{};  // one explorer step (adit-explore)
+  uint64_t explore_steps = 0;
+  uint64_t explore_overruns = 0;     // explorer steps over budgets.explore_ms
+  // The vehicle's map (the mapping stage).
+  uint32_t map_blocks_used = 0;
+  uint32_t map_blocks_capacity = 0;  // map.pool_blocks
+  uint64_t map_cells_dropped = 0;    // updates lost to an exhausted pool
+  uint64_t map_full_frames = 0;      // frames marked bad for a lost update near the vehicle
   Percentiles frame_latency_ms{};  // scheduled release to end of A*
   Percentiles jitter_us{};         // actual minus scheduled wake-up of the release thread
 };

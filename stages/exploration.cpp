@@ -69,8 +69,16 @@ Expected<Explorer> Explorer::create(const ExplorerConfig& c) {
     return field_error("route_ahead_m", c.route_ahead_m, "must be finite and > 0");
   if (c.route_refresh_every < 1) return field_error("route_refresh_every", c.route_refresh_every, "must be >= 1");
   Explorer e(c);
-  if (c.frontier.map_size_x_m > 0.0) {
+  if (!(std::isfinite(c.frontier_area_m) && c.frontier_area_m >= 0.0))
+    return field_error("frontier_area_m", c.frontier_area_m, "must be finite and >= 0");
+  if (c.frontier.map_size_x_m > 0.0 || c.frontier_area_m > 0.0) {
     FrontierSearchConfig fc = c.frontier;
+    if (c.frontier_area_m > 0.0) {
+      fc.map_size_x_m = c.frontier_area_m;
+      fc.map_size_y_m = c.frontier_area_m;
+      fc.map_origin_m = fc.map_lattice_m;
+      e.recentre_frontier_ = true;
+    }
     fc.max_path_points = std::min(fc.max_path_points, c.max_path_points);
     Expected<FrontierSearch> f = FrontierSearch::create(fc);
     if (!f) return make_error("explorer.frontier: " + f.error().message);
@@ -401,6 +409,10 @@ ExplorerDecision Explorer::step(const ExplorerInput& in) noexcept {
   if (crumb_count_ == 0) {
     crumbs_[crumb_count_++] = in.pose.position_m;
     reset_timers(t, p);
+  }
+  if (recentre_frontier_ && frontier_) {
+    frontier_->recentre(p);
+    recentre_frontier_ = false;
   }
   // Junctions only matter without the map search (it decides where a dead end leads).
   const bool map_search = frontier_ && in.map.valid();

@@ -77,6 +77,10 @@ struct ExplorerConfig {
   // The frontier search over the map (used when frontier.map_size_x_m > 0 and the input
   // carries a map); its max_path_points is capped at max_path_points.
   FrontierSearchConfig frontier{};
+  // > 0: the frontier search covers a square this wide (m) centred on the first pose
+  // (frontier.map_origin_m and map_size_* are then ignored): no map extent known in
+  // advance, as on a real vehicle. 0: the frontier config as given (or none).
+  double frontier_area_m = 0.0;
   uint32_t route_refresh_every = 10;     // steps between searches while returning
   double route_ahead_m = 3.0;            // goal override this far along the route
 };
@@ -206,6 +210,7 @@ class Explorer {
   uint32_t route_next_ = 0;
   Eigen::Vector2d route_unknown_dir_ = Eigen::Vector2d::UnitX();
   uint32_t route_tick_ = 0;
+  bool recentre_frontier_ = false;  // frontier_area_m: centre the search on the first pose
 };
 
 }  // namespace adit

@@ -63,6 +63,15 @@ Expected<FrontierSearch> FrontierSearch::create(const FrontierSearchConfig& c) {
   return f;
 }
 
+void FrontierSearch::recentre(const Eigen::Vector2d& centre_m) noexcept {
+  if (!centre_m.allFinite()) return;
+  const double r = config_.map_resolution_m;
+  const Eigen::Vector2d half(0.5 * config_.map_size_x_m, 0.5 * config_.map_size_y_m);
+  const Eigen::Vector2d corner = centre_m - half - config_.map_lattice_m;
+  config_.map_origin_m = config_.map_lattice_m + Eigen::Vector2d(std::round(corner.x() / r) * r,
+                                                                 std::round(corner.y() / r) * r);
+}
+
 Eigen::Vector2d FrontierSearch::centre_of(int32_t cx, int32_t cy) const noexcept {
   return config_.map_origin_m + config_.cell_m * Eigen::Vector2d(cx + 0.5, cy + 0.5);
 }

@@ -31,6 +31,9 @@ namespace adit {
 
 struct FrontierSearchConfig {
   Eigen::Vector2d map_origin_m = Eigen::Vector2d::Zero();  // corner of the searched area
+  // The map's cell lattice (a corner of one of its cells): recentre() keeps the searched
+  // area's corner on it, so the search samples map cell centres.
+  Eigen::Vector2d map_lattice_m = Eigen::Vector2d::Zero();
   double map_size_x_m = 0.0;          // extent along x, > 0
   double map_size_y_m = 0.0;          // extent along y, > 0
   double map_resolution_m = 0.05;     // the map's cell edge
@@ -74,6 +77,10 @@ class FrontierSearch {
   FrontierResult search_goal(const void* map, FrontierMapValue value_at,
                              const Eigen::Vector2d& from_m, const Eigen::Vector2d& goal_m) noexcept;
 
+  // Moves the searched area (same size) to be centred on centre_m, its corner snapped on
+  // the map lattice, e.g. on the first pose when no map extent is known in advance.
+  // Between searches only; the frontiers given up stay given up (they are world points).
+  void recentre(const Eigen::Vector2d& centre_m) noexcept;
   // The frontier near `point_m` is not to be chosen again (false when the list is full).
   bool give_up(const Eigen::Vector2d& point_m) noexcept;
   uint32_t given_up_count() const noexcept { return given_up_count_; }

@@ -33,7 +33,7 @@ foreach(source ${test_sources})
     set(timeout 1800)
   endif()
   adit_test(${name} SOURCES ${source}
-    DEPS adit::runtime adit::stages adit::platform_io adit::platform_rt adit::sim
+    DEPS adit::cli adit::runtime adit::stages adit::platform_io adit::platform_rt adit::sim
     LABELS ${labels} TIMEOUT ${timeout})
   add_dependencies(${name} adit)
 endforeach()

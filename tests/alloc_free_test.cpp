@@ -39,28 +39,25 @@ TEST(AllocCounter, CountsNewAndMallocOnThisThreadAndProcessWide) {
   rt::disable_alloc_counting();
 }
 
-// A 50 x 50 x 1 frame at 0.1 m with walls and a real scan geometry (no returns).
+// A vehicle turning slowly on the spot with a real scan geometry: a return at 3 m on
+// every 7th beam, none on the others; the mapping stage builds the map from it.
 class SteadySource final : public FrameSource {
  public:
-  bool fill(FrameSlot& slot, int64_t, uint64_t frame) noexcept override {
-    const GridShape shape{50, 50, 1};
-    if (!slot.set_shape(shape)) return false;
-    slot.frame.resolution_m = 0.1;
-    slot.frame.origin_m = Eigen::Vector3d(-2.5, -2.5, 0.95);
-    slot.pose.position_m = Eigen::Vector3d(0.0, 0.0, 1.0);
-    slot.pose.yaw_rad = 0.01 * static_cast<double>(frame % 50);
-    for (std::size_t i = 0; i < slot.occupancy.size(); ++i) {
-      const Index3 v = shape.unindex(i);
-      slot.occupancy[i] = (v.y == 10 || v.y == 40) && v.x > 5 ? 100 : 0;
-    }
-    slot.scan.count = 1440;
-    slot.scan.angle_min_rad = -120.0 * kPi / 180.0;
-    slot.scan.angle_increment_rad = 240.0 / 1440.0 * kPi / 180.0;
-    for (uint32_t b = 0; b < slot.scan.count; ++b) {
-      slot.scan.ranges_m[b] = b % 7 == 0 ? 3.0f : std::numeric_limits<float>::infinity();
+  bool take_latest(int64_t release_ns, int64_t& stamp_ns, Pose& pose, LaserScan& scan) noexcept override {
+    stamp_ns = release_ns;
+    pose.position_m = Eigen::Vector3d(0.0, 0.0, 0.5);
+    pose.yaw_rad = 0.01 * static_cast<double>(frame_++ % 50);
+    scan.count = 1440;
+    scan.angle_min_rad = -120.0 * kPi / 180.0;
+    scan.angle_increment_rad = 240.0 / 1440.0 * kPi / 180.0;
+    for (uint32_t b = 0; b < scan.count; ++b) {
+      scan.ranges_m[b] = b % 7 == 0 ? 3.0f : std::numeric_limits<float>::infinity();
     }
     return true;
   }
+
+ private:
+  uint64_t frame_ = 0;
 };
 
 TEST(AllocFree, RealTimeThreadsDoNotAllocateInSteadyState) {
@@ -69,11 +66,7 @@ TEST(AllocFree, RealTimeThreadsDoNotAllocateInSteadyState) {
   c.period_ms = 10.0;
   c.deadline_ms = 100.0;
   c.lock_memory = false;
-  for (rt::ThreadConfig* t : {&c.threads.release, &c.threads.threshold, &c.threads.esdt,
-                              &c.threads.endpoint, &c.threads.astar, &c.threads.telemetry}) {
-    t->cpu = -1;
-    t->policy = rt::SchedPolicy::kOther;
-  }
+  c.threads.make_all_normal_unpinned();
   auto ex = Executor::create(c, source);
   ASSERT_TRUE(ex) << ex.error().message;
   ASSERT_TRUE((*ex)->start(80));
@@ -82,22 +75,25 @@ TEST(AllocFree, RealTimeThreadsDoNotAllocateInSteadyState) {
   EXPECT_TRUE(s.alloc_counting);
   EXPECT_EQ(s.frames, 80u);
   EXPECT_EQ(s.heap_allocs_after_start, 0u)
-      << "the release or a stage thread allocated after start-up";
+      << "the release, a stage or the explorer thread allocated after start-up";
+  EXPECT_GT(s.explore_steps, 0u);
 }
 
-// The real thing: the simulator's mine world through the real stages at 0.1 m (50^3).
+// The real thing: the simulator's mine world through the real stages at 0.1 m (50^3),
+// its scans mapped by the mapping stage, the explorer on its own thread.
 class SimSource final : public FrameSource {
  public:
   SimSource(sim::ScriptedSource& s, double period_s) : sim_(s), period_s_(period_s) {}
-  bool fill(FrameSlot& slot, int64_t, uint64_t frame) noexcept override {
-    if (!slot.set_shape(sim_.frame_shape())) return false;
-    return sim_.next(static_cast<double>(frame) * period_s_, slot.occupancy.view(), slot.frame,
-                     slot.scan, slot.pose);
+  bool take_latest(int64_t, int64_t& stamp_ns, Pose& pose, LaserScan& scan) noexcept override {
+    const double t = static_cast<double>(frame_++) * period_s_;
+    stamp_ns = static_cast<int64_t>(t * 1e9);
+    return sim_.sample(t, scan, pose);
   }
 
  private:
   sim::ScriptedSource& sim_;
   double period_s_;
+  uint64_t frame_ = 0;
 };
 
 TEST(AllocFree, SimulatedMineThroughRealStagesDoesNotAllocate) {
@@ -107,11 +103,11 @@ TEST(AllocFree, SimulatedMineThroughRealStagesDoesNotAllocate) {
   c.period_ms = 20.0;
   c.deadline_ms = 200.0;
   c.lock_memory = false;
-  for (rt::ThreadConfig* t : {&c.threads.release, &c.threads.threshold, &c.threads.esdt,
-                              &c.threads.endpoint, &c.threads.astar, &c.threads.telemetry}) {
-    t->cpu = -1;
-    t->policy = rt::SchedPolicy::kOther;
-  }
+  c.threads.make_all_normal_unpinned();
+  c.map.band_floor_m = 0.0;
+  c.map.band_ceiling_m = 1.0;
+  c.map.origin_m = sim->world().origin_m();
+  c.explorer.frontier_area_m = 100.0;  // the explorer's frontier search runs too
   SimSource source(*sim, c.period_ms / 1000.0);
   auto ex = Executor::create(c, source);
   ASSERT_TRUE(ex) << ex.error().message;
@@ -128,10 +124,10 @@ TEST(AllocFree, SimulatedMineThroughRealStagesDoesNotAllocate) {
 // caught by the same count.
 class AllocatingSource final : public FrameSource {
  public:
-  bool fill(FrameSlot& slot, int64_t t, uint64_t frame) noexcept override {
+  bool take_latest(int64_t release_ns, int64_t& stamp_ns, Pose& pose, LaserScan& scan) noexcept override {
     volatile int* leak_free = new (std::nothrow) int(3);
     delete leak_free;
-    return inner.fill(slot, t, frame);
+    return inner.take_latest(release_ns, stamp_ns, pose, scan);
   }
   SteadySource inner;
 };
@@ -141,11 +137,7 @@ TEST(AllocFree, AnAllocationOnARealTimeThreadIsCounted) {
   PipelineConfig c;
   c.period_ms = 5.0;
   c.lock_memory = false;
-  for (rt::ThreadConfig* t : {&c.threads.release, &c.threads.threshold, &c.threads.esdt,
-                              &c.threads.endpoint, &c.threads.astar, &c.threads.telemetry}) {
-    t->cpu = -1;
-    t->policy = rt::SchedPolicy::kOther;
-  }
+  c.threads.make_all_normal_unpinned();
   auto ex = Executor::create(c, source);
   ASSERT_TRUE(ex) << ex.error().message;
   ASSERT_TRUE((*ex)->start(10));

@@ -24,42 +24,37 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// A 20 x 20 x 1 frame (0.25 m voxels) around a vehicle at the origin: a wall on one side,
-// a scan with no returns. Every `bad_every`-th frame the source reports failure; every
-// `bad_value_every`-th frame it writes an out-of-range occupancy value.
+// A vehicle at the origin with a wall 3.75 m ahead across part of the scan and no return
+// elsewhere; the mapping stage makes the 20^3 frames (0.25 m voxels) from it. Every
+// `bad_every`-th frame the source has no sample; every `bad_pose_every`-th frame it gives a
+// non-finite pose (the mapping stage refuses it).
 class TestSource final : public FrameSource {
  public:
   uint32_t bad_every = 0;
-  uint32_t bad_value_every = 0;
+  uint32_t bad_pose_every = 0;
   std::atomic<uint64_t> filled{0};
   std::atomic<uint64_t> reported_bad{0};
-  std::atomic<uint64_t> wrote_bad_value{0};
+  std::atomic<uint64_t> wrote_bad_pose{0};
 
-  bool fill(FrameSlot& slot, int64_t /*release_ns*/, uint64_t frame) noexcept override {
-    filled.fetch_add(1);
+  bool take_latest(int64_t release_ns, int64_t& stamp_ns, Pose& pose, LaserScan& scan) noexcept override {
+    const uint64_t frame = filled.fetch_add(1);
     if (bad_every != 0 && (frame + 1) % bad_every == 0) {
       reported_bad.fetch_add(1);
       return false;
     }
-    const GridShape shape{20, 20, 1};
-    slot.frame.resolution_m = 0.25;
-    slot.frame.origin_m = Eigen::Vector3d(-2.5, -2.5, 0.875);
-    if (!slot.set_shape(shape)) return false;
-    slot.pose.position_m = Eigen::Vector3d(0.0, 0.0, 1.0);
-    slot.pose.yaw_rad = 0.0;
-    for (std::size_t i = 0; i < slot.occupancy.size(); ++i) {
-      const Index3 v = shape.unindex(i);
-      slot.occupancy[i] = v.x == 15 && v.y > 4 ? 100 : 0;
+    stamp_ns = release_ns;
+    pose.position_m = Eigen::Vector3d(0.0, 0.0, 1.0);
+    pose.yaw_rad = 0.0;
+    if (bad_pose_every != 0 && (frame + 1) % bad_pose_every == 0) {
+      wrote_bad_pose.fetch_add(1);
+      pose.position_m.x() = std::numeric_limits<double>::quiet_NaN();
     }
-    if (bad_value_every != 0 && (frame + 1) % bad_value_every == 0) {
-      wrote_bad_value.fetch_add(1);
-      slot.occupancy[3] = 150;
-    }
-    slot.scan.count = 1440;
-    slot.scan.angle_min_rad = -120.0 * kPi / 180.0;
-    slot.scan.angle_increment_rad = 240.0 / 1440.0 * kPi / 180.0;
-    for (uint32_t b = 0; b < slot.scan.count; ++b) {
-      slot.scan.ranges_m[b] = std::numeric_limits<float>::infinity();
+    scan.count = 1440;
+    scan.angle_min_rad = -120.0 * kPi / 180.0;
+    scan.angle_increment_rad = 240.0 / 1440.0 * kPi / 180.0;
+    for (uint32_t b = 0; b < scan.count; ++b) {
+      const bool wall = b >= 560 && b < 880;  // +-26 deg around ahead
+      scan.ranges_m[b] = wall ? 3.75f : std::numeric_limits<float>::infinity();
     }
     return true;
   }
@@ -93,12 +88,9 @@ PipelineConfig test_config(double period_ms, double deadline_ms) {
   c.lock_memory = false;
   // Normal scheduling and no pinning: tests share the machine (busy-waits at FIFO
   // priority would starve everybody else on that core).
-  for (rt::ThreadConfig* t : {&c.threads.release, &c.threads.threshold, &c.threads.esdt,
-                              &c.threads.endpoint, &c.threads.astar, &c.threads.telemetry}) {
-    t->cpu = -1;
-    t->policy = rt::SchedPolicy::kOther;
-    t->priority = 0;
-  }
+  c.threads.make_all_normal_unpinned();
+  c.map.band_floor_m = 0.0;
+  c.map.band_ceiling_m = 2.0;
   return c;
 }
 
@@ -114,7 +106,7 @@ void expect_counts_add_up(const RunSummary& s) {
 TEST(Executor, CountsAddUpOverAFixedNumberOfFrames) {
   TestSource source;
   RecordingSink sink;
-  auto ex = Executor::create(test_config(10.0, 40.0), source, &sink);
+  auto ex = Executor::create(test_config(10.0, 40.0), source, nullptr, &sink);
   ASSERT_TRUE(ex) << ex.error().message;
   ASSERT_TRUE((*ex)->start(60));
   (*ex)->join();
@@ -128,9 +120,13 @@ TEST(Executor, CountsAddUpOverAFixedNumberOfFrames) {
   EXPECT_EQ(s.jitter_us.count, s.frames);
   for (const Percentiles& p : s.stage_latency_ms) EXPECT_EQ(p.count, s.frames - s.drops);
   EXPECT_FALSE(s.realtime);
-  ASSERT_EQ(s.threads.size(), 6u);
+  // release, the frame stages in pipeline order, the explorer, telemetry.
+  ASSERT_EQ(s.threads.size(), kFrameStageCount + 3);
   EXPECT_EQ(s.threads[0].name, "adit-release");
-  EXPECT_EQ(s.threads[5].name, "adit-telemetry");
+  for (std::size_t i = 0; i < kFrameStageCount; ++i) EXPECT_EQ(s.threads[1 + i].name, kFrameStages[i].thread_name);
+  EXPECT_EQ(s.threads[kFrameStageCount + 1].name, "adit-explore");
+  EXPECT_EQ(s.threads[kFrameStageCount + 2].name, "adit-telemetry");
+  EXPECT_GT(s.explore_steps, 0u);
   // Every released frame reached the sink once (done or bad), and good frames sent plans.
   uint64_t done = 0;
   for (const TelemetryEvent& e : sink.events()) done += e.kind == TelemetryKind::kFrameDone;
@@ -142,14 +138,14 @@ TEST(Executor, CountsAddUpOverAFixedNumberOfFrames) {
 TEST(Executor, BadFramesAreCountedAndSkipped) {
   TestSource source;
   source.bad_every = 5;        // frames 4, 9, ...: the source says bad
-  source.bad_value_every = 7;  // frames 6, 13, ...: occupancy 150 (threshold kBadValue)
+  source.bad_pose_every = 7;  // frames 6, 13, ...: a NaN pose (the mapping stage refuses it)
   auto ex = Executor::create(test_config(10.0, 40.0), source);
   ASSERT_TRUE(ex) << ex.error().message;
   ASSERT_TRUE((*ex)->start(70));
   (*ex)->join();
   const RunSummary s = (*ex)->summary();
   expect_counts_add_up(s);
-  EXPECT_EQ(s.bad, source.reported_bad.load() + source.wrote_bad_value.load());
+  EXPECT_EQ(s.bad, source.reported_bad.load() + source.wrote_bad_pose.load());
   EXPECT_GT(s.bad, 0u);
   EXPECT_GT(s.completed, 0u);  // the loop kept going
 }
@@ -159,7 +155,7 @@ TEST(Executor, InjectedOverrunMissesExactlyThoseFramesThenRecovers) {
   RecordingSink sink;
   PipelineConfig c = test_config(20.0, 40.0);
   c.inject_overruns.push_back(*parse_fault_injection("esdt:10:60"));  // frames 9, 19, ...
-  auto ex = Executor::create(c, source, &sink);
+  auto ex = Executor::create(c, source, nullptr, &sink);
   ASSERT_TRUE(ex) << ex.error().message;
   ASSERT_TRUE((*ex)->start(60));
   (*ex)->join();
@@ -167,8 +163,8 @@ TEST(Executor, InjectedOverrunMissesExactlyThoseFramesThenRecovers) {
   expect_counts_add_up(s);
   const uint64_t injected = 6;
   EXPECT_GE(s.misses, injected);
-  EXPECT_GE(s.misses_by_stage[static_cast<std::size_t>(StageId::kEsdt)], injected);
-  EXPECT_GE(s.overruns[static_cast<std::size_t>(StageId::kEsdt)], injected);
+  EXPECT_GE(s.misses_by_stage[stage_position(StageId::kEsdt)], injected);
+  EXPECT_GE(s.overruns[stage_position(StageId::kEsdt)], injected);
   // Each injected frame missed, blamed on ESDT; and some frame between two injections was
   // on time again.
   std::vector<int> outcome(60, 0);  // 1 done on time, 2 miss
@@ -206,7 +202,7 @@ TEST(Executor, LongOverrunWithTwoSlotsDropsAtReleaseAndNeverBlocks) {
   EXPECT_EQ(s.frames, 50u);  // the release thread kept its schedule
   expect_counts_add_up(s);
   EXPECT_GE(s.drops, 2u);    // a 150 ms stall with 2 slots at 20 ms must drop
-  EXPECT_GE(s.misses_by_stage[static_cast<std::size_t>(StageId::kAstar)], 2u);
+  EXPECT_GE(s.misses_by_stage[stage_position(StageId::kAstar)], 2u);
   EXPECT_GT(s.completed, 0u);
 }
 
@@ -266,11 +262,11 @@ TEST(Executor, FallsBackToNormalSchedulingWhenRealtimeIsRefused) {
   rt::set_realtime_denied(true);
   TestSource source;
   PipelineConfig c = test_config(10.0, 40.0);
-  c.threads = PipelineThreads{};  // the default FIFO table
-  for (rt::ThreadConfig* t : {&c.threads.release, &c.threads.threshold, &c.threads.esdt,
-                              &c.threads.endpoint, &c.threads.astar, &c.threads.telemetry}) {
-    t->cpu = -1;  // the policy falls back; pinning is not what this test is about
-  }
+  const PipelineThreads fifo_table;  // the default FIFO table
+  c.threads = fifo_table;
+  // The policy falls back; pinning is not what this test is about.
+  for (rt::ThreadConfig* t : {&c.threads.release, &c.threads.explore, &c.threads.telemetry}) t->cpu = -1;
+  for (rt::ThreadConfig& t : c.threads.stages) t.cpu = -1;
   auto ex = Executor::create(c, source);
   ASSERT_TRUE(ex) << ex.error().message;
   ASSERT_TRUE((*ex)->start(20));
@@ -287,7 +283,8 @@ TEST(Executor, FallsBackToNormalSchedulingWhenRealtimeIsRefused) {
 TEST(Executor, RunsWithFifoWhenPermitted) {
   TestSource source;
   PipelineConfig c = test_config(10.0, 40.0);
-  c.threads = PipelineThreads{};  // FIFO 80/70 on core 1 (if it exists), telemetry on 0
+  const PipelineThreads fifo_table;  // FIFO 80/70 on core 1 (if it exists), telemetry on 0
+  c.threads = fifo_table;
   auto ex = Executor::create(c, source);
   ASSERT_TRUE(ex) << ex.error().message;
   ASSERT_TRUE((*ex)->start(10));
@@ -316,7 +313,7 @@ TEST(Executor, RejectsBadConfigNamingFieldAndValue) {
   ASSERT_FALSE(ex2);
   EXPECT_NE(ex2.error().message.find("slots = 0"), std::string::npos);
   c = test_config(10.0, 40.0);
-  c.threads.esdt.name = "adit-esdt-with-a-long-name";
+  c.threads.stage(StageId::kEsdt).name = "adit-esdt-with-a-long-name";
   auto ex3 = Executor::create(c, source);
   ASSERT_FALSE(ex3);
   EXPECT_NE(ex3.error().message.find("adit-esdt-with-a-long-name"), std::string::npos);

@@ -2,7 +2,7 @@
 // series colours appear inside the plot area where the data is, ticks are sane, bad sizes
 // and paths give errors.
 // tools/adit is a program, not a library: its plot.cpp is compiled into this test.
-#include "tools/adit/plot.cpp"  // NOLINT(bugprone-suspicious-include)
+#include "tools/adit/plot.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "platform/image_io.h"
 #include "tests/tests_support/test_support.h"
 
 namespace adit::plot {

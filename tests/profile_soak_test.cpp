@@ -2,10 +2,10 @@
 // what they read back (trace CSV, cyclictest output, JSON), and short real runs of both
 // commands (skipped with a message when `adit run` cannot run the pipeline here).
 // tools/adit is a program, not a library: the sources under test are compiled in.
-#include "tools/adit/child_process.cpp"  // NOLINT(bugprone-suspicious-include)
-#include "tools/adit/json_value.cpp"     // NOLINT(bugprone-suspicious-include)
-#include "tools/adit/run_records.cpp"    // NOLINT(bugprone-suspicious-include)
-#include "tools/adit/soak_verdict.cpp"   // NOLINT(bugprone-suspicious-include)
+#include "tools/adit/child_process.h"
+#include "tools/adit/json_value.h"
+#include "tools/adit/run_records.h"
+#include "tools/adit/soak_verdict.h"
 
 #include <gtest/gtest.h>
 
@@ -171,19 +171,23 @@ TEST(SoakVerdict, WithoutTraceCountsAreCompared) {
 
 // ---- parsers ----------------------------------------------------------------------------
 TEST(RunRecords, TraceParsesAndRejectsBadLines) {
-  const std::string header =
-      "frame,release_ns,jitter_ns,threshold_ns,esdt_ns,endpoint_ns,astar_ns,latency_ns,outcome\n";
+  // The header names every frame stage of the stage table, in pipeline order.
+  const std::string header = trace_header() + "\n";
+  EXPECT_EQ(header, "frame,release_ns,jitter_ns,map_ns,threshold_ns,esdt_ns,endpoint_ns,astar_ns,latency_ns,outcome\n");
   Expected<std::vector<TraceRow>> ok =
-      parse_trace(header + "0,100,5,1,2,3,4,10,completed\n1,200,6,1,2,3,4,150,miss\n2,300,7,0,0,0,0,0,bad\n", "t");
+      parse_trace(header + "0,100,5,9,1,2,3,4,10,completed\n1,200,6,9,1,2,3,4,150,miss\n2,300,7,0,0,0,0,0,0,bad\n", "t");
   ASSERT_TRUE(ok.has_value()) << ok.error().message;
   ASSERT_EQ(ok->size(), 3u);
   EXPECT_EQ((*ok)[1].outcome, FrameOutcome::kMiss);
   EXPECT_EQ((*ok)[1].latency_ns, 150);
-  EXPECT_EQ((*ok)[0].stage_ns[3], 4);
-  Expected<std::vector<TraceRow>> bad_outcome = parse_trace(header + "0,1,1,1,1,1,1,1,late\n", "t.csv");
+  EXPECT_EQ((*ok)[0].stage_ns[stage_position(StageId::kMap)], 9);
+  EXPECT_EQ((*ok)[0].stage_ns[stage_position(StageId::kAstar)], 4);
+  Expected<std::vector<TraceRow>> bad_outcome = parse_trace(header + "0,1,1,1,1,1,1,1,1,late\n", "t.csv");
   ASSERT_FALSE(bad_outcome.has_value());
   EXPECT_NE(bad_outcome.error().message.find("t.csv:2"), std::string::npos) << bad_outcome.error().message;
-  EXPECT_FALSE(parse_trace(header + "0,1,x,1,1,1,1,1,bad\n", "t").has_value());
+  EXPECT_FALSE(parse_trace(header + "0,1,x,1,1,1,1,1,1,bad\n", "t").has_value());
+  // A trace of the first version (no map column) is refused with the header it expected.
+  EXPECT_FALSE(parse_trace("frame,release_ns,jitter_ns,threshold_ns,esdt_ns,endpoint_ns,astar_ns,latency_ns,outcome\n", "t").has_value());
   EXPECT_FALSE(parse_trace(header + "0,1,1\n", "t").has_value());
   EXPECT_FALSE(parse_trace("frame,other\n", "t").has_value());
 }

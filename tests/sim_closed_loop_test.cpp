@@ -1,6 +1,6 @@
-// ClosedLoopSim: frames come from the scan-built map (never the ground truth), the scores
-// (collisions, clearance, distance, explored fraction), every world kind builds, and the
-// run-phase calls do not allocate.
+// ClosedLoopSim with the pipeline's mapping stage: frames come from the scan-built map
+// (never the ground truth), the scores (collisions, clearance, distance, explored
+// fraction), every world kind builds, and the run-phase calls do not allocate.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -8,6 +8,7 @@
 #include <new>
 
 #include "memory/grid.h"
+#include "stages/mapping.h"
 #include "platform/image_io.h"
 #include "tests/tests_support/test_support.h"
 #include "tools/sim/closed_loop_sim.h"
@@ -25,6 +26,26 @@ long heap_allocations_here() { return static_cast<long>(adit::rt::thread_heap_al
 namespace adit::sim {
 namespace {
 
+// The pipeline's mapping stage for a sim: its flight band and lattice, 0.1 m frames.
+MappingStage mapping_for(const ClosedLoopSim& sim) {
+  OccupancyMapConfig c;
+  c.origin_m = sim.world().origin_m();
+  c.band_floor_m = sim.band_floor_m();
+  c.band_ceiling_m = sim.band_ceiling_m();
+  c.max_range_m = sim.scanner_max_range_m();
+  c.no_return_free_m = sim.scanner_max_range_m();
+  auto m = MappingStage::create(c);
+  EXPECT_TRUE(m) << m.error().message;
+  return std::move(*m);
+}
+
+// What a frame of the pipeline does first: the sim's pose and scan, mapped, the frame cut.
+bool sense_and_map(ClosedLoopSim& sim, MappingStage& map, Grid<uint8_t>& grid, VoxelFrame& frame,
+                   LaserScan& scan, Pose& pose) {
+  sim.sense(scan, pose);
+  return map.step(scan, pose, grid.view(), frame).status == MappingStatus::kOk;
+}
+
 TEST(SimClosedLoop, FlyingTheRouteMapsTheTunnelWithoutCollisions) {
   ClosedLoopConfig c;
   c.world.kind = WorldKind::kSmallMine;
@@ -39,12 +60,13 @@ TEST(SimClosedLoop, FlyingTheRouteMapsTheTunnelWithoutCollisions) {
   for (auto& p : path) p.z() = sim->flight_height_m();
   ASSERT_TRUE(sim->set_path(path.data(), static_cast<uint32_t>(path.size())));
 
-  Grid<uint8_t> grid(sim->frame_shape());
+  MappingStage map = mapping_for(*sim);
+  Grid<uint8_t> grid(map.frame_shape());
   VoxelFrame frame;
   LaserScan scan;
   Pose pose;
-  ASSERT_TRUE(sim->sense(grid.view(), frame, scan, pose));
-  const double before = sim->explored_fraction();
+  ASSERT_TRUE(sense_and_map(*sim, map, grid, frame, scan, pose));
+  const double before = sim->explored_fraction(map.map());
   const double route_time = mine->route_length_m / 2.0 + 5.0;
   std::vector<Eigen::Vector2d> trajectory;
   trajectory.reserve(static_cast<std::size_t>(route_time * 10.0) + 10);
@@ -52,7 +74,7 @@ TEST(SimClosedLoop, FlyingTheRouteMapsTheTunnelWithoutCollisions) {
   for (int tick = 0; tick * 0.1 < route_time; ++tick) {
     for (int k = 0; k < 10; ++k) sim->step(0.01);
     trajectory.push_back(sim->vehicle().state().position_m.head<2>());
-    ASSERT_TRUE(sim->sense(grid.view(), frame, scan, pose));
+    ASSERT_TRUE(sense_and_map(*sim, map, grid, frame, scan, pose));
     // The vehicle's own voxel was seen free; the frame holds map values only.
     ASSERT_LT(grid.at(frame.voxel_of(pose.position_m)), 50);
   }
@@ -62,7 +84,7 @@ TEST(SimClosedLoop, FlyingTheRouteMapsTheTunnelWithoutCollisions) {
   EXPECT_GE(s.min_clearance_m, 0.175);
   EXPECT_NEAR(s.distance_m, mine->route_length_m, 2.0);
   EXPECT_LT((pose.position_m - path.back()).norm(), 0.2);
-  const double after = sim->explored_fraction();
+  const double after = sim->explored_fraction(map.map());
   EXPECT_LT(before, 0.3);
   EXPECT_GT(after, 0.8);  // the ends of the dead-end arms may stay out of range
   EXPECT_LE(after, 1.0);
@@ -73,16 +95,16 @@ TEST(SimClosedLoop, FlyingTheRouteMapsTheTunnelWithoutCollisions) {
   marks.endpoints_m = {trajectory[trajectory.size() / 2]};
   marks.dead_ends_m = {path.back().head<2>()};
   marks.start_m = path.front().head<2>();
-  ASSERT_TRUE(write_map_picture(dir + "/map.png", sim->map(), marks));
+  ASSERT_TRUE(write_map_picture(dir + "/map.png", map.map(), marks));
   auto png = read_png(dir + "/map.png");
   ASSERT_TRUE(png) << png.error().message;
   EXPECT_GT(png->width, 1000);  // ~130 m across at 0.05 m / pixel
   EXPECT_GT(png->height, 500);
   if (std::getenv("ADIT_KEEP_PICTURES") == nullptr) std::system(("rm -rf '" + dir + "'").c_str());
-  EXPECT_FALSE(write_map_picture("/nonexistent/dir/map.png", sim->map(), marks));
+  EXPECT_FALSE(write_map_picture("/nonexistent/dir/map.png", map.map(), marks));
   // The map never calls ground-truth rock free, nor free space occupied, on the route.
   for (const auto& p : path) {
-    EXPECT_LT(sim->map().value(sim->map().cell_x(p.x()), sim->map().cell_y(p.y())), 50);
+    EXPECT_LT(map.map().value(map.map().cell_x(p.x()), map.map().cell_y(p.y())), 50);
   }
 }
 
@@ -95,13 +117,14 @@ TEST(SimClosedLoop, EveryWorldKindBuildsWithAFlyableStart) {
     const Eigen::Vector3d p = sim->vehicle().state().position_m;
     EXPECT_FALSE(sim->world().is_occupied(p.x(), p.y(), p.z())) << world_kind_name(k);
     EXPECT_GE(sim->scores().min_clearance_m, 0.175) << world_kind_name(k);
-    Grid<uint8_t> grid(sim->frame_shape());
+    MappingStage map = mapping_for(*sim);
+    Grid<uint8_t> grid(map.frame_shape());
     VoxelFrame frame;
     LaserScan scan;
     Pose pose;
-    EXPECT_TRUE(sim->sense(grid.view(), frame, scan, pose));
+    EXPECT_TRUE(sense_and_map(*sim, map, grid, frame, scan, pose));
     Grid<uint8_t> wrong(GridShape{10, 10, 10});
-    EXPECT_FALSE(sim->sense(wrong.view(), frame, scan, pose));
+    EXPECT_EQ(map.step(scan, pose, wrong.view(), frame).status, MappingStatus::kShapeMismatch);
   }
   EXPECT_EQ(world_config_from_name("subt", 4).kind, WorldKind::kSubt);
   EXPECT_EQ(world_config_from_name("maps/x.yaml", 4).path, "maps/x.yaml");

@@ -6,7 +6,7 @@
 // Usage: auto pub = TelemetryPublisher::create(cfg, {}, nullptr, nullptr); pub->start();
 //        DdsTelemetrySink sink(*pub); Executor::create(config, source, &sink) ...
 #include "platform/dds/telemetry_publisher.h"
-#include "runtime/executor.h"
+#include "memory/telemetry_sink.h"
 
 namespace adit::dds {
 

@@ -2,7 +2,8 @@
 
 #include <cmath>
 
-#include "runtime/plan_event.h"
+#include "memory/plan_event.h"
+#include "memory/stage_table.h"
 
 namespace adit::dds {
 namespace {
@@ -29,7 +30,10 @@ bool stats_sample_ok(const adit_msg_dds__DeadlineStats_& s) noexcept {
 }
 
 bool miss_sample_ok(const adit_msg_dds__DeadlineMiss_& s) noexcept {
-  return s.stage <= 4 && time_ok(s.latency_ms) && time_ok(s.budget_ms);
+  // Any stage of the stage table, the release (4) included; nothing else.
+  const auto stage = static_cast<StageId>(s.stage);
+  const bool known = stage == StageId::kRelease || stage_position_of_wire(s.stage) < kFrameStageCount;
+  return known && time_ok(s.latency_ms) && time_ok(s.budget_ms);
 }
 
 bool plan_sample_ok(const adit_msg_dds__Plan_& s) noexcept {
@@ -39,6 +43,19 @@ bool plan_sample_ok(const adit_msg_dds__Plan_& s) noexcept {
   }
   for (uint32_t i = 0; i < 3 * s.count; ++i) {
     if (!coordinate_ok(s.points_m[i])) return false;
+  }
+  return true;
+}
+
+bool stage_stats_sample_ok(const adit_msg_dds__StageStats_& s) noexcept {
+  constexpr uint32_t kEntries = sizeof s.stages / sizeof s.stages[0];
+  if (s.count > kEntries || !time_ok(s.window_s)) return false;
+  for (uint32_t i = 0; i < s.count; ++i) {
+    const adit_msg_dds__StageFigure_& f = s.stages[i];
+    bool terminated = false;
+    for (char c : f.name) terminated = terminated || c == '\0';
+    if (!terminated || f.name[0] == '\0') return false;
+    if (!time_ok(f.p50_ms) || !time_ok(f.p99_ms) || !time_ok(f.max_ms) || !time_ok(f.budget_ms)) return false;
   }
   return true;
 }

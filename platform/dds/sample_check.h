@@ -10,5 +10,7 @@ namespace adit::dds {
 bool stats_sample_ok(const adit_msg_dds__DeadlineStats_& s) noexcept;
 bool miss_sample_ok(const adit_msg_dds__DeadlineMiss_& s) noexcept;
 bool plan_sample_ok(const adit_msg_dds__Plan_& s) noexcept;
+// count <= 8; every entry in use: a NUL-terminated name, finite non-negative times.
+bool stage_stats_sample_ok(const adit_msg_dds__StageStats_& s) noexcept;
 
 }  // namespace adit::dds

@@ -55,7 +55,8 @@ Expected<std::unique_ptr<TelemetryPublisher>> TelemetryPublisher::create(
       config, std::move(participant.value()), std::move(event_queues), plan_queue, counters));
 
   const dds_entity_t pp = p->participant_.handle();
-  dds_entity_t* writers[kTopicCount] = {&p->stats_writer_, &p->miss_writer_, &p->plan_writer_};
+  dds_entity_t* writers[kTopicCount] = {&p->stats_writer_, &p->miss_writer_, &p->plan_writer_,
+                                        &p->stage_stats_writer_};
   bool all_shm = true;
   for (int i = 0; i < kTopicCount; ++i) {
     const auto topic_id = static_cast<Topic>(i);
@@ -137,6 +138,7 @@ TelemetryStatus TelemetryPublisher::status() const noexcept {
   s.stats_written = stats_written_.load(std::memory_order_relaxed);
   s.misses_written = misses_written_.load(std::memory_order_relaxed);
   s.plans_written = plans_written_.load(std::memory_order_relaxed);
+  s.stage_stats_written = stage_stats_written_.load(std::memory_order_relaxed);
   s.write_failures = write_failures_.load(std::memory_order_relaxed);
   s.events_lost = (counters_ ? PipelineCounters::get(counters_->events_lost) : 0) +
                   sink_lost_.load(std::memory_order_relaxed);
@@ -147,6 +149,7 @@ TelemetryStatus TelemetryPublisher::status() const noexcept {
 int32_t TelemetryPublisher::matched_readers(Topic topic) const noexcept {
   const dds_entity_t w = topic == Topic::kDeadlineStats ? stats_writer_
                          : topic == Topic::kDeadlineMiss ? miss_writer_
+                         : topic == Topic::kStageStats   ? stage_stats_writer_
                                                          : plan_writer_;
   dds_publication_matched_status_t st{};
   if (dds_get_publication_matched_status(w, &st) != DDS_RETCODE_OK) return -1;
@@ -222,6 +225,7 @@ void TelemetryPublisher::handle(const TelemetryEvent& e) noexcept {
       ++own_frames_;
       return;
     case TelemetryKind::kStageOverrun:
+    case TelemetryKind::kExploreStep:
       return;
     case TelemetryKind::kDeadlineMiss:
       ++own_misses_;
@@ -280,8 +284,34 @@ void TelemetryPublisher::publish_stats(int64_t window_ns) noexcept {
   s.latency_max_ms = w.latency_max_ms;
   s.jitter_p99_us = w.jitter_p99_us;
   s.jitter_max_us = w.jitter_max_us;
-  std::memcpy(s.stage_max_ms, w.stage_max_ms, sizeof s.stage_max_ms);
+  // The wire keeps the first version's four stages by their StageId (0 threshold .. 3 A*).
+  for (uint32_t wire = 0; wire < 4; ++wire) {
+    const std::size_t at = stage_position_of_wire(wire);
+    s.stage_max_ms[wire] = at < kFrameStageCount ? w.stage_max_ms[at] : 0.0F;
+  }
   write(stats_writer_, &s, stats_written_);
+  publish_stage_stats(window_ns, w);
+}
+
+void TelemetryPublisher::publish_stage_stats(int64_t window_ns, const WindowSummary& w) noexcept {
+  static_assert(kFrameStageCount + 1 <= kStageStatsEntries, "StageStats_ holds every stage");
+  adit_msg_dds__StageStats_ s{};
+  s.stamp_ns = as_stamp(now_ns(CLOCK_REALTIME));
+  s.window_s = static_cast<float>(static_cast<double>(window_ns) * 1e-9);
+  s.count = static_cast<uint32_t>(kFrameStageCount + 1);
+  for (std::size_t i = 0; i <= kFrameStageCount; ++i) {
+    const StageInfo& info = i < kFrameStageCount ? kFrameStages[i] : kExploreStage;
+    adit_msg_dds__StageFigure_& f = s.stages[i];
+    std::snprintf(f.name, sizeof f.name, "%s", info.name);
+    f.stage = static_cast<uint8_t>(info.id);
+    f.runs = w.stages[i].runs;
+    f.p50_ms = w.stages[i].p50_ms;
+    f.p99_ms = w.stages[i].p99_ms;
+    f.max_ms = w.stages[i].max_ms;
+    f.overruns = w.stages[i].overruns;
+    f.budget_ms = config_.stage_budget_ms[i];
+  }
+  write(stage_stats_writer_, &s, stage_stats_written_);
 }
 
 void TelemetryPublisher::write(dds_entity_t writer, const void* sample,

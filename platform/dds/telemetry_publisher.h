@@ -23,9 +23,9 @@
 #include "platform/dds/transport.h"
 #include "platform/dds/window_stats.h"
 #include "platform/rt/rt_thread.h"
-#include "runtime/pipeline_counters.h"
-#include "runtime/plan_event.h"
-#include "runtime/telemetry_event.h"
+#include "memory/pipeline_counters.h"
+#include "memory/plan_event.h"
+#include "memory/telemetry_event.h"
 
 namespace adit::dds {
 
@@ -39,6 +39,9 @@ struct TelemetryConfig {
   float poll_ms = 2.0f;            // sleep when all queues are empty, ms, (0, 1000]
   float roudi_check_s = 2.0f;      // RouDi liveness re-check period with SHM, s, > 0
   int cpu_core = 0;                // telemetry thread affinity; -1 leaves it unpinned
+  // Budgets copied into StageStats_ (ms): the frame stages by pipeline position, then the
+  // explorer (memory/stage_table.h). 0: not given.
+  float stage_budget_ms[kFrameStageCount + 1] = {};
 };
 
 struct TelemetryStatus {
@@ -48,7 +51,7 @@ struct TelemetryStatus {
   int domain_id = 0;
   uint64_t events = 0;       // TelemetryEvents drained
   uint64_t plans = 0;        // PlanEvents drained
-  uint64_t stats_written = 0, misses_written = 0, plans_written = 0;
+  uint64_t stats_written = 0, misses_written = 0, plans_written = 0, stage_stats_written = 0;
   uint64_t write_failures = 0;   // dds_write returned an error
   uint64_t events_lost = 0;      // counters->events_lost (queues full) + sink-mode losses
   uint64_t window_truncated = 0; // frames beyond max_frames_per_window (percentiles only)
@@ -98,6 +101,7 @@ class TelemetryPublisher {
   void handle(const TelemetryEvent& event) noexcept;
   void publish_plan(const PlanEvent& plan) noexcept;
   void publish_stats(int64_t window_ns) noexcept;
+  void publish_stage_stats(int64_t window_ns, const WindowSummary& w) noexcept;
   void write(dds_entity_t writer, const void* sample, std::atomic<uint64_t>& written) noexcept;
 
   TelemetryConfig config_;
@@ -108,7 +112,7 @@ class TelemetryPublisher {
   SpscQueue<TelemetryEvent> sink_events_;
   SpscQueue<PlanEvent> sink_plans_;
   std::atomic<uint64_t> sink_lost_{0};
-  dds_entity_t stats_writer_ = 0, miss_writer_ = 0, plan_writer_ = 0;
+  dds_entity_t stats_writer_ = 0, miss_writer_ = 0, plan_writer_ = 0, stage_stats_writer_ = 0;
   bool shm_ = false;
   WindowStats window_;
   // Own totals, used when no PipelineCounters are given.
@@ -119,7 +123,7 @@ class TelemetryPublisher {
   std::atomic<bool> running_{false};
   std::atomic<bool> roudi_lost_{false};
   std::atomic<uint64_t> events_{0}, plans_{0};
-  std::atomic<uint64_t> stats_written_{0}, misses_written_{0}, plans_written_{0};
+  std::atomic<uint64_t> stats_written_{0}, misses_written_{0}, plans_written_{0}, stage_stats_written_{0};
   std::atomic<uint64_t> write_failures_{0}, window_truncated_{0};
 };
 

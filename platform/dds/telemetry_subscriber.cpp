@@ -100,6 +100,12 @@ uint64_t TelemetrySubscriber::poll(int64_t timeout_ns, TelemetryHandler& handler
             if (ok) { ++counts_.plans; handler.on_plan(s); }
             break;
           }
+          case Topic::kStageStats: {
+            const auto& s = *static_cast<const adit_msg_dds__StageStats_*>(samples[i]);
+            ok = stage_stats_sample_ok(s);
+            if (ok) { ++counts_.stage_stats; handler.on_stage_stats(s); }
+            break;
+          }
         }
         if (ok) {
           ++handed;

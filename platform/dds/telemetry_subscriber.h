@@ -1,5 +1,5 @@
 #pragma once
-// TelemetrySubscriber: readers for the three adit topics (same QoS as the writers) and a
+// TelemetrySubscriber: readers for the four adit topics (same QoS as the writers) and a
 // waitset, for `adit monitor`, the tests and the latency probe. Every received sample is
 // checked (sample_check.h): samples without valid data (dispose/unregister notices) and
 // malformed ones are counted and not handed on.
@@ -19,10 +19,11 @@ class TelemetryHandler {
   virtual void on_stats(const adit_msg_dds__DeadlineStats_&) {}
   virtual void on_miss(const adit_msg_dds__DeadlineMiss_&) {}
   virtual void on_plan(const adit_msg_dds__Plan_&) {}
+  virtual void on_stage_stats(const adit_msg_dds__StageStats_&) {}
 };
 
 struct SubscriberCounts {
-  uint64_t stats = 0, misses = 0, plans = 0;  // valid samples handed on
+  uint64_t stats = 0, misses = 0, plans = 0, stage_stats = 0;  // valid samples handed on
   uint64_t invalid = 0;    // sample infos without valid data (writer gone, disposed)
   uint64_t malformed = 0;  // failed the checks of sample_check.h
   uint64_t errors = 0;     // dds_take returned an error

@@ -6,6 +6,7 @@ const TopicSpec kSpecs[kTopicCount] = {
     {"rt/adit/deadline_stats", &adit_msg_dds__DeadlineStats__desc, true, 8},
     {"rt/adit/deadline_miss", &adit_msg_dds__DeadlineMiss__desc, true, 64},
     {"rt/adit/plan", &adit_msg_dds__Plan__desc, false, 1},
+    {"rt/adit/stage_stats", &adit_msg_dds__StageStats__desc, true, 8},
 };
 }  // namespace
 

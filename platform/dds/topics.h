@@ -1,5 +1,5 @@
 #pragma once
-// The three adit telemetry topics: names (ROS 2 mapping: rt/ + ROS topic), types from
+// The four adit telemetry topics: names (ROS 2 mapping: rt/ + ROS topic), types from
 // adit_telemetry.idl, and the one QoS per topic that writers and readers both use, because
 // Cyclone only takes the iceoryx path when both ends are SHM-compatible (KEEP_LAST,
 // VOLATILE, AUTOMATIC liveliness, no deadline) and mixed QoS lost every sample in the notes.
@@ -10,8 +10,9 @@
 
 namespace adit::dds {
 
-enum class Topic { kDeadlineStats, kDeadlineMiss, kPlan };
-inline constexpr int kTopicCount = 3;
+enum class Topic { kDeadlineStats, kDeadlineMiss, kPlan, kStageStats };
+inline constexpr int kTopicCount = 4;
+inline constexpr uint32_t kStageStatsEntries = 8;  // StageStats_.stages
 
 struct TopicSpec {
   const char* name;                    // DDS topic name

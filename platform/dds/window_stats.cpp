@@ -21,15 +21,31 @@ int64_t percentile_in_place(int64_t* values, std::size_t n, double p) noexcept {
 
 WindowStats::WindowStats(std::size_t max_frames)
     : latency_ns_(std::max<std::size_t>(max_frames, 1)),
-      jitter_ns_(std::max<std::size_t>(max_frames, 1)) {}
+      jitter_ns_(std::max<std::size_t>(max_frames, 1)) {
+  for (auto& v : stage_samples_) v.assign(std::max<std::size_t>(max_frames, 1), 0);
+}
 
 void WindowStats::add(const TelemetryEvent& event) noexcept {
   const bool done = event.kind == TelemetryKind::kFrameDone;
   if (done || event.kind == TelemetryKind::kDeadlineMiss ||
       event.kind == TelemetryKind::kStageOverrun) {
-    for (int s = 0; s < kStageCount; ++s) {
+    for (std::size_t s = 0; s < kFrameStageCount; ++s) {
       stage_max_ns_[s] = std::max(stage_max_ns_[s], non_negative(event.stage_ns[s]));
     }
+  }
+  if (event.kind == TelemetryKind::kExploreStep) {
+    const int64_t took = non_negative(event.latency_ns);
+    explore_max_ns_ = std::max(explore_max_ns_, took);
+    add_stage_sample(kFrameStageCount, took);
+    if (took > event.budget_ns) ++stage_overruns_[kFrameStageCount];
+  }
+  if (event.kind == TelemetryKind::kStageOverrun) {
+    const std::size_t at = stage_position(event.stage);
+    if (at < kFrameStageCount) ++stage_overruns_[at];
+  }
+  // Every frame that ran its stages (done or late) gives each stage one sample.
+  if (event.kind == TelemetryKind::kFrameDone) {
+    for (std::size_t s = 0; s < kFrameStageCount; ++s) add_stage_sample(s, non_negative(event.stage_ns[s]));
   }
   if (done) {
     ++frames_;
@@ -49,6 +65,12 @@ void WindowStats::add(const TelemetryEvent& event) noexcept {
   }
 }
 
+void WindowStats::add_stage_sample(std::size_t stage, int64_t ns) noexcept {
+  // Beyond max_frames the samples are dropped (the frames are counted in truncated_ once,
+  // by the latency samples of the same events).
+  if (stage_count_[stage] < stage_samples_[stage].size()) stage_samples_[stage][stage_count_[stage]++] = ns;
+}
+
 WindowSummary WindowStats::summarize() noexcept {
   WindowSummary s;
   s.frames = frames_;
@@ -57,7 +79,17 @@ WindowSummary WindowStats::summarize() noexcept {
   s.latency_max_ms = ns_to_ms(latency_max_ns_);
   s.jitter_p99_us = ns_to_us(percentile_in_place(jitter_ns_.data(), jitter_count_, 0.99));
   s.jitter_max_us = ns_to_us(jitter_max_ns_);
-  for (int i = 0; i < kStageCount; ++i) s.stage_max_ms[i] = ns_to_ms(stage_max_ns_[i]);
+  for (std::size_t i = 0; i < kFrameStageCount; ++i) s.stage_max_ms[i] = ns_to_ms(stage_max_ns_[i]);
+  s.explore_max_ms = ns_to_ms(explore_max_ns_);
+  for (std::size_t i = 0; i <= kFrameStageCount; ++i) {
+    std::vector<int64_t>& v = stage_samples_[i];
+    StageWindow& w = s.stages[i];
+    w.runs = static_cast<uint32_t>(stage_count_[i]);
+    w.p50_ms = ns_to_ms(percentile_in_place(v.data(), stage_count_[i], 0.50));
+    w.p99_ms = ns_to_ms(percentile_in_place(v.data(), stage_count_[i], 0.99));
+    w.max_ms = ns_to_ms(percentile_in_place(v.data(), stage_count_[i], 1.0));
+    w.overruns = stage_overruns_[i];
+  }
   return s;
 }
 
@@ -65,6 +97,11 @@ void WindowStats::reset() noexcept {
   latency_count_ = jitter_count_ = 0;
   latency_max_ns_ = jitter_max_ns_ = 0;
   for (int64_t& v : stage_max_ns_) v = 0;
+  explore_max_ns_ = 0;
+  for (std::size_t i = 0; i <= kFrameStageCount; ++i) {
+    stage_count_[i] = 0;
+    stage_overruns_[i] = 0;
+  }
   frames_ = 0;
 }
 

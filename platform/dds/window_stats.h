@@ -8,15 +8,25 @@
 #include <cstdint>
 #include <vector>
 
-#include "runtime/telemetry_event.h"
+#include "memory/telemetry_event.h"
 
 namespace adit::dds {
+
+// One stage over a window: steps, nearest-rank percentiles, overruns.
+struct StageWindow {
+  uint32_t runs = 0;
+  float p50_ms = 0, p99_ms = 0, max_ms = 0;
+  uint32_t overruns = 0;
+};
 
 struct WindowSummary {
   uint32_t frames = 0;  // kFrameDone events in the window
   float latency_p50_ms = 0, latency_p99_ms = 0, latency_max_ms = 0;
   float jitter_p99_us = 0, jitter_max_us = 0;
-  float stage_max_ms[kStageCount] = {};
+  float stage_max_ms[kFrameStageCount] = {};  // by pipeline position (memory/stage_table.h)
+  float explore_max_ms = 0;
+  // By pipeline position, then the explorer (index kFrameStageCount).
+  StageWindow stages[kFrameStageCount + 1] = {};
 };
 
 class WindowStats {
@@ -31,11 +41,17 @@ class WindowStats {
   uint64_t truncated() const noexcept { return truncated_; }
 
  private:
+  void add_stage_sample(std::size_t stage, int64_t ns) noexcept;
   std::vector<int64_t> latency_ns_;
   std::vector<int64_t> jitter_ns_;
   std::size_t latency_count_ = 0, jitter_count_ = 0;
   int64_t latency_max_ns_ = 0, jitter_max_ns_ = 0;
-  int64_t stage_max_ns_[kStageCount] = {};
+  int64_t stage_max_ns_[kFrameStageCount] = {};
+  int64_t explore_max_ns_ = 0;
+  // Step times per stage (pipeline position, then the explorer), max_frames each.
+  std::vector<int64_t> stage_samples_[kFrameStageCount + 1];
+  std::size_t stage_count_[kFrameStageCount + 1] = {};
+  uint32_t stage_overruns_[kFrameStageCount + 1] = {};
   uint32_t frames_ = 0;
   uint64_t truncated_ = 0;
 };

@@ -178,7 +178,9 @@ struct Collect : TelemetryHandler {
   std::vector<adit_msg_dds__DeadlineMiss_> misses;
   std::vector<adit_msg_dds__DeadlineStats_> stats;
   std::vector<adit_msg_dds__Plan_> plans;
+  std::vector<adit_msg_dds__StageStats_> stage_stats;
   void on_stats(const adit_msg_dds__DeadlineStats_& s) override { stats.push_back(s); }
+  void on_stage_stats(const adit_msg_dds__StageStats_& s) override { stage_stats.push_back(s); }
   void on_miss(const adit_msg_dds__DeadlineMiss_& m) override { misses.push_back(m); }
   void on_plan(const adit_msg_dds__Plan_& p) override { plans.push_back(p); }
 };
@@ -287,15 +289,21 @@ TEST(DdsTelemetry, PublishAndReceiveInOneProcess) {
   TelemetryEvent done;
   done.kind = TelemetryKind::kFrameDone;
   done.latency_ns = 40'000'000;
-  done.stage_ns[2] = 7'000'000;
+  done.stage_ns[stage_position(StageId::kEndpoint)] = 7'000'000;  // wire index 2
   ASSERT_TRUE(p.events.try_push(done));
   ASSERT_TRUE(p.push_plan(7));
 
   Collect got;
   const auto end = Clock::now() + std::chrono::seconds(10);
+  TelemetryEvent explored;
+  explored.kind = TelemetryKind::kExploreStep;
+  explored.stage = StageId::kExplore;
+  explored.latency_ns = 3'000'000;
+  explored.budget_ns = 2'000'000;  // over budget: one overrun
+  ASSERT_TRUE(p.events.try_push(explored));
   while (Clock::now() < end &&
          (got.misses.size() < kMisses || got.plans.empty() || got.stats.empty() ||
-          got.stats.back().misses < kMisses)) {
+          got.stats.back().misses < kMisses || got.stage_stats.empty())) {
     (*sub)->poll(DDS_MSECS(50), got);
   }
   ASSERT_EQ(got.misses.size(), static_cast<std::size_t>(kMisses));
@@ -322,9 +330,31 @@ TEST(DdsTelemetry, PublishAndReceiveInOneProcess) {
     }
   }
   EXPECT_TRUE(saw_done);
+  // rt/adit/stage_stats: every stage of the stage table by name, then the explorer.
+  ASSERT_FALSE(got.stage_stats.empty());
+  bool saw_stage_figures = false;
+  for (const adit_msg_dds__StageStats_& st : got.stage_stats) {
+    ASSERT_EQ(st.count, kFrameStageCount + 1);
+    for (std::size_t i = 0; i < kFrameStageCount; ++i) {
+      EXPECT_STREQ(st.stages[i].name, kFrameStages[i].name);
+      EXPECT_EQ(st.stages[i].stage, static_cast<uint8_t>(kFrameStages[i].id));
+    }
+    EXPECT_STREQ(st.stages[kFrameStageCount].name, "explore");
+    const adit_msg_dds__StageFigure_& endpoint = st.stages[stage_position(StageId::kEndpoint)];
+    if (endpoint.runs > 0) {
+      saw_stage_figures = true;
+      EXPECT_FLOAT_EQ(endpoint.max_ms, 7.0f);
+    }
+    if (st.stages[kFrameStageCount].runs > 0) {
+      EXPECT_FLOAT_EQ(st.stages[kFrameStageCount].max_ms, 3.0f);
+      EXPECT_EQ(st.stages[kFrameStageCount].overruns, 1u);
+    }
+  }
+  EXPECT_TRUE(saw_stage_figures);
   EXPECT_EQ((*sub)->counts().malformed, 0u);
   p.publisher->stop();
   EXPECT_EQ(p.publisher->status().write_failures, 0u);
+  EXPECT_GT(p.publisher->status().stage_stats_written, 0u);
 }
 
 // Sink mode (the Executor drains its own queues and calls on_event/on_plan): no borrowed

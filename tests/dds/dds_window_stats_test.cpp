@@ -2,6 +2,8 @@
 // values computed by hand. No DDS traffic.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <cmath>
 #include <limits>
 
@@ -16,7 +18,7 @@ TelemetryEvent done(int64_t latency_ms, int64_t jitter_us) {
   e.kind = TelemetryKind::kFrameDone;
   e.latency_ns = latency_ms * 1000000;
   e.jitter_ns = jitter_us * 1000;
-  e.stage_ns[1] = latency_ms * 100000;  // a tenth of the latency in esdt
+  e.stage_ns[stage_position(StageId::kEsdt)] = latency_ms * 100000;  // a tenth of the latency in esdt
   return e;
 }
 
@@ -43,8 +45,9 @@ TEST(WindowStats, NearestRankPercentilesOverOneToHundred) {
   EXPECT_FLOAT_EQ(s.latency_max_ms, 100.0f);
   EXPECT_FLOAT_EQ(s.jitter_p99_us, 99.0f);
   EXPECT_FLOAT_EQ(s.jitter_max_us, 100.0f);
-  EXPECT_FLOAT_EQ(s.stage_max_ms[1], 10.0f);
-  EXPECT_EQ(s.stage_max_ms[0], 0.0f);
+  EXPECT_FLOAT_EQ(s.stage_max_ms[stage_position(StageId::kEsdt)], 10.0f);
+  EXPECT_EQ(s.stage_max_ms[stage_position(StageId::kThreshold)], 0.0f);
+  EXPECT_EQ(s.stages[stage_position(StageId::kEsdt)].runs, s.frames);
 }
 
 TEST(WindowStats, ResetStartsANewWindowAndOverflowKeepsExactMaximum) {
@@ -70,12 +73,12 @@ TEST(WindowStats, DropsCountForJitterAndMissesForStageTimes) {
   w.add(drop);
   TelemetryEvent miss;
   miss.kind = TelemetryKind::kDeadlineMiss;
-  miss.stage_ns[3] = 42000000;
+  miss.stage_ns[stage_position(StageId::kAstar)] = 42000000;
   w.add(miss);
   const WindowSummary s = w.summarize();
   EXPECT_EQ(s.frames, 0u);
   EXPECT_FLOAT_EQ(s.jitter_max_us, 250.0f);
-  EXPECT_FLOAT_EQ(s.stage_max_ms[3], 42.0f);
+  EXPECT_FLOAT_EQ(s.stage_max_ms[stage_position(StageId::kAstar)], 42.0f);
 }
 
 TEST(SampleCheck, RejectsNaNInfiniteNegativeAndOutOfRange) {
@@ -103,12 +106,30 @@ TEST(SampleCheck, RejectsNaNInfiniteNegativeAndOutOfRange) {
   bad.completed = 11;  // more completed than frames
   EXPECT_FALSE(stats_sample_ok(bad));
 
+  adit_msg_dds__StageStats_ st{};
+  st.window_s = 1.0f;
+  st.count = 2;
+  std::snprintf(st.stages[0].name, sizeof st.stages[0].name, "map");
+  std::snprintf(st.stages[1].name, sizeof st.stages[1].name, "explore");
+  EXPECT_TRUE(stage_stats_sample_ok(st));
+  st.stages[1].p99_ms = nan;
+  EXPECT_FALSE(stage_stats_sample_ok(st));
+  st.stages[1].p99_ms = 1.0f;
+  st.stages[1].name[0] = '\0';  // an entry in use without a name
+  EXPECT_FALSE(stage_stats_sample_ok(st));
+  st.count = 9;  // more entries than the type holds
+  EXPECT_FALSE(stage_stats_sample_ok(st));
+
   adit_msg_dds__DeadlineMiss_ m{};
   m.stage = 4;
   m.latency_ms = 120.0f;
   m.budget_ms = 100.0f;
   EXPECT_TRUE(miss_sample_ok(m));
-  m.stage = 5;
+  m.stage = 5;  // map, the stage added after the first version
+  EXPECT_TRUE(miss_sample_ok(m));
+  m.stage = 6;  // explore: never a frame's miss
+  EXPECT_FALSE(miss_sample_ok(m));
+  m.stage = 7;
   EXPECT_FALSE(miss_sample_ok(m));
   m.stage = 0;
   m.budget_ms = nan;

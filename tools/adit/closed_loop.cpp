@@ -5,20 +5,12 @@
 #include <cmath>
 #include <cstdio>
 
+#include "runtime/frame_step.h"
 #include "runtime/pipeline_stages.h"
-#include "runtime/plan_frame.h"
-#include "stages/astar.h"
-#include "stages/esdt.h"
-#include "stages/threshold.h"
 #include "tools/sim/map_picture.h"
 
 namespace adit::cli {
 namespace {
-
-uint8_t map_value(const void* context, double x_m, double y_m) noexcept {
-  const auto* m = static_cast<const sim::OccupancyMapper*>(context);
-  return m->value(m->cell_x(x_m), m->cell_y(y_m));
-}
 
 std::string number(double v) {
   char buf[64];
@@ -43,6 +35,7 @@ std::string ClosedLoopResult::to_json_fields() const {
   s += ", \"dead_ends\": " + std::to_string(dead_ends);
   s += ", \"oscillations\": " + std::to_string(oscillations);
   s += ", \"frames\": " + std::to_string(frames);
+  s += ", \"map_blocks_used\": " + std::to_string(map_blocks_used);
   return s;
 }
 
@@ -51,41 +44,30 @@ PipelineConfig closed_loop_pipeline_config() {
   c.astar.robot_radius_m = 0.4;    // vehicle radius 0.175 m + margin for tracking; a 1 m door passes
   c.astar.obstacle_weight = 10.0;  // prefer the middle of a tunnel
   c.astar.clearance_ref_m = 1.0;
+  // No map extent known in advance: the frontier search covers 400 m x 400 m around the
+  // start (the subt mine spans about 300 m).
+  c.explorer.frontier_area_m = 400.0;
   return c;
 }
 
 Expected<std::unique_ptr<ClosedLoopDriver>> ClosedLoopDriver::create(
-    const sim::ClosedLoopConfig& loop, const ExplorerConfig& explorer_config,
-    const PipelineConfig& pipeline, double max_time_s) {
+    const sim::ClosedLoopConfig& loop, const PipelineConfig& pipeline, double max_time_s) {
   if (!(std::isfinite(max_time_s) && max_time_s > 0.0 && max_time_s <= 1e6)) {
     return make_error("closed loop: max_time_s = " + std::to_string(max_time_s) +
                       " must be in (0, 1e6]");
   }
   if (Status s = pipeline.validate(); !s) return s.error();
-  sim::ClosedLoopConfig lc = loop;
-  lc.frame_resolution_m = pipeline.resolution_m;
-  lc.frame_size_m = pipeline.local_map_size_m;
-  Expected<sim::ClosedLoopSim> s = sim::ClosedLoopSim::create(lc);
+  Expected<sim::ClosedLoopSim> s = sim::ClosedLoopSim::create(loop);
   if (!s) return s.error();
-  if (!s->frame_shape().fits_in(pipeline.max_shape())) {
-    return make_error("closed loop: the sim's frame does not fit the pipeline's max shape");
-  }
-  ExplorerConfig ec = explorer_config;
-  ec.samples = pipeline.endpoint.samples;
-  ec.horizon_m = pipeline.endpoint.horizon_m;
-  ec.max_range_m = pipeline.endpoint.max_range_m;
-  // The frontier search covers the vehicle's whole map (the sim sizes it from the world).
-  const sim::OccupancyMapConfig& mc = s->map().config();
-  ec.frontier.map_origin_m = mc.origin_m;
-  ec.frontier.map_size_x_m = mc.nx * mc.resolution_m;
-  ec.frontier.map_size_y_m = mc.ny * mc.resolution_m;
-  ec.frontier.map_resolution_m = mc.resolution_m;
-  Expected<Explorer> e = Explorer::create(ec);
-  if (!e) return e.error();
-  std::unique_ptr<ClosedLoopDriver> d(new ClosedLoopDriver(std::move(*s), std::move(*e)));
+  std::unique_ptr<ClosedLoopDriver> d(new ClosedLoopDriver(std::move(*s)));
   d->max_time_s_ = max_time_s;
   d->plan_capacity_ = std::min(pipeline.path_capacity(), d->sim_.vehicle().config().max_path_points);
-  for (PlanRecord& r : d->plans_) r.points.reset(new Eigen::Vector3d[d->plan_capacity_]);
+  PlanRecord plan;
+  plan.points.assign(d->plan_capacity_, Eigen::Vector3d::Zero());
+  d->plans_ = std::make_unique<LatestValue<PlanRecord>>(plan);
+  ExploreOutcome outcome;
+  outcome.path_m.assign(std::max<uint32_t>(pipeline.explorer.max_path_points, 1), Eigen::Vector3d::Zero());
+  d->decisions_ = std::make_unique<LatestValue<ExploreOutcome>>(outcome);
   const auto frames = static_cast<std::size_t>(max_time_s / (pipeline.period_ms * 1e-3)) + 16;
   d->trajectory_m_.resize(frames);
   d->endpoints_m_.resize(frames / 5 + 16);
@@ -95,26 +77,58 @@ Expected<std::unique_ptr<ClosedLoopDriver>> ClosedLoopDriver::create(
   return d;
 }
 
-bool ClosedLoopDriver::fill(FrameSlot& slot, double t_s) noexcept {
-  // The newest plan, if the A* side published one since the last fill.
-  if ((middle_.load(std::memory_order_acquire) & kFresh) != 0) {
-    front_ = static_cast<uint8_t>(middle_.exchange(front_, std::memory_order_acq_rel) & 3U);
-    const PlanRecord& r = plans_[front_];
+void ClosedLoopDriver::configure_pipeline(PipelineConfig& pipeline) const noexcept {
+  pipeline.map.band_floor_m = sim_.band_floor_m();
+  pipeline.map.band_ceiling_m = sim_.band_ceiling_m();
+  pipeline.map.origin_m = sim_.world().origin_m();
+  pipeline.map.max_range_m = sim_.scanner_max_range_m();
+  pipeline.map.no_return_free_m = sim_.scanner_max_range_m();
+}
+
+void ClosedLoopDriver::apply_inputs() noexcept {
+  // The newest plan, if the A* side published one since the last look.
+  if (plans_->take()) {
+    const PlanRecord& r = plans_->front();
     has_plan_ = true;
     plan_status_ = r.status;
     endpoint_ = r.endpoint;
     // A failed plan stops the vehicle: the previous path may run into space that was
     // unknown (free to the planner) when it was planned and is rock now. (Flying back
     // along its own trail, the explorer's path takes over below.)
-    if (explorer_.mode() != ExplorerMode::kDone) {
+    if (mode_ != ExplorerMode::kDone) {
       if (r.count > 0) {
-        sim_.set_path(r.points.get(), r.count);
+        sim_.set_path(r.points.data(), r.count);
       } else {
         const Eigen::Vector3d here = sim_.vehicle().state().position_m;
         sim_.set_path(&here, 1);
       }
     }
+    if (mode_ == ExplorerMode::kExplore && endpoint_.status == EndpointStatus::kOk &&
+        frames_ % 5 == 0 && endpoints_count_ < endpoints_m_.size()) {
+      endpoints_m_[endpoints_count_++] = endpoint_.filtered_m;
+    }
   }
+  if (decisions_->take()) {
+    const ExploreOutcome& d = decisions_->front();
+    mode_ = d.mode;
+    dead_ends_ = d.dead_ends;
+    oscillations_ = d.oscillations;
+    // The explorer's direct path: hovering when done, and its own trail back while the
+    // planner has no path towards it (a map-search route is only flown through plans).
+    const bool plan_usable = has_plan_ && (plan_status_ == AstarStatus::kFound ||
+                                           plan_status_ == AstarStatus::kGoalMoved ||
+                                           plan_status_ == AstarStatus::kPartial);
+    if (d.path_count > 0 && d.path_is_trail && (d.mode == ExplorerMode::kDone || !plan_usable)) {
+      sim_.set_path(d.path_m.data(), d.path_count);
+    }
+    if (d.dead_end && dead_ends_count_ < dead_ends_m_.size()) {
+      dead_ends_m_[dead_ends_count_++] = sim_.vehicle().state().position_m.head<2>();
+    }
+  }
+}
+
+void ClosedLoopDriver::advance_to(double t_s) noexcept {
+  apply_inputs();
   if (std::isfinite(t_s) && t_s > t_s_) {
     const auto steps = static_cast<int64_t>(std::llround((t_s - t_s_) / physics_dt_s_));
     for (int64_t i = 0; i < steps; ++i) {
@@ -126,51 +140,21 @@ bool ClosedLoopDriver::fill(FrameSlot& slot, double t_s) noexcept {
     }
     t_s_ = t_s;
   }
-  slot.goal_override = false;
-  if (!slot.set_shape(sim_.frame_shape())) return false;
-  if (!sim_.sense(slot.occupancy.view(), slot.frame, slot.scan, slot.pose)) return false;
-  ++frames_;
-
-  ExplorerInput in;
-  in.time_s = t_s_;
-  in.pose = slot.pose;
-  in.scan = &slot.scan;
-  in.endpoint = endpoint_;
-  in.has_plan = has_plan_;
-  in.plan_status = plan_status_;
-  in.map.context = &sim_.map();
-  in.map.value_at = &map_value;
-  in.map.resolution_m = sim_.map().config().resolution_m;
-  const ExplorerDecision d = explorer_.step(in);
-  // The explorer's direct path: hovering when done, and its own trail back while the
-  // planner has no path towards it (a map-search route is only flown through plans).
-  const bool plan_usable = has_plan_ && (plan_status_ == AstarStatus::kFound ||
-                                         plan_status_ == AstarStatus::kGoalMoved ||
-                                         plan_status_ == AstarStatus::kPartial);
-  if (d.path_count > 0 && d.path_is_trail && (d.mode == ExplorerMode::kDone || !plan_usable)) {
-    sim_.set_path(d.path_m, d.path_count);
-  }
-  if (d.goal_override) {
-    slot.goal_override = true;
-    slot.goal_override_m = Eigen::Vector3d(d.goal_m.x(), d.goal_m.y(), slot.pose.position_m.z());
-  }
-
-  const Eigen::Vector2d p = slot.pose.position_m.head<2>();
-  if (trajectory_count_ < trajectory_m_.size()) trajectory_m_[trajectory_count_++] = p;
-  if (d.mode == ExplorerMode::kExplore && endpoint_.status == EndpointStatus::kOk &&
-      frames_ % 5 == 0 && endpoints_count_ < endpoints_m_.size()) {
-    endpoints_m_[endpoints_count_++] = endpoint_.filtered_m;
-  }
-  if (d.dead_end && dead_ends_count_ < dead_ends_m_.size()) dead_ends_m_[dead_ends_count_++] = p;
-  if (finish_time_s_ < 0.0 && d.mode == ExplorerMode::kDone &&
+  if (finish_time_s_ < 0.0 && mode_ == ExplorerMode::kDone &&
       sim_.vehicle().state().velocity_mps.norm() < 0.1) {
     finish_time_s_ = t_s_;
   }
+}
+
+bool ClosedLoopDriver::sense(double /*t_s*/, LaserScan& scan, Pose& pose) noexcept {
+  sim_.sense(scan, pose);
+  ++frames_;
+  if (trajectory_count_ < trajectory_m_.size()) trajectory_m_[trajectory_count_++] = pose.position_m.head<2>();
   return true;
 }
 
-void ClosedLoopDriver::accept_plan(const FrameSlot& slot) noexcept {
-  PlanRecord& r = plans_[back_];
+void ClosedLoopDriver::on_plan(const FrameSlot& slot) noexcept {
+  PlanRecord& r = plans_->back();
   r.status = slot.bad() ? AstarStatus::kBadInput : slot.astar.status;
   r.endpoint = slot.endpoint;
   r.count = 0;
@@ -181,15 +165,19 @@ void ClosedLoopDriver::accept_plan(const FrameSlot& slot) noexcept {
     r.count = std::min(slot.path.count, plan_capacity_);
     for (uint32_t i = 0; i < r.count; ++i) r.points[i] = slot.frame.center_of(slot.path.voxels[i]);
   }
-  back_ = static_cast<uint8_t>(middle_.exchange(static_cast<uint8_t>(back_ | kFresh),
-                                                std::memory_order_acq_rel) & 3U);
+  plans_->publish();
+}
+
+void ClosedLoopDriver::on_explore(const ExploreOutcome& outcome) noexcept {
+  copy_outcome(outcome, decisions_->back());
+  decisions_->publish();
 }
 
 bool ClosedLoopDriver::finished() const noexcept {
   return finish_time_s_ >= 0.0 || t_s_ >= max_time_s_;
 }
 
-ClosedLoopResult ClosedLoopDriver::result() const {
+ClosedLoopResult ClosedLoopDriver::result(const OccupancyMap& map) const {
   ClosedLoopResult r;
   const sim::ClosedLoopScores& s = sim_.scores();
   r.finished = finish_time_s_ >= 0.0;
@@ -198,15 +186,16 @@ ClosedLoopResult ClosedLoopDriver::result() const {
   r.avg_speed_mps = r.exploration_time_s > 0.0 ? s.distance_m / r.exploration_time_s : 0.0;
   r.collisions = s.collisions;
   r.min_clearance_m = s.min_clearance_m;
-  r.explored_fraction = sim_.explored_fraction();
+  r.explored_fraction = sim_.explored_fraction(map);
   r.returned_home = (sim_.vehicle().state().position_m.head<2>() - start_m_.head<2>()).norm() < 1.0;
-  r.dead_ends = explorer_.dead_ends();
-  r.oscillations = explorer_.oscillations_broken();
+  r.dead_ends = dead_ends_;
+  r.oscillations = oscillations_;
   r.frames = frames_;
+  r.map_blocks_used = map.blocks_used();
   return r;
 }
 
-Status ClosedLoopDriver::write_picture(const std::string& path) const {
+Status ClosedLoopDriver::write_picture(const std::string& path, const OccupancyMap& map) const {
   sim::PictureMarks marks;
   marks.trajectory_m.assign(trajectory_m_.begin(),
                             trajectory_m_.begin() + static_cast<std::ptrdiff_t>(trajectory_count_));
@@ -217,7 +206,7 @@ Status ClosedLoopDriver::write_picture(const std::string& path) const {
   marks.collisions_m.assign(collisions_m_.begin(),
                             collisions_m_.begin() + static_cast<std::ptrdiff_t>(collisions_count_));
   marks.start_m = start_m_.head<2>();
-  return sim::write_map_picture(path, sim_.map(), marks);
+  return sim::write_map_picture(path, map, marks);
 }
 
 Expected<ClosedLoopResult> run_fast(const FastRunOptions& o) {
@@ -226,47 +215,43 @@ Expected<ClosedLoopResult> run_fast(const FastRunOptions& o) {
   if (Status s = pc.validate(); !s) return s.error();
   sim::ClosedLoopConfig lc;
   lc.world = sim::world_config_from_name(o.world, o.seed);
-  auto created = ClosedLoopDriver::create(lc, o.explorer, pc, o.max_time_s);
+  auto created = ClosedLoopDriver::create(lc, pc, o.max_time_s);
   if (!created) return created.error();
   ClosedLoopDriver& driver = **created;
+  driver.configure_pipeline(pc);
 
-  // The stages exactly as the executor creates them.
+  // The stages and the explorer exactly as the executor creates them, run by the same
+  // frame step and explorer step, in order on this thread.
   auto stages = PipelineStages::create(pc);
   if (!stages) return stages.error();
-  ThresholdStage& threshold = stages->threshold;
-  EsdtStage& esdt = stages->esdt;
-  EndpointStage& endpoint = stages->endpoint;
-  AstarStage& astar = stages->astar;
+  auto explore = ExploreStep::create(pc);
+  if (!explore) return explore.error();
   FrameSlot slot(pc.max_shape(), pc.path_capacity());
+  FrameStepState state;  // no clock: A* runs to its own limits in simulated time
+  ExploreInputRecord record;
+  ExploreOutcome outcome = explore->outcome_prototype();
 
   const double period_s = pc.period_ms * 1e-3;
+  const auto period_ns = static_cast<int64_t>(std::llround(pc.period_ms * 1e6));
   auto wall_last = std::chrono::steady_clock::now();
   for (uint64_t n = 0; !driver.finished(); ++n) {
-    // One frame, serially, on one slot: the executor's threads run these same steps
-    // (release -> threshold -> ESDT -> end-point -> A*), each on its own thread.
-    slot.flags = 0;
-    slot.bad_reason = BadReason::kNone;
-    slot.endpoint = EndpointResult{};
-    slot.astar = AstarResult{};
-    slot.path.count = 0;
-    if (!driver.fill(slot, static_cast<double>(n) * period_s)) {
-      slot.mark_bad(BadReason::kSource);
-    } else if (threshold.step(slot.occupancy.view(), slot.occupied.view()).status !=
-               ThresholdStatus::kOk) {
-      slot.mark_bad(BadReason::kThreshold);
-    } else if (esdt.step(slot.occupied.view(), slot.frame.resolution_m, slot.esdf_m.view()) !=
-               EsdtStatus::kOk) {
-      slot.mark_bad(BadReason::kEsdt);
-    } else {
-      slot.endpoint = endpoint.step(slot.scan, slot.pose, period_s);
-      if (slot.endpoint.status == EndpointStatus::kBadScan ||
-          slot.endpoint.status == EndpointStatus::kBadPose) {
-        slot.mark_bad(BadReason::kEndpoint);
-      } else {
-        slot.astar = plan_frame(astar, slot, AstarBudget{});
-      }
+    const double t = static_cast<double>(n) * period_s;
+    const auto stamp = static_cast<int64_t>(n) * period_ns;
+    driver.advance_to(t);
+    slot.reset(n, n, stamp, stamp);
+    slot.sample_stamp_ns = stamp;
+    if (!driver.sense(t, slot.scan, slot.pose)) slot.mark_bad(BadReason::kSource);
+    if (outcome.goal_override) {
+      slot.goal_override = true;
+      slot.goal_override_m = Eigen::Vector3d(outcome.goal_m.x(), outcome.goal_m.y(), slot.pose.position_m.z());
     }
-    driver.accept_plan(slot);
+    run_frame(*stages, slot, state);
+    driver.on_plan(slot);
+    if (slot.bad_reason != BadReason::kSource) {
+      record_for_explorer(slot, record);
+      explore->run(record, stages->map.map(), outcome);
+      driver.on_explore(outcome);
+    }
     if (!o.quiet) {
       const auto now = std::chrono::steady_clock::now();
       if (now - wall_last >= std::chrono::seconds(10)) {
@@ -274,15 +259,15 @@ Expected<ClosedLoopResult> run_fast(const FastRunOptions& o) {
         std::fprintf(stderr, "fast %s seed %llu: t %.0f s, %s, %.0f m flown, %u dead ends\n",
                      o.world.c_str(), static_cast<unsigned long long>(o.seed), driver.time_s(),
                      explorer_mode_name(driver.mode()), driver.sim().scores().distance_m,
-                     driver.explorer().dead_ends());
+                     explore->explorer().dead_ends());
       }
     }
   }
-  ClosedLoopResult r = driver.result();
+  ClosedLoopResult r = driver.result(stages->map.map());
   r.world = o.world;
   r.seed = o.seed;
   if (!o.picture.empty()) {
-    if (Status s = driver.write_picture(o.picture); !s) return s.error();
+    if (Status s = driver.write_picture(o.picture, stages->map.map()); !s) return s.error();
   }
   return r;
 }

@@ -1,12 +1,14 @@
 #pragma once
-// The closed loop of issue 5: the simulator (world, vehicle, scanner, scan-built map), the
-// Explorer, and the pipeline's frames in between. ClosedLoopDriver is the glue used both by
-// the fast mode (run_fast: simulated time as fast as the CPU goes, serial stages) and by
-// the real-time source of `adit run` (fill() on the release thread, accept_plan() on the
-// A* thread).
+// The closed loop: the simulator (world, vehicle, scanner) as the pipeline's vehicle. It
+// gives the pipeline what a real vehicle gives it, a time-stamped pose and scan, and flies
+// what comes back: the A* thread's plans and the explorer's direct paths (PlanSink). The
+// pipeline's mapping stage builds the map from the scans alone; the driver reads that map
+// only at the end, to score it against the ground truth (explored fraction, picture).
 //
-// Hand-off: accept_plan() writes the latest plan (world points, status, end-point) into a
-// lock-free triple buffer; fill() takes the newest one. Nothing else is shared.
+// Used by the fast mode (run_fast: simulated time as fast as the CPU goes, the frame step
+// and the explorer step in order on one thread) and by the real-time `adit run`, where the
+// vehicle runs on its own thread (sim_thread_source.h) and the plans and decisions arrive
+// from the pipeline's threads through latest-value buffers.
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -16,9 +18,14 @@
 #include <Eigen/Core>
 
 #include "memory/expected.h"
+#include "memory/latest_value.h"
+#include "runtime/explore_step.h"
 #include "runtime/frame_slot.h"
 #include "runtime/pipeline_config.h"
+#include "runtime/plan_sink.h"
 #include "stages/exploration.h"
+#include "stages/occupancy_map.h"
+#include "tools/adit/sim_vehicle.h"
 #include "tools/sim/closed_loop_sim.h"
 
 namespace adit::cli {
@@ -36,69 +43,74 @@ struct ClosedLoopResult {
   bool finished = false;            // DONE at home before the time limit
   uint32_t dead_ends = 0;
   uint32_t oscillations = 0;
-  uint64_t frames = 0;
+  uint64_t frames = 0;              // scans the vehicle gave the pipeline
+  uint32_t map_blocks_used = 0;     // of the vehicle's map (map.pool_blocks)
 
   // `"key": value` pairs joined by ", " (no braces), for a summary JSON.
   std::string to_json_fields() const;
 };
 
 // The closed-loop pipeline defaults: A* keeps a margin beyond the vehicle radius and is
-// pushed away from walls (the pure-pursuit vehicle cuts corners of a wall-hugging path).
+// pushed away from walls (the pure-pursuit vehicle cuts corners of a wall-hugging path);
+// the explorer's frontier search covers 400 m around the start.
 PipelineConfig closed_loop_pipeline_config();
 
-class ClosedLoopDriver {
+class ClosedLoopDriver final : public PlanSink, public SimVehicle {
  public:
-  // Allocates everything: the sim (frames at pipeline.resolution_m, local_map_size_m),
-  // the explorer (samples/horizon/max range taken from pipeline.endpoint), plan buffers
-  // sized by pipeline.path_capacity(), the picture marks for max_time_s.
+  // Allocates everything: the sim, the plan buffers sized by pipeline.path_capacity(), the
+  // picture marks for max_time_s.
   static Expected<std::unique_ptr<ClosedLoopDriver>> create(const sim::ClosedLoopConfig& loop,
-                                                            const ExplorerConfig& explorer,
                                                             const PipelineConfig& pipeline,
                                                             double max_time_s);
+  // What the pipeline must know of this vehicle: its flight band (map.band_*), and the
+  // world's cell lattice for the map (map.origin_m: frames on the lattice the world was
+  // drawn on, so a one-cell wall stays one cell). Nothing of the world's content.
+  void configure_pipeline(PipelineConfig& pipeline) const noexcept;
 
-  // Release thread: advance the sim to t_s (10 ms physics steps), apply the newest plan
-  // (or the explorer's direct path), sense into the slot (shape, occupancy, frame, scan,
-  // pose), decide, and set slot.goal_override. False when sensing failed.
-  bool fill(FrameSlot& slot, double t_s) noexcept;
-  // A* thread, after A* of a frame: publishes its path (world points) and status.
-  void accept_plan(const FrameSlot& slot) noexcept;
+  // SimVehicle (the vehicle's thread, or the serial loop): fly the newest plan or direct
+  // path, physics to t_s in 10 ms steps; the pose and scan there.
+  void advance_to(double t_s) noexcept override;
+  bool sense(double t_s, LaserScan& scan, Pose& pose) noexcept override;
+  // DONE and hovering at home, or past max_time_s (the vehicle's thread).
+  bool finished() const noexcept override;
 
-  // DONE and hovering at home, or past max_time_s.
-  bool finished() const noexcept;
+  // PlanSink: the A* thread's plan, the explorer's decision.
+  void on_plan(const FrameSlot& slot) noexcept override;
+  void on_explore(const ExploreOutcome& outcome) noexcept override;
+
   double time_s() const noexcept { return t_s_; }
-  ExplorerMode mode() const noexcept { return explorer_.mode(); }
+  ExplorerMode mode() const noexcept { return mode_; }
   const sim::ClosedLoopSim& sim() const noexcept { return sim_; }
-  const Explorer& explorer() const noexcept { return explorer_; }
 
-  // End of run (allocates): the scores. world / seed names are filled by the caller.
-  ClosedLoopResult result() const;
-  Status write_picture(const std::string& path) const;
+  // End of run (allocates): the scores against the vehicle's own map. world / seed names
+  // are filled by the caller.
+  ClosedLoopResult result(const OccupancyMap& map) const;
+  Status write_picture(const std::string& path, const OccupancyMap& map) const;
 
  private:
   struct PlanRecord {
     AstarStatus status = AstarStatus::kNoPath;
     EndpointResult endpoint{};
     uint32_t count = 0;
-    std::unique_ptr<Eigen::Vector3d[]> points;
+    std::vector<Eigen::Vector3d> points;
   };
-  ClosedLoopDriver(sim::ClosedLoopSim s, Explorer e) : sim_(std::move(s)), explorer_(std::move(e)) {}
+  explicit ClosedLoopDriver(sim::ClosedLoopSim s) : sim_(std::move(s)) {}
+  void apply_inputs() noexcept;
 
   sim::ClosedLoopSim sim_;
-  Explorer explorer_;
   double max_time_s_ = 900.0;
   double physics_dt_s_ = 0.01;
   double t_s_ = 0.0;
   uint32_t plan_capacity_ = 0;
-  // Triple buffer: the writer owns back_, the reader front_, middle_ holds the third
-  // index plus kFresh when it carries a plan the reader has not taken.
-  static constexpr uint8_t kFresh = 4;
-  PlanRecord plans_[3];
-  uint8_t back_ = 0;
-  uint8_t front_ = 1;
-  alignas(64) std::atomic<uint8_t> middle_{2};
+  std::unique_ptr<LatestValue<PlanRecord>> plans_;          // A* -> vehicle
+  std::unique_ptr<LatestValue<ExploreOutcome>> decisions_;  // explorer -> vehicle
+  // The vehicle's view (its thread only).
   bool has_plan_ = false;
   AstarStatus plan_status_ = AstarStatus::kNoPath;
   EndpointResult endpoint_{};
+  ExplorerMode mode_ = ExplorerMode::kExplore;
+  uint32_t dead_ends_ = 0;
+  uint32_t oscillations_ = 0;
   uint64_t frames_ = 0;
   double finish_time_s_ = -1.0;
   Eigen::Vector3d start_m_ = Eigen::Vector3d::Zero();
@@ -121,10 +133,10 @@ struct FastRunOptions {
   std::string picture;           // PNG path; empty = none
   bool quiet = true;             // false: a progress line to stderr every 10 s of wall time
   PipelineConfig pipeline = closed_loop_pipeline_config();
-  ExplorerConfig explorer{};
 };
 
-// Runs the whole closed loop in simulated time. Errors: bad world / config / picture path.
+// Runs the whole closed loop in simulated time: the same frame step and explorer step as
+// the executor, in order on this thread. Errors: bad world / config / picture path.
 Expected<ClosedLoopResult> run_fast(const FastRunOptions& options);
 
 }  // namespace adit::cli

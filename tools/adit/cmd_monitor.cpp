@@ -36,8 +36,6 @@ namespace {
 volatile sig_atomic_t g_stop = 0;
 extern "C" void on_signal(int /*sig*/) { g_stop = 1; }
 
-constexpr const char* kStageNames[5] = {"threshold", "esdt", "endpoint", "astar", "release"};
-
 int64_t mono_ns() {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -161,6 +159,37 @@ class MonitorView : public dds::TelemetryHandler {
     dirty_ = true;
   }
 
+  // Every stage by name (rt/adit/stage_stats): the frame stages and the explorer.
+  void on_stage_stats(const adit_msg_dds__StageStats_& s) override {
+    last_stages_ = s;
+    have_stages_ = true;
+    if (json_ || !tty_) {
+      std::string line = json_ ? "{\"type\":\"stage_stats\",\"stamp_ns\":" + std::to_string(s.stamp_ns) +
+                                     ",\"stages\":{"
+                               : "stages:";
+      char buf[256];
+      for (uint32_t i = 0; i < s.count; ++i) {
+        const adit_msg_dds__StageFigure_& f = s.stages[i];
+        if (json_) {
+          std::snprintf(buf, sizeof buf,
+                        "%s\"%s\":{\"runs\":%u,\"p50_ms\":%.6g,\"p99_ms\":%.6g,\"max_ms\":%.6g,"
+                        "\"overruns\":%u,\"budget_ms\":%.6g}",
+                        i ? "," : "", f.name, f.runs, static_cast<double>(f.p50_ms),
+                        static_cast<double>(f.p99_ms), static_cast<double>(f.max_ms), f.overruns,
+                        static_cast<double>(f.budget_ms));
+        } else {
+          std::snprintf(buf, sizeof buf, "%s %s p99 %.2f max %.2f ms", i ? " |" : "", f.name,
+                        static_cast<double>(f.p99_ms), static_cast<double>(f.max_ms));
+        }
+        line += buf;
+      }
+      line += json_ ? "}}\n" : "\n";
+      std::fputs(line.c_str(), stdout);
+      std::fflush(stdout);
+    }
+    dirty_ = true;
+  }
+
   void on_miss(const adit_msg_dds__DeadlineMiss_& m) override {
     char line[160];
     if (json_) {
@@ -174,7 +203,8 @@ class MonitorView : public dds::TelemetryHandler {
       return;
     }
     std::snprintf(line, sizeof line, "%s frame %" PRIu64 ": %s %.2f ms (budget %.2f ms)",
-                  m.stage == 4 ? "DROP" : "MISS", m.frame, kStageNames[m.stage],
+                  m.stage == static_cast<uint8_t>(StageId::kRelease) ? "DROP" : "MISS", m.frame,
+                  stage_name(static_cast<StageId>(m.stage)),
                   static_cast<double>(m.latency_ms), static_cast<double>(m.budget_ms));
     if (tty_) {
       recent_[recent_next_ % kRecent] = line;
@@ -240,11 +270,25 @@ class MonitorView : public dds::TelemetryHandler {
                     static_cast<double>(t.latency_max_ms), static_cast<double>(t.jitter_p99_us),
                     static_cast<double>(t.jitter_max_us));
       s += buf;
-      std::snprintf(buf, sizeof buf,
-                    "stage max threshold %.2f  esdt %.2f  endpoint %.2f  astar %.2f ms\n",
-                    static_cast<double>(t.stage_max_ms[0]), static_cast<double>(t.stage_max_ms[1]),
-                    static_cast<double>(t.stage_max_ms[2]), static_cast<double>(t.stage_max_ms[3]));
+      if (!have_stages_) {
+        std::snprintf(buf, sizeof buf,
+                      "stage max threshold %.2f  esdt %.2f  endpoint %.2f  astar %.2f ms\n",
+                      static_cast<double>(t.stage_max_ms[0]), static_cast<double>(t.stage_max_ms[1]),
+                      static_cast<double>(t.stage_max_ms[2]), static_cast<double>(t.stage_max_ms[3]));
+        s += buf;
+      }
+    }
+    if (have_stages_) {
+      std::snprintf(buf, sizeof buf, "\n%-10s %6s %9s %9s %9s %9s %8s\n", "stage", "runs", "p50 ms",
+                    "p99 ms", "max ms", "budget", "overrun");
       s += buf;
+      for (uint32_t i = 0; i < last_stages_.count; ++i) {
+        const adit_msg_dds__StageFigure_& f = last_stages_.stages[i];
+        std::snprintf(buf, sizeof buf, "%-10s %6u %9.3f %9.3f %9.3f %9.1f %8u\n", f.name, f.runs,
+                      static_cast<double>(f.p50_ms), static_cast<double>(f.p99_ms),
+                      static_cast<double>(f.max_ms), static_cast<double>(f.budget_ms), f.overruns);
+        s += buf;
+      }
     }
     std::snprintf(buf, sizeof buf,
                   "plans received %" PRIu64 " (last frame %" PRIu64 ", %u points)\n"
@@ -266,6 +310,8 @@ class MonitorView : public dds::TelemetryHandler {
   const char* transport_;
   adit_msg_dds__DeadlineStats_ last_{};
   bool have_stats_ = false;
+  adit_msg_dds__StageStats_ last_stages_{};
+  bool have_stages_ = false;
   bool dirty_ = true;
   int64_t last_draw_ = 0;
   uint64_t plans_ = 0, last_plan_frame_ = 0;

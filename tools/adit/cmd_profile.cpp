@@ -135,7 +135,9 @@ std::string member_or_null(const JsonValue& root, const char* key) {
   return v ? to_json_text(*v) : "null";
 }
 
-constexpr const char* kStages[4] = {"threshold", "esdt", "endpoint", "astar"};
+// The frame stages (memory/stage_table.h) and, after them, the whole frame.
+constexpr int kStageRows = static_cast<int>(kFrameStageCount);
+const char* row_name(int s) { return s < kStageRows ? kFrameStages[static_cast<std::size_t>(s)].name : "frame"; }
 
 bool good(const TraceRow& r) { return r.outcome == FrameOutcome::kCompleted || r.outcome == FrameOutcome::kMiss; }
 
@@ -148,13 +150,13 @@ void write_plots(const std::string& dir, const std::vector<TraceRow>& rows,
     h.title = "latency per stage and frame";
     h.x = plot::Axis{"latency (ms, log)", true, 1e-3, 1e3};
     h.y = plot::Axis{"frames (log)", true, 0.5, 0.0};
-    for (int s = 0; s <= 4; ++s) {
+    for (int s = 0; s <= kStageRows; ++s) {
       std::vector<double> ms;
       for (const TraceRow& r : rows) {
         if (!good(r)) continue;
-        ms.push_back(static_cast<double>(s < 4 ? r.stage_ns[s] : r.latency_ns) * 1e-6);
+        ms.push_back(static_cast<double>(s < kStageRows ? r.stage_ns[s] : r.latency_ns) * 1e-6);
       }
-      h.series.push_back(plot::histogram_series(s < 4 ? kStages[s] : "frame", ms, 1e-3, 1e3, 120, true));
+      h.series.push_back(plot::histogram_series(row_name(s), ms, 1e-3, 1e3, 120, true));
     }
     double peak = 1.0;
     for (const plot::Series& s : h.series) {
@@ -173,17 +175,17 @@ void write_plots(const std::string& dir, const std::vector<TraceRow>& rows,
     t.title = "latency over time";
     t.x = plot::Axis{"frame", false, 0.0, 0.0};
     t.y = plot::Axis{"ms (log)", true, 0.0, 0.0};
-    std::vector<plot::Series> series(5);
-    for (int s = 0; s <= 4; ++s) {
-      series[static_cast<std::size_t>(s)].name = s < 4 ? kStages[s] : "frame";
+    std::vector<plot::Series> series(kFrameStageCount + 1);
+    for (int s = 0; s <= kStageRows; ++s) {
+      series[static_cast<std::size_t>(s)].name = row_name(s);
       series[static_cast<std::size_t>(s)].style = plot::SeriesStyle::kLine;
     }
     for (const TraceRow& r : rows) {
-      for (int s = 0; s <= 4; ++s) {
+      for (int s = 0; s <= kStageRows; ++s) {
         plot::Series& se = series[static_cast<std::size_t>(s)];
         se.x.push_back(static_cast<double>(r.frame));
         // Bad or dropped frames break the lines.
-        se.y.push_back(good(r) ? static_cast<double>(s < 4 ? r.stage_ns[s] : r.latency_ns) * 1e-6 : kNaN);
+        se.y.push_back(good(r) ? static_cast<double>(s < kStageRows ? r.stage_ns[s] : r.latency_ns) * 1e-6 : kNaN);
       }
     }
     t.series = series;
@@ -370,15 +372,15 @@ int profile_main(int argc, char** argv) {
   const std::vector<TraceRow>& rows = *trace;
 
   // Exact percentiles from the trace (the summary's come from log-linear histograms).
-  std::vector<double> stage_ms[5], jitter_us;
+  std::vector<double> stage_ms[kFrameStageCount + 1], jitter_us;
   for (const TraceRow& r : rows) {
     if (r.outcome != FrameOutcome::kDrop) jitter_us.push_back(static_cast<double>(r.jitter_ns) * 1e-3);
     if (!good(r)) continue;
-    for (int i = 0; i < 4; ++i) stage_ms[i].push_back(static_cast<double>(r.stage_ns[i]) * 1e-6);
-    stage_ms[4].push_back(static_cast<double>(r.latency_ns) * 1e-6);
+    for (std::size_t i = 0; i < kFrameStageCount; ++i) stage_ms[i].push_back(static_cast<double>(r.stage_ns[i]) * 1e-6);
+    stage_ms[kFrameStageCount].push_back(static_cast<double>(r.latency_ns) * 1e-6);
   }
-  SamplePercentiles lat[5];
-  for (int i = 0; i < 5; ++i) lat[i] = percentiles_of(stage_ms[i]);
+  SamplePercentiles lat[kFrameStageCount + 1];
+  for (std::size_t i = 0; i <= kFrameStageCount; ++i) lat[i] = percentiles_of(stage_ms[i]);
   const SamplePercentiles jit = percentiles_of(jitter_us);
   // The first release pays one-off costs (first touch of the release path): shown apart.
   const SamplePercentiles jit_steady =
@@ -421,8 +423,14 @@ int profile_main(int argc, char** argv) {
     j += "  \"" + std::string(k) + "\": " + member_or_null(s, k) + ",\n";
   }
   j += "  \"latency_ms\": {";
-  for (int i = 0; i < 5; ++i) {
-    j += std::string(i ? ",\n    " : "\n    ") + "\"" + (i < 4 ? kStages[i] : "frame") + "\": " + pct_json(lat[i]);
+  for (int i = 0; i <= kStageRows; ++i) {
+    j += std::string(i ? ",\n    " : "\n    ") + "\"" + row_name(i) + "\": " + pct_json(lat[i]);
+  }
+  // The explorer runs off the frame path: the run summary's histogram figures.
+  if (const JsonValue* latency = s.find("latency_ms")) {
+    if (const JsonValue* e = latency->find(kExploreStage.name)) {
+      j += std::string(",\n    \"") + kExploreStage.name + "\": " + to_json_text(*e);
+    }
   }
   j += "\n  },\n";
   j += "  \"latency_source\": \"trace.csv, good frames (completed or miss), nearest-rank percentiles\",\n";
@@ -474,8 +482,8 @@ int profile_main(int argc, char** argv) {
 
   // The short table.
   std::printf("%-10s %10s %10s %10s %10s\n", "ms", "p50", "p99", "p99.9", "max");
-  for (int i = 0; i < 5; ++i) {
-    std::printf("%-10s %10.3f %10.3f %10.3f %10.3f\n", i < 4 ? kStages[i] : "frame", lat[i].p50, lat[i].p99,
+  for (int i = 0; i <= kStageRows; ++i) {
+    std::printf("%-10s %10.3f %10.3f %10.3f %10.3f\n", row_name(i), lat[i].p50, lat[i].p99,
                 lat[i].p999, lat[i].max);
   }
   std::printf("%-10s %10.1f %10.1f %10.1f %10.1f   (us, %llu wake-ups at 10 Hz)\n", "jitter", jit.p50, jit.p99,

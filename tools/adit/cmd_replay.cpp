@@ -11,7 +11,7 @@
 #include "tools/adit/cli_args.h"
 #include "tools/adit/commands.h"
 #include "tools/sim/map_picture.h"
-#include "tools/sim/occupancy_mapper.h"
+#include "stages/occupancy_map.h"
 
 namespace adit::cli {
 namespace {
@@ -105,8 +105,9 @@ int replay_main(int argc, char** argv) {
     return 2;
   }
 
-  // The map covers every pose plus the mapping range.
-  sim::OccupancyMapConfig mc;
+  // The map needs no extent; its block pool holds at most every block within the
+  // mapping range of the poses.
+  OccupancyMapConfig mc;
   mc.max_range_m = 30.0;
   mc.no_return_free_m = 0.0;  // a logged max-range reading says nothing reliable
   const double margin = mc.max_range_m + 1.0;
@@ -118,10 +119,11 @@ int replay_main(int argc, char** argv) {
     x1 = std::max(x1, p.x());
     y1 = std::max(y1, p.y());
   }
-  mc.origin_m = Eigen::Vector2d(x0 - margin, y0 - margin);
-  mc.nx = static_cast<int32_t>(std::ceil((x1 - x0 + 2.0 * margin) / mc.resolution_m));
-  mc.ny = static_cast<int32_t>(std::ceil((y1 - y0 + 2.0 * margin) / mc.resolution_m));
-  auto mapper = sim::OccupancyMapper::create(mc);
+  const double block_m = OccupancyMap::kBlockCells * mc.resolution_m;
+  const double blocks = (std::ceil((x1 - x0 + 2.0 * margin) / block_m) + 1.0) *
+                        (std::ceil((y1 - y0 + 2.0 * margin) / block_m) + 1.0);
+  mc.pool_blocks = static_cast<uint32_t>(std::min(blocks, double{1 << 20}));
+  auto mapper = OccupancyMap::create(mc);
   if (!mapper) {
     std::fprintf(stderr, "adit replay: %s\n", mapper.error().message.c_str());
     return 2;

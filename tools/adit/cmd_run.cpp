@@ -28,10 +28,10 @@
 #include "runtime/fault_injection.h"
 #include "tools/adit/cli_args.h"
 #include "tools/adit/closed_loop.h"
-#include "tools/adit/closed_loop_source.h"
 #include "tools/adit/commands.h"
 #include "tools/adit/pipeline_config_file.h"
 #include "tools/adit/sim_frame_source.h"
+#include "tools/adit/sim_thread_source.h"
 #include "tools/adit/trace_sink.h"
 #include "tools/sim/scripted_source.h"
 #include "tools/sim/sim_world.h"
@@ -49,6 +49,8 @@ constexpr const char* kUsage =
     "  A simulated drone explores an unknown world with the real-time planner in the loop.\n"
     "  --world small|subt|office|forest|FILE   the world (default small; FILE: map_server\n"
     "                           .yaml or Moving AI .map)\n"
+    "  --source sim             poses and scans from the built-in simulator's vehicle, which\n"
+    "                           flies the plans on its own thread (default; the only source)\n"
     "  --fast                   simulated time as fast as the CPU goes (serial stages)\n"
     "  --scripted               fly the tunnel centreline instead of the plans (small|subt)\n"
     "  --picture PATH.png       draw the map, trajectory, end-points and dead ends\n"
@@ -77,6 +79,7 @@ struct RunOptions {
   std::string trace_path;
   uint64_t seed = 1;
   std::string world = "small";
+  std::string source = "sim";  // where poses and scans come from (runtime/frame_source.h)
   bool fast = false;
   bool scripted = false;
   std::string picture_path;
@@ -175,6 +178,13 @@ Expected<RunOptions> parse_options(int argc, char** argv) {
       auto v = args.string_value();
       if (!v) return v.error();
       o.world = *v;
+    } else if (args.is("--source")) {
+      auto v = args.string_value();
+      if (!v) return v.error();
+      if (*v != "sim") {
+        return make_error("adit run: --source '" + *v + "': not a source of this build (sources: sim)");
+      }
+      o.source = *v;
     } else if (args.is("--fast")) {
       o.fast = true;
     } else if (args.is("--scripted")) {
@@ -260,11 +270,15 @@ void print_progress(const PipelineCounters& c, uint64_t target, double elapsed_s
 }
 
 void print_table(const RunSummary& s) {
-  static const char* const kNames[kStageCount] = {"threshold", "esdt", "endpoint", "astar"};
   std::printf("\n%-10s %10s %10s %10s %10s\n", "stage", "p50 ms", "p99 ms", "p99.9 ms", "max ms");
-  for (int i = 0; i < kStageCount; ++i) {
-    const Percentiles& p = s.stage_latency_ms[static_cast<std::size_t>(i)];
-    std::printf("%-10s %10.3f %10.3f %10.3f %10.3f\n", kNames[i], p.p50, p.p99, p.p999, p.max);
+  for (std::size_t i = 0; i < kFrameStageCount; ++i) {
+    const Percentiles& p = s.stage_latency_ms[i];
+    std::printf("%-10s %10.3f %10.3f %10.3f %10.3f\n", kFrameStages[i].name, p.p50, p.p99, p.p999, p.max);
+  }
+  if (s.explore_steps > 0) {
+    const Percentiles& e = s.explore_latency_ms;
+    std::printf("%-10s %10.3f %10.3f %10.3f %10.3f   (off the frame path)\n", kExploreStage.name,
+                e.p50, e.p99, e.p999, e.max);
   }
   const Percentiles& f = s.frame_latency_ms;
   std::printf("%-10s %10.3f %10.3f %10.3f %10.3f   (release to plan)\n", "frame", f.p50, f.p99,
@@ -300,9 +314,7 @@ std::string json_string(const std::string& s) {
 Expected<std::unique_ptr<ClosedLoopDriver>> make_driver(const RunOptions& o, const PipelineConfig& config) {
   sim::ClosedLoopConfig loop;
   loop.world = sim::world_config_from_name(o.world, o.seed);
-  loop.frame_resolution_m = config.resolution_m;
-  loop.frame_size_m = config.local_map_size_m;
-  return ClosedLoopDriver::create(loop, ExplorerConfig{}, config, o.max_time_s);
+  return ClosedLoopDriver::create(loop, config, o.max_time_s);
 }
 
 void print_closed_loop(const ClosedLoopResult& r) {
@@ -383,12 +395,12 @@ int run_main(int argc, char** argv) {
   uint64_t target_frames = o.frames;
   if (o.duration_s > 0.0) target_frames = static_cast<uint64_t>(std::llround(o.duration_s / period_s));
 
-  // The frame source: the closed loop (default) or the scripted centreline.
+  // The frame source (--source sim): the simulated vehicle on its own thread, flying the
+  // closed loop (default) or the scripted centreline.
   std::unique_ptr<sim::ScriptedSource> scripted;
-  std::unique_ptr<SimFrameSource> scripted_source;
+  std::unique_ptr<ScriptedVehicle> scripted_vehicle;
   std::unique_ptr<ClosedLoopDriver> driver;
-  std::unique_ptr<ClosedLoopSource> loop_source;
-  FrameSource* source = nullptr;
+  SimVehicle* vehicle = nullptr;
   if (o.scripted) {
     sim::ScriptedSourceConfig world_config;
     world_config.resolution_m = config.resolution_m;
@@ -401,8 +413,14 @@ int run_main(int argc, char** argv) {
       return 2;
     }
     scripted = std::make_unique<sim::ScriptedSource>(std::move(*world));
-    scripted_source = std::make_unique<SimFrameSource>(*scripted, period_s);
-    source = scripted_source.get();
+    scripted_vehicle = std::make_unique<ScriptedVehicle>(*scripted);
+    vehicle = scripted_vehicle.get();
+    // The scripted mine's flight band, as the closed loop's (no content of the world).
+    const sim::Band band = scripted->world().flyable_band();
+    config.map.band_floor_m = static_cast<double>(band.floor_m);
+    config.map.band_ceiling_m = static_cast<double>(band.ceiling_m);
+    config.map.origin_m = scripted->world().origin_m();
+    config.explore_enabled = false;  // the centreline is flown, not explored
     if (target_frames == 0) target_frames = static_cast<uint64_t>(std::ceil(scripted->duration_s() / period_s));
   } else {
     auto created = make_driver(o, config);
@@ -411,9 +429,11 @@ int run_main(int argc, char** argv) {
       return 2;
     }
     driver = std::move(*created);
-    loop_source = std::make_unique<ClosedLoopSource>(*driver, period_s);
-    source = loop_source.get();
+    driver->configure_pipeline(config);
+    vehicle = driver.get();
   }
+  SimThreadSource sim_source(*vehicle, SimThreadConfig{});
+  FrameSource* source = &sim_source;
   CorruptingSource corrupting(*source, o.corruption);
   if (o.corruption.any()) source = &corrupting;
 
@@ -439,6 +459,10 @@ int run_main(int argc, char** argv) {
     tc.deadline_ms = static_cast<float>(config.deadline_ms);
     tc.cpu_core = config.threads.telemetry.cpu;
     tc.poll_ms = 10.0f;  // as the executor's telemetry thread: 100 wake-ups a second
+    for (std::size_t i = 0; i < kFrameStageCount; ++i) {
+      tc.stage_budget_ms[i] = static_cast<float>(config.budgets_ms.stage_ms[i]);
+    }
+    tc.stage_budget_ms[kFrameStageCount] = static_cast<float>(config.budgets_ms.explore_ms);
     auto created = dds::TelemetryPublisher::create(tc, {}, nullptr, nullptr);
     if (!created) {
       std::fprintf(stderr, "adit run: telemetry: %s\n", created.error().message.c_str());
@@ -454,7 +478,7 @@ int run_main(int argc, char** argv) {
   if (!o.no_dds) std::fprintf(stderr, "adit run: built without DDS; running without telemetry\n");
 #endif
 
-  auto executor = Executor::create(config, *source, sinks.empty() ? nullptr : &sinks);
+  auto executor = Executor::create(config, *source, driver.get(), sinks.empty() ? nullptr : &sinks);
   if (!executor) {
     std::fprintf(stderr, "adit run: %s\n", executor.error().message.c_str());
     return 2;
@@ -476,6 +500,10 @@ int run_main(int argc, char** argv) {
                  config.voxels_per_edge(),
                  target_frames > 0 ? (std::to_string(target_frames) + " frames").c_str() : "until done",
                  config.period_ms, transport.c_str());
+  }
+  if (Status started = sim_source.start(); !started) {
+    std::fprintf(stderr, "adit run: %s\n", started.error().message.c_str());
+    return 2;
   }
   if (Status started = (*executor)->start(target_frames); !started) {
     std::fprintf(stderr, "adit run: %s\n", started.error().message.c_str());
@@ -502,7 +530,7 @@ int run_main(int argc, char** argv) {
       if ((*executor)->running()) process_end = std::move(snapshot);
     }
     // Without --frames/--duration the closed loop ends when the exploration is done.
-    if (loop_source && target_frames == 0 && !stopped_when_done && loop_source->finished()) {
+    if (driver && target_frames == 0 && !stopped_when_done && sim_source.finished()) {
       stopped_when_done = true;
       (*executor)->request_stop();
     }
@@ -514,6 +542,7 @@ int run_main(int argc, char** argv) {
     }
   }
   (*executor)->join();
+  sim_source.stop();
   g_executor.store(nullptr);
   if (!o.quiet) {
     print_progress((*executor)->counters(), target_frames,
@@ -527,13 +556,13 @@ int run_main(int argc, char** argv) {
                       ",\"stop_signal\":" + std::to_string(g_stop_signal.load()) +
                       ",\"expected_bad\":" + std::to_string(o.corruption.expected_bad(summary.frames));
   if (driver) {
-    ClosedLoopResult result = driver->result();
+    ClosedLoopResult result = driver->result((*executor)->map());
     result.world = o.world;
     result.seed = o.seed;
     extra += "," + result.to_json_fields();
     print_closed_loop(result);
     if (!o.picture_path.empty()) {
-      if (Status drawn = driver->write_picture(o.picture_path); !drawn) {
+      if (Status drawn = driver->write_picture(o.picture_path, (*executor)->map()); !drawn) {
         std::fprintf(stderr, "adit run: %s\n", drawn.error().message.c_str());
         return 2;
       }
@@ -550,6 +579,7 @@ int run_main(int argc, char** argv) {
              ",\"stats_written\":" + std::to_string(ts.stats_written) +
              ",\"misses_written\":" + std::to_string(ts.misses_written) +
              ",\"plans_written\":" + std::to_string(ts.plans_written) +
+             ",\"stage_stats_written\":" + std::to_string(ts.stage_stats_written) +
              ",\"roudi_sigterms_ignored\":" + std::to_string(g_ignored_roudi_signals.load()) + "}";
   } else {
     extra += ",\"transport\":\"none\"";

@@ -1,15 +1,25 @@
 #include "tools/adit/pipeline_config_file.h"
 
+#include <array>
+
 namespace adit::cli {
 namespace {
 
-rt::ThreadConfig* thread_at(PipelineConfig& config, int i) {
-  rt::ThreadConfig* threads[6] = {&config.threads.release, &config.threads.threshold,
-                                  &config.threads.esdt,    &config.threads.endpoint,
-                                  &config.threads.astar,   &config.threads.telemetry};
-  return threads[i];
+// Every thread with a [threads.NAME] table: the release, each frame stage (named as the
+// stage table says), the explorer and telemetry. Index i is PolicyNames::names[i].
+struct ThreadKey {
+  const char* key;
+  rt::ThreadConfig* thread;
+};
+std::array<ThreadKey, kThreadKeyCount> thread_keys(PipelineConfig& c) {
+  std::array<ThreadKey, kThreadKeyCount> t{};
+  std::size_t i = 0;
+  t[i++] = {"release", &c.threads.release};
+  for (std::size_t k = 0; k < kFrameStageCount; ++k) t[i++] = {kFrameStages[k].name, &c.threads.stages[k]};
+  t[i++] = {kExploreStage.name, &c.threads.explore};
+  t[i++] = {"telemetry", &c.threads.telemetry};
+  return t;
 }
-const char* const kThreadKeys[6] = {"release", "threshold", "esdt", "endpoint", "astar", "telemetry"};
 
 }  // namespace
 
@@ -24,22 +34,34 @@ void bind_pipeline_config(ConfigBinder& b, PipelineConfig& c, PolicyNames& polic
   b.add("pipeline.telemetry_queue_capacity", &c.telemetry_queue_capacity, uint32_t{16}, uint32_t{1} << 20);
   b.add("pipeline.plan_queue_capacity", &c.plan_queue_capacity, uint32_t{1}, uint32_t{4096});
 
-  b.add("budgets.threshold_ms", &c.budgets_ms.threshold_ms, 0.0, 10000.0);
-  b.add("budgets.esdt_ms", &c.budgets_ms.esdt_ms, 0.0, 10000.0);
-  b.add("budgets.endpoint_ms", &c.budgets_ms.endpoint_ms, 0.0, 10000.0);
-  b.add("budgets.astar_ms", &c.budgets_ms.astar_ms, 0.0, 10000.0);
+  for (std::size_t i = 0; i < kFrameStageCount; ++i) {
+    b.add(std::string("budgets.") + kFrameStages[i].budget_key, &c.budgets_ms.stage_ms[i], 0.0, 10000.0);
+  }
+  b.add(std::string("budgets.") + kExploreStage.budget_key, &c.budgets_ms.explore_ms, 0.0, 10000.0);
 
-  for (int i = 0; i < 6; ++i) {
-    rt::ThreadConfig* t = thread_at(c, i);
-    const std::string prefix = std::string("threads.") + kThreadKeys[i] + ".";
+  const std::array<ThreadKey, kThreadKeyCount> threads = thread_keys(c);
+  for (std::size_t i = 0; i < threads.size(); ++i) {
+    rt::ThreadConfig* t = threads[i].thread;
+    const std::string prefix = std::string("threads.") + threads[i].key + ".";
     b.add(prefix + "cpu", &t->cpu, -1, 1023);
     policies.names[i] = rt::to_string(t->policy);
     b.add_string(prefix + "policy", &policies.names[i], {"FIFO", "OTHER"});
     b.add(prefix + "priority", &t->priority, 0, 99);
   }
   // The ESDT helper thread takes the policy and priority of threads.esdt.
+
   b.add_bool("threads.esdt_helper.enabled", &c.threads.esdt_helper_enabled);
   b.add("threads.esdt_helper.cpu", &c.threads.esdt_helper_cpu, -1, 1023);
+
+  b.add("map.resolution_m", &c.map.resolution_m, 0.005, 10.0);
+  b.add("map.pool_blocks", &c.map.pool_blocks, uint32_t{1}, uint32_t{1} << 20);
+  b.add("map.max_range_m", &c.map.max_range_m, 0.1, 1000.0);
+  b.add("map.no_return_free_m", &c.map.no_return_free_m, 0.0, 1000.0);
+  b.add("map.band_floor_m", &c.map.band_floor_m, -1000.0, 1000.0);
+  b.add("map.band_ceiling_m", &c.map.band_ceiling_m, -1000.0, 1000.0);
+
+  b.add_bool("explore.enabled", &c.explore_enabled);
+  b.add("explore.frontier_area_m", &c.explorer.frontier_area_m, 0.0, 10000.0);
 
   b.add("threshold.occupied_above", &c.threshold.occupied_above, 0, 100);
   b.add_bool("threshold.unknown_is_occupied", &c.threshold.unknown_is_occupied);
@@ -58,8 +80,9 @@ void bind_pipeline_config(ConfigBinder& b, PipelineConfig& c, PolicyNames& polic
 }
 
 void apply_policies(const PolicyNames& policies, PipelineConfig& config) {
-  for (int i = 0; i < 6; ++i) {
-    thread_at(config, i)->policy =
+  const std::array<ThreadKey, kThreadKeyCount> threads = thread_keys(config);
+  for (std::size_t i = 0; i < threads.size(); ++i) {
+    threads[i].thread->policy =
         policies.names[i] == "FIFO" ? rt::SchedPolicy::kFifo : rt::SchedPolicy::kOther;
   }
 }

@@ -14,8 +14,10 @@ namespace adit::cli {
 // Thread policies are strings "FIFO" / "OTHER", bound through `policies` (6 entries, in
 // the order release, threshold, esdt, endpoint, astar, telemetry), applied by
 // apply_policies() after a load.
+// Threads with a [threads.NAME] table: release, the frame stages, explore, telemetry.
+inline constexpr std::size_t kThreadKeyCount = kFrameStageCount + 3;
 struct PolicyNames {
-  std::string names[6];
+  std::string names[kThreadKeyCount];
 };
 void bind_pipeline_config(ConfigBinder& binder, PipelineConfig& config, PolicyNames& policies);
 void apply_policies(const PolicyNames& policies, PipelineConfig& config);

@@ -12,9 +12,6 @@
 namespace adit::cli {
 namespace {
 
-constexpr const char* kTraceHeader =
-    "frame,release_ns,jitter_ns,threshold_ns,esdt_ns,endpoint_ns,astar_ns,latency_ns,outcome";
-
 bool parse_i64(const std::string& s, int64_t& out) {
   if (s.empty()) return false;
   char* end = nullptr;
@@ -34,7 +31,15 @@ bool summary_value(const std::string& line, const char* key, double& out) {
 
 }  // namespace
 
+std::string trace_header() {
+  std::string h = "frame,release_ns,jitter_ns";
+  for (const StageInfo& s : kFrameStages) h += std::string(",") + s.name + "_ns";
+  return h + ",latency_ns,outcome";
+}
+
 Expected<std::vector<TraceRow>> parse_trace(const std::string& text, const std::string& name) {
+  const std::string header = trace_header();
+  constexpr std::size_t kIntegers = 3 + kFrameStageCount + 1;  // then the outcome
   std::vector<TraceRow> rows;
   std::istringstream in(text);
   std::string line;
@@ -43,8 +48,8 @@ Expected<std::vector<TraceRow>> parse_trace(const std::string& text, const std::
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line_no == 1) {
-      if (line != kTraceHeader) {
-        return make_error(name + ":1: expected the header '" + std::string(kTraceHeader) + "', got '" + line + "'");
+      if (line != header) {
+        return make_error(name + ":1: expected the header '" + header + "', got '" + line + "'");
       }
       continue;
     }
@@ -58,21 +63,23 @@ Expected<std::vector<TraceRow>> parse_trace(const std::string& text, const std::
       start = comma + 1;
     }
     const std::string where = name + ":" + std::to_string(line_no) + ": ";
-    if (f.size() != 9) return make_error(where + "expected 9 fields, got " + std::to_string(f.size()));
+    if (f.size() != kIntegers + 1) {
+      return make_error(where + "expected " + std::to_string(kIntegers + 1) + " fields, got " + std::to_string(f.size()));
+    }
     TraceRow r;
-    int64_t v[8] = {};
-    for (int i = 0; i < 8; ++i) {
-      if (!parse_i64(f[static_cast<std::size_t>(i)], v[i])) {
-        return make_error(where + "field " + std::to_string(i + 1) + " '" + f[static_cast<std::size_t>(i)] + "' is not an integer");
+    int64_t v[kIntegers] = {};
+    for (std::size_t i = 0; i < kIntegers; ++i) {
+      if (!parse_i64(f[i], v[i])) {
+        return make_error(where + "field " + std::to_string(i + 1) + " '" + f[i] + "' is not an integer");
       }
     }
     if (v[0] < 0) return make_error(where + "negative frame number");
     r.frame = static_cast<uint64_t>(v[0]);
     r.release_ns = v[1];
     r.jitter_ns = v[2];
-    for (int i = 0; i < 4; ++i) r.stage_ns[i] = v[3 + i];
-    r.latency_ns = v[7];
-    const std::string& o = f[8];
+    for (std::size_t i = 0; i < kFrameStageCount; ++i) r.stage_ns[i] = v[3 + i];
+    r.latency_ns = v[kIntegers - 1];
+    const std::string& o = f[kIntegers];
     if (o == "completed") r.outcome = FrameOutcome::kCompleted;
     else if (o == "miss") r.outcome = FrameOutcome::kMiss;
     else if (o == "drop") r.outcome = FrameOutcome::kDrop;

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "memory/stage_table.h"
+
 #include "memory/expected.h"
 
 namespace adit::cli {
@@ -15,13 +17,15 @@ enum class FrameOutcome : uint8_t { kCompleted, kMiss, kDrop, kBad };
 struct TraceRow {
   uint64_t frame = 0;
   int64_t release_ns = 0, jitter_ns = 0;
-  int64_t stage_ns[4] = {};  // threshold, esdt, endpoint, astar
+  int64_t stage_ns[kFrameStageCount] = {};  // by pipeline position (memory/stage_table.h)
   int64_t latency_ns = 0;
   FrameOutcome outcome = FrameOutcome::kCompleted;
 };
 
-// The trace file: header "frame,release_ns,jitter_ns,threshold_ns,esdt_ns,endpoint_ns,
-// astar_ns,latency_ns,outcome", then one line per frame. Errors name the file and line.
+// The trace file: header trace_header() ("frame,release_ns,jitter_ns", then NAME_ns for
+// each frame stage in pipeline order, then "latency_ns,outcome"), then one line per frame.
+// Errors name the file and line.
+std::string trace_header();
 Expected<std::vector<TraceRow>> read_trace(const std::string& path);
 Expected<std::vector<TraceRow>> parse_trace(const std::string& text, const std::string& name);
 

@@ -15,18 +15,18 @@ uint64_t FrameCorruption::expected_bad(uint64_t frames) const noexcept {
   return n;
 }
 
-bool SimFrameSource::fill(FrameSlot& slot, int64_t /*release_ns*/, uint64_t frame) noexcept {
-  if (!slot.set_shape(source_.frame_shape())) return false;
+bool ScriptedVehicle::sense(double t_s, LaserScan& scan, Pose& pose) noexcept {
   const double duration = source_.duration_s();
-  double t = static_cast<double>(frame) * period_s_;
-  if (duration > 0.0) t = std::fmod(t, duration);
-  return source_.next(t, slot.occupancy.view(), slot.frame, slot.scan, slot.pose);
+  const double t = duration > 0.0 ? std::fmod(t_s, duration) : t_s;
+  return source_.sample(t, scan, pose);
 }
 
-bool CorruptingSource::fill(FrameSlot& slot, int64_t release_ns, uint64_t frame) noexcept {
-  if (!inner_.fill(slot, release_ns, frame)) return false;
-  if (hits(corruption_.bad_scan_every, frame)) slot.scan.count = 7;    // fewer beams than samples
-  if (hits(corruption_.bad_map_every, frame)) slot.occupancy[0] = 150;  // not 0-100 nor 255
+bool CorruptingSource::take_latest(int64_t release_ns, int64_t& stamp_ns, Pose& pose,
+                                   LaserScan& scan) noexcept {
+  if (!inner_.take_latest(release_ns, stamp_ns, pose, scan)) return false;
+  const uint64_t frame = taken_++;
+  if (hits(corruption_.bad_scan_every, frame)) scan.count = 7;  // fewer beams than samples
+  if (hits(corruption_.bad_map_every, frame)) pose.position_m.x() = std::nan("");
   return true;
 }
 

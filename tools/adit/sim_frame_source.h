@@ -1,14 +1,11 @@
 #pragma once
-// Frame sources of `adit run` besides the closed loop:
-//   SimFrameSource: the simulator's ScriptedSource (tools/sim): frame n is the world at
-//     t = n * period, the route replayed from its start when it ends.
-//   CorruptingSource: wraps any source and corrupts frames on a schedule, for tests, soak
-//     runs and profiling: every `bad_scan_every`-th frame gets a scan with too few beams
-//     (the end-point stage rejects it), every `bad_map_every`-th frame an occupancy value of
-//     150 (the threshold stage rejects it). The executor counts both as bad frames.
+// Frame sources of `adit run` besides the closed loop: the scripted centreline flight
+// (ScriptedVehicle, run by SimThreadSource) and CorruptingSource, for tests, soak runs and
+// profiling.
 #include <cstdint>
 
 #include "runtime/frame_source.h"
+#include "tools/adit/sim_vehicle.h"
 #include "tools/sim/scripted_source.h"
 
 namespace adit::cli {
@@ -22,25 +19,32 @@ struct FrameCorruption {
   uint64_t expected_bad(uint64_t frames) const noexcept;
 };
 
-class SimFrameSource final : public FrameSource {
+// The scripted centreline flight as a SimVehicle (driven by SimThreadSource): the pose and
+// scan at t, the route replayed from its start when it ends. It never finishes.
+class ScriptedVehicle final : public SimVehicle {
  public:
-  SimFrameSource(sim::ScriptedSource& source, double period_s) : source_(source), period_s_(period_s) {}
-  bool fill(FrameSlot& slot, int64_t release_ns, uint64_t frame) noexcept override;
+  explicit ScriptedVehicle(sim::ScriptedSource& source) : source_(source) {}
+  void advance_to(double /*t_s*/) noexcept override {}
+  bool sense(double t_s, LaserScan& scan, Pose& pose) noexcept override;
+  bool finished() const noexcept override { return false; }
 
  private:
   sim::ScriptedSource& source_;
-  double period_s_;
 };
 
+// Wraps any source and corrupts samples on a schedule (counted over the frames the
+// pipeline takes): every bad_scan_every-th gets a scan with too few beams (the end-point
+// stage rejects it), every bad_map_every-th a non-finite pose (the mapping stage refuses to
+// integrate it). The executor counts both as bad frames.
 class CorruptingSource final : public FrameSource {
  public:
   CorruptingSource(FrameSource& inner, FrameCorruption corruption) : inner_(inner), corruption_(corruption) {}
-  bool fill(FrameSlot& slot, int64_t release_ns, uint64_t frame) noexcept override;
-  void on_plan(const FrameSlot& slot) noexcept override { inner_.on_plan(slot); }
+  bool take_latest(int64_t release_ns, int64_t& stamp_ns, Pose& pose, LaserScan& scan) noexcept override;
 
  private:
   FrameSource& inner_;
   FrameCorruption corruption_;
+  uint64_t taken_ = 0;
 };
 
 }  // namespace adit::cli

@@ -1,5 +1,7 @@
 #include "tools/adit/trace_sink.h"
 
+#include "tools/adit/run_records.h"
+
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -11,7 +13,7 @@ Expected<std::unique_ptr<TraceSink>> TraceSink::create(const std::string& path, 
   if (file == nullptr) {
     return make_error("--trace '" + path + "': " + std::strerror(errno));
   }
-  std::fputs("frame,release_ns,jitter_ns,threshold_ns,esdt_ns,endpoint_ns,astar_ns,latency_ns,outcome\n", file);
+  std::fprintf(file, "%s\n", trace_header().c_str());
   return std::unique_ptr<TraceSink>(new TraceSink(file, std::llround(deadline_ms * 1e6)));
 }
 
@@ -27,11 +29,10 @@ void TraceSink::on_event(const TelemetryEvent& e) {
     case TelemetryKind::kFrameBad: outcome = "bad"; break;
     default: return;  // misses are also reported as kFrameDone; overruns are not frames
   }
-  std::fprintf(file_, "%llu,%lld,%lld,%lld,%lld,%lld,%lld,%lld,%s\n",
-               static_cast<unsigned long long>(e.frame), static_cast<long long>(e.release_ns),
-               static_cast<long long>(e.jitter_ns), static_cast<long long>(e.stage_ns[0]),
-               static_cast<long long>(e.stage_ns[1]), static_cast<long long>(e.stage_ns[2]),
-               static_cast<long long>(e.stage_ns[3]), static_cast<long long>(e.latency_ns), outcome);
+  std::fprintf(file_, "%llu,%lld,%lld", static_cast<unsigned long long>(e.frame),
+               static_cast<long long>(e.release_ns), static_cast<long long>(e.jitter_ns));
+  for (int64_t ns : e.stage_ns) std::fprintf(file_, ",%lld", static_cast<long long>(ns));
+  std::fprintf(file_, ",%lld,%s\n", static_cast<long long>(e.latency_ns), outcome);
   ++lines_;
 }
 

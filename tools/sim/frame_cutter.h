@@ -14,7 +14,7 @@
 #include "memory/expected.h"
 #include "memory/grid.h"
 #include "memory/voxel_frame.h"
-#include "tools/sim/column_fill.h"
+#include "stages/column_fill.h"
 #include "tools/sim/world.h"
 
 namespace adit::sim {

@@ -29,27 +29,31 @@ struct Canvas {
 
 }  // namespace
 
-Status write_map_picture(const std::string& path, const OccupancyMapper& map,
+Status write_map_picture(const std::string& path, const OccupancyMap& map,
                          const PictureMarks& marks, const PictureConfig& config) {
   if (!(config.margin_m >= 0.0) || config.max_side_px < 16)
     return make_error("map picture: margin_m must be >= 0 and max_side_px >= 16");
   const OccupancyMapConfig& mc = map.config();
-  // Bounding box of the known cells.
-  int32_t x0 = mc.nx, y0 = mc.ny, x1 = -1, y1 = -1;
-  for (int32_t y = 0; y < mc.ny; ++y)
-    for (int32_t x = 0; x < mc.nx; ++x)
+  // Bounding box of the known cells, within the blocks the map has taken.
+  int32_t bx0 = 0, by0 = 0, bx1 = -1, by1 = -1;
+  if (!map.known_bounds(bx0, by0, bx1, by1)) {
+    return make_error("map picture: " + path + ": the map has no known cell");
+  }
+  int32_t x0 = bx1 + 1, y0 = by1 + 1, x1 = bx0 - 1, y1 = by0 - 1;
+  for (int32_t y = by0; y <= by1; ++y)
+    for (int32_t x = bx0; x <= bx1; ++x)
       if (map.value(x, y) != kMapUnknown) {
         x0 = std::min(x0, x);
         x1 = std::max(x1, x);
         y0 = std::min(y0, y);
         y1 = std::max(y1, y);
       }
-  if (x1 < 0) return make_error("map picture: " + path + ": the map has no known cell");
+  if (x1 < x0) return make_error("map picture: " + path + ": the map has no known cell");
   const auto margin = static_cast<int32_t>(std::ceil(config.margin_m / mc.resolution_m));
-  x0 = std::max(0, x0 - margin);
-  y0 = std::max(0, y0 - margin);
-  x1 = std::min(mc.nx - 1, x1 + margin);
-  y1 = std::min(mc.ny - 1, y1 + margin);
+  x0 -= margin;
+  y0 -= margin;
+  x1 += margin;
+  y1 += margin;
   const int32_t side = std::max(x1 - x0 + 1, y1 - y0 + 1);
   const int32_t k = (side + config.max_side_px - 1) / config.max_side_px;  // cells per pixel
   Canvas c;

@@ -11,7 +11,7 @@
 #include <Eigen/Core>
 
 #include "memory/expected.h"
-#include "tools/sim/occupancy_mapper.h"
+#include "stages/occupancy_map.h"
 
 namespace adit::sim {
 
@@ -29,7 +29,7 @@ struct PictureConfig {
 };
 
 // Errors: empty map (nothing known), bad config, or the PNG write's own error (names the file).
-Status write_map_picture(const std::string& path, const OccupancyMapper& map,
+Status write_map_picture(const std::string& path, const OccupancyMap& map,
                          const PictureMarks& marks, const PictureConfig& config = {});
 
 }  // namespace adit::sim

@@ -34,4 +34,12 @@ bool ScriptedSource::next(double t_s, GridView<uint8_t> occupancy, VoxelFrame& f
   return true;
 }
 
+bool ScriptedSource::sample(double t_s, LaserScan& scan, Pose& pose) noexcept {
+  if (!std::isfinite(t_s) || t_s > route_.duration_s()) return false;
+  const Pose p = route_.sample(t_s);
+  scanner_.scan(mine_.world, p, scan);
+  pose = p;
+  return true;
+}
+
 }  // namespace adit::sim

@@ -40,6 +40,9 @@ class ScriptedSource {
   bool next(double t_s, GridView<uint8_t> occupancy, VoxelFrame& frame, LaserScan& scan,
             Pose& pose) noexcept;
 
+  // The vehicle's pose and its scan at t_s only (no frame): what a real vehicle gives the
+  // pipeline, whose mapping stage builds the frames. False past the route's end.
+  bool sample(double t_s, LaserScan& scan, Pose& pose) noexcept;
   GridShape frame_shape() const noexcept { return cutter_.shape(); }
   double duration_s() const noexcept { return route_.duration_s(); }
   const MineWorld& mine() const noexcept { return mine_; }

@@ -65,4 +65,14 @@ std::size_t World::free_cells() const noexcept {
   return static_cast<std::size_t>(std::count(cells_.begin(), cells_.end(), kCellFree));
 }
 
+Band World::flyable_band() const noexcept {
+  Band band{-1e9F, 1e9F};
+  for (std::size_t b = 1; b < palette_.size(); ++b) {
+    band.floor_m = std::max(band.floor_m, palette_[b].floor_m);
+    band.ceiling_m = std::min(band.ceiling_m, palette_[b].ceiling_m);
+  }
+  if (palette_.size() < 2) band = Band{0.0F, 0.0F};
+  return band;
+}
+
 }  // namespace adit::sim

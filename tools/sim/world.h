@@ -72,6 +72,10 @@ class World {
   }
   const uint8_t* band_indices() const noexcept { return band_index_.data(); }
   const std::vector<Band>& palette() const noexcept { return palette_; }
+  // The band free everywhere a vehicle can be: from the highest floor to the lowest
+  // ceiling over the palette's free bands (entry 0 is rock). Its floor is not below its
+  // ceiling when no such band exists (or the world is all rock).
+  Band flyable_band() const noexcept;
   Eigen::Vector2d origin_m() const noexcept { return origin_m_; }
   double resolution_m() const noexcept { return resolution_m_; }
   int32_t nx() const noexcept { return nx_; }

@@ -3,6 +3,5 @@
 # never into a program whose own code includes platform/rt/alloc_hooks.inc.
 add_library(adit_alloc_counter OBJECT hooks.cpp)
 add_library(adit::alloc_counter ALIAS adit_alloc_counter)
-target_include_directories(adit_alloc_counter PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(adit_alloc_counter PUBLIC adit::platform_rt)
 adit_set_warnings(adit_alloc_counter)

@@ -1,6 +1,8 @@
-// Occupancy mapping from scans against an independent ray march on small worlds: cells
-// seen free become < 50, walls hit become > 50, unseen stay 255; Cartographer's update
-// and clamp values; the local frame cut from the map; bad input.
+// The vehicle's sparse occupancy map (stages/occupancy_map.h) and the mapping stage,
+// against an independent ray march on small worlds: cells seen free become < 50, walls hit
+// become > 50, unseen stay 255; Cartographer's update and clamp values; the local frame cut
+// from the map; blocks taken on demand on any side of the origin; an exhausted pool counted
+// and the frame refused, never a silent loss; bad input.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,12 +10,17 @@
 #include <set>
 
 #include "memory/grid.h"
-#include "tools/sim/occupancy_mapper.h"
+#include "stages/mapping.h"
+#include "stages/occupancy_map.h"
 #include "tools/sim/scanner.h"
 #include "tools/sim/world.h"
 
-namespace adit::sim {
+namespace adit {
 namespace {
+
+using sim::Scanner;
+using sim::ScannerConfig;
+using sim::World;
 
 World room_world(uint32_t seed) {
   // 6 m x 6 m room (0.05 m cells) with random pillars; the map covers the same area.
@@ -33,9 +40,8 @@ World room_world(uint32_t seed) {
 OccupancyMapConfig map_config() {
   OccupancyMapConfig c;
   c.origin_m = {0.0, 0.0};
-  c.nx = 120;
-  c.ny = 120;
   c.resolution_m = 0.05;
+  c.pool_blocks = 64;
   return c;
 }
 
@@ -47,7 +53,7 @@ TEST(SimMapper, MatchesRayMarchOnRandomWorlds) {
     OccupancyMapConfig mc = map_config();
     mc.max_range_m = 4.0;  // the scanner's range: a no-return clears that far
     mc.no_return_free_m = 4.0;
-    auto mapper = OccupancyMapper::create(mc);
+    auto mapper = OccupancyMap::create(mc);
     ASSERT_TRUE(mapper);
     ScannerConfig sc;
     sc.beams = 360;
@@ -121,7 +127,7 @@ TEST(SimMapper, UsesCartographerProbabilitiesAndClamps) {
   auto w = World::create({0.0, 0.0}, 60, 60, 0.05);
   for (int32_t y = 20; y < 40; ++y)
     for (int32_t x = 2; x < 50; ++x) w->set_free(x, y, 0.0F, 2.0F);
-  auto mapper = OccupancyMapper::create(map_config());
+  auto mapper = OccupancyMap::create(map_config());
   ScannerConfig sc;
   sc.beams = 1;
   sc.fov_deg = 1.0;
@@ -159,7 +165,7 @@ TEST(SimMapper, UsesCartographerProbabilitiesAndClamps) {
 TEST(SimMapper, OneUpdatePerCellPerScanHitsFirst) {
   // Two beams: one hits the cell at (1.0, 0.5); the other passes through it further on.
   // The hit wins for this scan.
-  auto mapper = OccupancyMapper::create(map_config());
+  auto mapper = OccupancyMap::create(map_config());
   LaserScan scan;
   scan.count = 2;
   scan.angle_min_rad = 0.0;
@@ -178,7 +184,7 @@ TEST(SimMapper, ExportAndFrameCutExtrudeTheMap) {
   OccupancyMapConfig c = map_config();
   c.band_floor_m = 0.3;
   c.band_ceiling_m = 1.5;
-  auto mapper = OccupancyMapper::create(c);
+  auto mapper = OccupancyMap::create(c);
   ASSERT_TRUE(mapper);
   auto scanner = Scanner::create({});
   Pose p;
@@ -187,11 +193,11 @@ TEST(SimMapper, ExportAndFrameCutExtrudeTheMap) {
   LaserScan scan;
   scanner->scan(w, p, scan);
   mapper->integrate(scan, p);
-  Grid<uint8_t> map(mapper->map_shape());
-  ASSERT_TRUE(mapper->export_grid(map.view()));
+  Grid<uint8_t> map(GridShape{120, 120, 1});
+  ASSERT_TRUE(mapper->export_grid(-10, -10, map.view()));
   for (int32_t y = 0; y < 120; ++y)
-    for (int32_t x = 0; x < 120; ++x) ASSERT_EQ(map.at({x, y, 0}), mapper->value(x, y));
-  EXPECT_FALSE(mapper->export_grid(Grid<uint8_t>(GridShape{10, 10, 1}).view()));
+    for (int32_t x = 0; x < 120; ++x) ASSERT_EQ(map.at({x, y, 0}), mapper->value(x - 10, y - 10));
+  EXPECT_FALSE(mapper->export_grid(0, 0, Grid<uint8_t>(GridShape{10, 10, 2}).view()));
 
   Grid<uint8_t> frame_grid(mapper->frame_shape());
   ASSERT_EQ(mapper->frame_shape(), (GridShape{50, 50, 50}));
@@ -237,7 +243,7 @@ TEST(SimMapper, FrameCutKeepsOneCellWallsOfEitherParity) {
     OccupancyMapConfig c = map_config();
     c.band_floor_m = 0.0;
     c.band_ceiling_m = 5.0;
-    auto mapper = OccupancyMapper::create(c);
+    auto mapper = OccupancyMap::create(c);
     ASSERT_TRUE(mapper);
     // One beam per row straight along +x from x = 1 m: free up to the wall, hit on it.
     LaserScan scan = one_beam_scan(0.0F);
@@ -258,7 +264,7 @@ TEST(SimMapper, FrameCutKeepsOneCellWallsOfEitherParity) {
 }
 
 TEST(SimMapper, ValueIsTheRoundedPercentOfTheProbability) {
-  auto mapper = OccupancyMapper::create(map_config());
+  auto mapper = OccupancyMap::create(map_config());
   ASSERT_TRUE(mapper);
   const LaserScan scan = one_beam_scan(2.0F);
   Pose p;
@@ -278,22 +284,97 @@ TEST(SimMapper, ValueIsTheRoundedPercentOfTheProbability) {
 TEST(SimMapper, CreateRejectsBadConfig) {
   OccupancyMapConfig c = map_config();
   c.hit_probability = 0.4;
-  auto r = OccupancyMapper::create(c);
+  auto r = OccupancyMap::create(c);
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("hit_probability"), std::string::npos);
   c = map_config();
-  c.nx = 0;
-  EXPECT_FALSE(OccupancyMapper::create(c));
+  c.pool_blocks = 0;
+  EXPECT_FALSE(OccupancyMap::create(c));
   c = map_config();
   c.frame_resolution_m = 0.3;
-  EXPECT_FALSE(OccupancyMapper::create(c));
+  EXPECT_FALSE(OccupancyMap::create(c));
   c = map_config();
   c.band_ceiling_m = c.band_floor_m;
-  EXPECT_FALSE(OccupancyMapper::create(c));
+  EXPECT_FALSE(OccupancyMap::create(c));
   c = map_config();
   c.no_return_free_m = 30.0;
-  EXPECT_FALSE(OccupancyMapper::create(c));
+  EXPECT_FALSE(OccupancyMap::create(c));
+}
+
+// A scan of `beams` returns at `range_m` all round, from `at`.
+LaserScan ring_scan(uint32_t beams, float range_m) {
+  LaserScan scan;
+  scan.count = beams;
+  scan.angle_min_rad = -3.14159265358979;
+  scan.angle_increment_rad = 2.0 * 3.14159265358979 / beams;
+  for (uint32_t b = 0; b < beams; ++b) scan.ranges_m[b] = range_m;
+  return scan;
+}
+
+TEST(OccupancyMap, TakesBlocksOnDemandOnEverySideOfTheOrigin) {
+  OccupancyMapConfig c = map_config();
+  c.pool_blocks = 256;
+  auto map = OccupancyMap::create(c);
+  ASSERT_TRUE(map);
+  EXPECT_EQ(map->blocks_used(), 0U);
+  EXPECT_EQ(map->value(0, 0), kMapUnknown);
+  int32_t lo_x = 0, lo_y = 0, hi_x = 0, hi_y = 0;
+  EXPECT_FALSE(map->known_bounds(lo_x, lo_y, hi_x, hi_y));
+  Pose p;
+  p.position_m = {-40.0, 25.0, 1.0};  // far from the lattice origin, negative x
+  const LaserScan scan = ring_scan(720, 3.0F);
+  const IntegrateResult r = map->integrate(scan, p);
+  EXPECT_EQ(r.cells_dropped, 0U);
+  EXPECT_GT(map->blocks_used(), 0U);
+  // The disc of 3 m is 120 cells across: at most 5 x 5 blocks of 32 cells.
+  EXPECT_LE(map->blocks_used(), 25U);
+  EXPECT_LT(map->value_at(-40.0, 25.0), 50);         // seen free
+  EXPECT_GT(map->value_at(-40.0 + 3.02, 25.0), 50);  // the wall hit
+  EXPECT_EQ(map->value_at(0.0, 0.0), kMapUnknown);   // never seen
+  ASSERT_TRUE(map->known_bounds(lo_x, lo_y, hi_x, hi_y));
+  EXPECT_LE(lo_x, map->cell_x(-43.0));
+  EXPECT_GE(hi_x, map->cell_x(-37.0));
+  EXPECT_EQ(map->blocks_refused(), 0U);
+}
+
+TEST(OccupancyMap, AnExhaustedPoolIsCountedAndTheFrameRefusedNeverAllocated) {
+  OccupancyMapConfig c = map_config();
+  c.pool_blocks = 4;  // far too few for a 10 m disc
+  auto stage = MappingStage::create(c);
+  ASSERT_TRUE(stage);
+  Pose p;
+  p.position_m = {0.0, 0.0, 0.5};
+  const LaserScan scan = ring_scan(720, 10.0F);
+  Grid<uint8_t> grid(stage->frame_shape());
+  VoxelFrame frame;
+  const MappingResult r = stage->step(scan, p, grid.view(), frame);
+  EXPECT_EQ(r.status, MappingStatus::kMapFull);
+  EXPECT_GT(r.integrated.cells_dropped, 0U);
+  EXPECT_LE(r.integrated.nearest_dropped_m, 2.0);
+  EXPECT_EQ(stage->map().blocks_used(), 4U);
+  EXPECT_GT(stage->map().blocks_refused(), 0U);
+  EXPECT_EQ(stage->cells_dropped(), r.integrated.cells_dropped);
+  // Cells already held keep being updated: the map is not corrupted, only incomplete.
+  EXPECT_NE(stage->map().value_at(0.01, 0.01), kMapUnknown);
+}
+
+TEST(OccupancyMap, TheMappingStageRefusesBadInputAndWrongShapes) {
+  auto stage = MappingStage::create(map_config());
+  ASSERT_TRUE(stage);
+  Grid<uint8_t> grid(stage->frame_shape());
+  VoxelFrame frame;
+  Pose p;
+  p.position_m = {std::nan(""), 0.0, 0.5};
+  EXPECT_EQ(stage->step(ring_scan(10, 1.0F), p, grid.view(), frame).status, MappingStatus::kBadInput);
+  p.position_m = {1e12, 0.0, 0.5};
+  EXPECT_EQ(stage->step(ring_scan(10, 1.0F), p, grid.view(), frame).status, MappingStatus::kBadInput);
+  p.position_m = {0.0, 0.0, 0.5};
+  Grid<uint8_t> wrong(GridShape{4, 4, 4});
+  EXPECT_EQ(stage->step(ring_scan(10, 1.0F), p, wrong.view(), frame).status, MappingStatus::kShapeMismatch);
+  EXPECT_EQ(stage->map().blocks_used(), 0U);
+  EXPECT_EQ(stage->step(ring_scan(10, 1.0F), p, grid.view(), frame).status, MappingStatus::kOk);
+  EXPECT_STREQ(mapping_status_name(MappingStatus::kMapFull), "map_full");
 }
 
 }  // namespace
-}  // namespace adit::sim
+}  // namespace adit

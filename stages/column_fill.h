@@ -1,5 +1,5 @@
 #pragma once
-// Internal to adit::sim: fills a cubic n^3 frame (x fastest, then y, then z, as GridShape)
+// Internal to adit (the frame cuts of stages/occupancy_map and tools/sim): fills a cubic n^3 frame (x fastest, then y, then z, as GridShape)
 // from per-column free bands. Column c = y * n + x holds inside[c] for layers
 // lo[c] <= k < hi[c] and `outside` elsewhere. Layer k equals layer k - 1 except in the
 // columns whose band starts or ends at k, so each layer is a memcpy of the one below plus
@@ -10,7 +10,7 @@
 #include <cstring>
 #include <vector>
 
-namespace adit::sim::detail {
+namespace adit::detail {
 
 class ColumnFiller {
  public:
@@ -73,4 +73,4 @@ class ColumnFiller {
   std::vector<uint32_t> lo_cols_, hi_cols_;
 };
 
-}  // namespace adit::sim::detail
+}  // namespace adit::detail

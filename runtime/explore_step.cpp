@@ -1,0 +1,87 @@
+#include "runtime/explore_step.h"
+
+#include <algorithm>
+
+#include "runtime/frame_slot.h"
+#include "runtime/pipeline_config.h"
+#include "stages/mapping.h"
+
+namespace adit {
+
+void record_for_explorer(const FrameSlot& slot, ExploreInputRecord& out) noexcept {
+  out.frame = slot.frame_number;
+  out.stamp_ns = slot.sample_stamp_ns;
+  out.pose = slot.pose;
+  out.scan.angle_min_rad = slot.scan.angle_min_rad;
+  out.scan.angle_increment_rad = slot.scan.angle_increment_rad;
+  out.scan.count = std::min(slot.scan.count, kMaxScanBeams);
+  std::copy_n(slot.scan.ranges_m.begin(), out.scan.count, out.scan.ranges_m.begin());
+  out.endpoint = slot.endpoint;
+  out.plan_status = slot.bad() ? AstarStatus::kBadInput : slot.astar.status;
+}
+
+void copy_outcome(const ExploreOutcome& from, ExploreOutcome& to) noexcept {
+  to.frame = from.frame;
+  to.stamp_ns = from.stamp_ns;
+  to.mode = from.mode;
+  to.goal_override = from.goal_override;
+  to.goal_m = from.goal_m;
+  to.path_is_trail = from.path_is_trail;
+  to.path_count = std::min(from.path_count, static_cast<uint32_t>(to.path_m.size()));
+  std::copy_n(from.path_m.begin(), to.path_count, to.path_m.begin());
+  to.dead_end = from.dead_end;
+  to.oscillation = from.oscillation;
+  to.dead_ends = from.dead_ends;
+  to.oscillations = from.oscillations;
+}
+
+Expected<ExploreStep> ExploreStep::create(const PipelineConfig& config) {
+  ExplorerConfig ec = config.explorer;
+  ec.samples = config.endpoint.samples;
+  ec.horizon_m = config.endpoint.horizon_m;
+  ec.max_range_m = config.endpoint.max_range_m;
+  ec.frontier.map_resolution_m = config.map.resolution_m;
+  ec.frontier.map_lattice_m = config.map.origin_m;
+  Expected<Explorer> e = Explorer::create(ec);
+  if (!e) return e.error();
+  return ExploreStep(std::move(*e));
+}
+
+ExploreOutcome ExploreStep::outcome_prototype() const {
+  ExploreOutcome o;
+  o.path_m.assign(explorer_.config().max_path_points, Eigen::Vector3d::Zero());
+  return o;
+}
+
+void ExploreStep::run(const ExploreInputRecord& in, const OccupancyMap& map, ExploreOutcome& out) noexcept {
+  if (!has_epoch_) {
+    has_epoch_ = true;
+    epoch_ns_ = in.stamp_ns;
+  }
+  ExplorerInput ei;
+  ei.time_s = static_cast<double>(in.stamp_ns - epoch_ns_) * 1e-9;
+  ei.pose = in.pose;
+  ei.scan = &in.scan;
+  ei.endpoint = in.endpoint;
+  ei.has_plan = true;
+  ei.plan_status = in.plan_status;
+  ei.map.context = &map;
+  ei.map.value_at = &occupancy_map_value;
+  ei.map.resolution_m = map.config().resolution_m;
+  const ExplorerDecision d = explorer_.step(ei);
+  out.frame = in.frame;
+  out.stamp_ns = in.stamp_ns;
+  out.mode = d.mode;
+  out.goal_override = d.goal_override;
+  out.goal_m = d.goal_m;
+  out.path_is_trail = d.path_is_trail;
+  const auto room = static_cast<uint32_t>(out.path_m.size());
+  out.path_count = d.path_m != nullptr ? std::min(d.path_count, room) : 0;
+  std::copy_n(d.path_m, out.path_count, out.path_m.begin());
+  out.dead_end = d.dead_end;
+  out.oscillation = d.oscillation;
+  out.dead_ends = explorer_.dead_ends();
+  out.oscillations = explorer_.oscillations_broken();
+}
+
+}  // namespace adit

@@ -1,0 +1,50 @@
+#include "stages/mapping.h"
+
+#include <cmath>
+#include <utility>
+
+namespace adit {
+
+const char* mapping_status_name(MappingStatus status) noexcept {
+  switch (status) {
+    case MappingStatus::kOk: return "ok";
+    case MappingStatus::kBadInput: return "bad_input";
+    case MappingStatus::kShapeMismatch: return "shape_mismatch";
+    case MappingStatus::kMapFull: return "map_full";
+  }
+  return "unknown";
+}
+
+Expected<MappingStage> MappingStage::create(const OccupancyMapConfig& config) {
+  Expected<OccupancyMap> m = OccupancyMap::create(config);
+  if (!m) return m.error();
+  return MappingStage(std::move(*m));
+}
+
+MappingResult MappingStage::step(const LaserScan& scan, const Pose& pose,
+                                 GridView<uint8_t> occupancy, VoxelFrame& frame) noexcept {
+  MappingResult r;
+  if (occupancy.shape != map_.frame_shape() || occupancy.data == nullptr) {
+    r.status = MappingStatus::kShapeMismatch;
+    return r;
+  }
+  r.integrated = map_.integrate(scan, pose);
+  if (r.integrated.bad_pose || !map_.cut(pose.position_m, occupancy, frame)) {
+    r.status = MappingStatus::kBadInput;
+    return r;
+  }
+  cells_dropped_ += r.integrated.cells_dropped;
+  // A lost update this close may lie inside the frame (its half diagonal plus a cell).
+  const OccupancyMapConfig& c = map_.config();
+  const double reach = 0.5 * c.frame_size_m * std::sqrt(2.0) + c.resolution_m;
+  if (r.integrated.cells_dropped > 0 && r.integrated.nearest_dropped_m <= reach) {
+    r.status = MappingStatus::kMapFull;
+  }
+  return r;
+}
+
+uint8_t occupancy_map_value(const void* map, double x_m, double y_m) noexcept {
+  return static_cast<const OccupancyMap*>(map)->value_at(x_m, y_m);
+}
+
+}  // namespace adit

@@ -1,0 +1,55 @@
+#pragma once
+// MappingStage: the first stage of every frame. Integrates the frame's scan at its pose
+// into the vehicle's own OccupancyMap (stages/occupancy_map.h) and cuts the local-map
+// frame around the vehicle from that map. The map lives here, in the stage, for the whole
+// run; other threads may read it (map(): the explorer's frontier search) while step() runs.
+// Thread-safety: step() on one thread; noexcept, allocation-free.
+#include <cstdint>
+
+#include "memory/expected.h"
+#include "memory/grid.h"
+#include "memory/laser_scan.h"
+#include "memory/pose.h"
+#include "memory/voxel_frame.h"
+#include "stages/occupancy_map.h"
+
+namespace adit {
+
+enum class MappingStatus : uint8_t {
+  kOk,
+  kBadInput,       // non-finite pose or scan angles: nothing integrated, no frame
+  kShapeMismatch,  // `occupancy` is not frame_shape(): nothing written
+  kMapFull,        // the block pool is exhausted and an update within the frame was lost
+};
+const char* mapping_status_name(MappingStatus status) noexcept;
+
+struct MappingResult {
+  MappingStatus status = MappingStatus::kOk;
+  IntegrateResult integrated{};
+};
+
+class MappingStage {
+ public:
+  // Errors: the map's (naming the field and value).
+  static Expected<MappingStage> create(const OccupancyMapConfig& config);
+
+  // Integrates `scan` at `pose`, then cuts the frame around pose.position_m into
+  // `occupancy` (0-100, 255 unknown; outside the height band 100) and sets `frame`.
+  MappingResult step(const LaserScan& scan, const Pose& pose, GridView<uint8_t> occupancy,
+                     VoxelFrame& frame) noexcept;
+
+  const OccupancyMap& map() const noexcept { return map_; }
+  GridShape frame_shape() const noexcept { return map_.frame_shape(); }
+  // Updates lost to an exhausted pool since start (this stage's thread; a statistic).
+  uint64_t cells_dropped() const noexcept { return cells_dropped_; }
+
+ private:
+  explicit MappingStage(OccupancyMap m) : map_(std::move(m)) {}
+  OccupancyMap map_;
+  uint64_t cells_dropped_ = 0;
+};
+
+// The ExplorerMap / FrontierSearch reader of an OccupancyMap (context: the map).
+uint8_t occupancy_map_value(const void* map, double x_m, double y_m) noexcept;
+
+}  // namespace adit
