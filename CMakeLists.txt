@@ -20,6 +20,7 @@ option(ADIT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(ADIT_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(ADIT_WITH_DDS "Build the Cyclone DDS telemetry (platform/dds, adit monitor)" ON)
 option(ADIT_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only; tools/scripts/run_fuzzers.sh)" OFF)
+option(ADIT_CORE_ONLY "Build only memory/ and stages/ with their tests: no DDS, no platform, no tools (preset core)" OFF)
 set(ADIT_SHARED_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
     "External reference data (Moving AI, CARMEN, map_server); tests skip when it is missing")
 
@@ -28,6 +29,27 @@ include(AditWarnings)
 include(AditSanitizers)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# The core alone: the storage and the algorithms build and pass their tests with nothing
+# but Eigen and GoogleTest. Only the allocation counter (one source, no dependency) comes
+# along, for the stages' zero-allocation tests. This proves the layering: a stage that
+# reached for threads, files or DDS would not build here.
+if(ADIT_CORE_ONLY)
+  add_subdirectory(memory)
+  add_subdirectory(stages)
+  add_library(adit_core_alloc_counter STATIC platform/rt/alloc_counter.cpp)
+  add_library(adit::core_alloc_counter ALIAS adit_core_alloc_counter)
+  adit_expose_headers(adit_core_alloc_counter PUBLIC platform/rt)
+  adit_set_warnings(adit_core_alloc_counter)
+  if(ADIT_BUILD_TESTS)
+    enable_testing()
+    find_package(GTest REQUIRED)
+    include(GoogleTest)
+    add_subdirectory(tests/core)
+  endif()
+  return()
+endif()
+
 find_package(Threads REQUIRED)
 find_package(PNG REQUIRED)
 if(ADIT_WITH_DDS)

@@ -5,10 +5,15 @@
 # on its corpus (tools/scripts/run_fuzzers.sh; 10 s each here, 10 min each for a release),
 # then cross-builds for aarch64 (the TX2) and runs the fast unit tests under qemu-user
 # (tools/scripts/cross_aarch64.sh --fast: it installs the cross compiler, qemu and the
-# arm64 libraries itself; what it leaves out and why: tests/CMakeLists.txt).
+# arm64 libraries itself; what it leaves out and why: tests/CMakeLists.txt). First of all
+# it builds memory/ and stages/ alone with their tests (preset core: no DDS, no platform,
+# no tools), which proves the algorithms stand without the middleware.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/install_deps.sh
+cmake --preset core
+cmake --build --preset core
+ctest --preset core
 cmake --preset release
 cmake --build --preset release
 ctest --preset release
