@@ -156,7 +156,7 @@ int32_t OccupancyMap::find_or_take_block(int32_t bx, int32_t by) noexcept {
   const auto block = static_cast<int32_t>(used);
   block_x_[used] = bx;
   block_y_[used] = by;
-  pool_->used.store(used + 1, std::memory_order_relaxed);
+  pool_->used.store(used + 1, std::memory_order_release);  // block_x_/y_ of it written
   table_blocks_[h].store(block, std::memory_order_relaxed);
   table_keys_[h].store(key, std::memory_order_release);
   cache_bx_ = bx;
@@ -199,18 +199,21 @@ float OccupancyMap::logodds(int32_t ix, int32_t iy) const noexcept {
   return logodds_[i].load(std::memory_order_relaxed);
 }
 
+void OccupancyMap::update_cell(std::size_t i, float delta) noexcept {
+  if (stamp_[i] == scan_stamp_) return;
+  stamp_[i] = scan_stamp_;
+  const float old = logodds_[i].load(std::memory_order_relaxed);
+  const float l = std::isnan(old) ? 0.0F : old;
+  logodds_[i].store(std::clamp(l + delta, min_logodds_, max_logodds_), std::memory_order_relaxed);
+}
+
 void OccupancyMap::update(int32_t ix, int32_t iy, float delta, IntegrateResult& result) noexcept {
   const int64_t c = writable_cell(ix, iy);
   if (c < 0) {
     ++result.cells_dropped;
     return;
   }
-  const auto i = static_cast<std::size_t>(c);
-  if (stamp_[i] == scan_stamp_) return;
-  stamp_[i] = scan_stamp_;
-  const float old = logodds_[i].load(std::memory_order_relaxed);
-  const float l = std::isnan(old) ? 0.0F : old;
-  logodds_[i].store(std::clamp(l + delta, min_logodds_, max_logodds_), std::memory_order_relaxed);
+  update_cell(static_cast<std::size_t>(c), delta);
 }
 
 void OccupancyMap::clear_along(double x, double y, double dx, double dy, double length,
@@ -227,11 +230,24 @@ void OccupancyMap::clear_along(double x, double y, double dx, double dy, double 
   double t_max_x = dx != 0.0 ? ((dx > 0.0 ? ix + 1.0 - gx : gx - ix) * res) / std::abs(dx) : kInf;
   double t_max_y = dy != 0.0 ? ((dy > 0.0 ? iy + 1.0 - gy : gy - iy) * res) / std::abs(dy) : kInf;
   double t_enter = 0.0;
+  // The block under the ray is looked up once per block crossed, not once per cell.
+  int32_t block_x = 0;
+  int32_t block_y = 0;
+  int64_t base = -2;  // -2: none looked up yet; -1: no block to be had there
   while (t_enter < length) {
-    const uint32_t dropped = result.cells_dropped;
-    update(ix, iy, miss_logodds_, result);
-    if (result.cells_dropped != dropped) {
+    const int32_t bx = block_of(ix);
+    const int32_t by = block_of(iy);
+    if (base == -2 || bx != block_x || by != block_y) {
+      block_x = bx;
+      block_y = by;
+      const int32_t b = in_range(ix) && in_range(iy) ? find_or_take_block(bx, by) : -1;
+      base = b < 0 ? -1 : static_cast<int64_t>(b) * static_cast<int64_t>(kCellsPerBlock);
+    }
+    if (base < 0) {
+      ++result.cells_dropped;
       result.nearest_dropped_m = std::min(result.nearest_dropped_m, t_enter);
+    } else {
+      update_cell(static_cast<std::size_t>(base + local_of(iy) * kBlockCells + local_of(ix)), miss_logodds_);
     }
     if (t_max_x < t_max_y) {
       t_enter = t_max_x;
@@ -304,7 +320,8 @@ uint8_t OccupancyMap::value(int32_t ix, int32_t iy) const noexcept {
 }
 
 bool OccupancyMap::known_bounds(int32_t& lo_x, int32_t& lo_y, int32_t& hi_x, int32_t& hi_y) const noexcept {
-  const uint32_t used = blocks_used();
+  // Acquire: the coordinates of every block counted are written before the count.
+  const uint32_t used = pool_->used.load(std::memory_order_acquire);
   if (used == 0) return false;
   int32_t bx0 = block_x_[0], bx1 = block_x_[0], by0 = block_y_[0], by1 = block_y_[0];
   for (uint32_t b = 1; b < used; ++b) {

@@ -133,6 +133,7 @@ class OccupancyMap {
   int64_t writable_cell(int32_t ix, int32_t iy) noexcept;
   float logodds(int32_t ix, int32_t iy) const noexcept;
   void update(int32_t ix, int32_t iy, float delta, IntegrateResult& result) noexcept;
+  void update_cell(std::size_t i, float delta) noexcept;  // at most once per scan
   void clear_along(double x, double y, double dx, double dy, double length,
                    IntegrateResult& result) noexcept;
   uint8_t value_of_logodds(float l) const noexcept;
