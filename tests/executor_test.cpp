@@ -89,8 +89,13 @@ PipelineConfig test_config(double period_ms, double deadline_ms) {
   // Normal scheduling and no pinning: tests share the machine (busy-waits at FIFO
   // priority would starve everybody else on that core).
   c.threads.make_all_normal_unpinned();
+  // The map at the frames' resolution and 5 m range: cheap enough for a 10 ms period under
+  // ThreadSanitizer, where every atomic cell update is instrumented.
   c.map.band_floor_m = 0.0;
   c.map.band_ceiling_m = 2.0;
+  c.map.resolution_m = 0.25;
+  c.map.max_range_m = 5.0;
+  c.map.no_return_free_m = 5.0;
   return c;
 }
 
