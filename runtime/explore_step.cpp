@@ -67,6 +67,7 @@ void ExploreStep::run(const ExploreInputRecord& in, const OccupancyMap& map, Exp
   ei.plan_status = in.plan_status;
   ei.map.context = &map;
   ei.map.value_at = &occupancy_map_value;
+  ei.map.known_bounds = &occupancy_map_bounds;
   ei.map.resolution_m = map.config().resolution_m;
   const ExplorerDecision d = explorer_.step(ei);
   out.frame = in.frame;

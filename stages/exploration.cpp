@@ -69,15 +69,17 @@ Expected<Explorer> Explorer::create(const ExplorerConfig& c) {
     return field_error("route_ahead_m", c.route_ahead_m, "must be finite and > 0");
   if (c.route_refresh_every < 1) return field_error("route_refresh_every", c.route_refresh_every, "must be >= 1");
   Explorer e(c);
-  if (!(std::isfinite(c.frontier_area_m) && c.frontier_area_m >= 0.0))
-    return field_error("frontier_area_m", c.frontier_area_m, "must be finite and >= 0");
-  if (c.frontier.map_size_x_m > 0.0 || c.frontier_area_m > 0.0) {
+  if (!(std::isfinite(c.frontier_margin_m) && c.frontier_margin_m >= 0.0))
+    return field_error("frontier_margin_m", c.frontier_margin_m, "must be finite and >= 0");
+  if (c.frontier.map_size_x_m > 0.0 || c.frontier_max_cells > 0) {
     FrontierSearchConfig fc = c.frontier;
-    if (c.frontier_area_m > 0.0) {
-      fc.map_size_x_m = c.frontier_area_m;
-      fc.map_size_y_m = c.frontier_area_m;
+    if (c.frontier_max_cells > 0) {
+      // The area is set before each search; until then one cell's worth.
+      fc.map_size_x_m = fc.cell_m;
+      fc.map_size_y_m = fc.cell_m;
       fc.map_origin_m = fc.map_lattice_m;
-      e.recentre_frontier_ = true;
+      fc.max_cells = c.frontier_max_cells;
+      e.frontier_on_known_map_ = true;
     }
     fc.max_path_points = std::min(fc.max_path_points, c.max_path_points);
     Expected<FrontierSearch> f = FrontierSearch::create(fc);
@@ -279,6 +281,17 @@ bool Explorer::start_route(const ExplorerInput& in, bool home) noexcept {
   route_count_ = 0;
   route_next_ = 0;
   const Eigen::Vector2d p = in.pose.position_m.head<2>();
+  if (frontier_on_known_map_) {
+    // The known part of the map (plus a margin: the unknown just beyond it is what makes
+    // a frontier), home and the vehicle inside.
+    Eigen::Vector2d lo = p;
+    Eigen::Vector2d hi = p;
+    if (in.map.known_bounds != nullptr) in.map.known_bounds(in.map.context, lo, hi);
+    const Eigen::Vector2d margin = Eigen::Vector2d::Constant(config_.frontier_margin_m);
+    lo = lo.cwiseMin(crumbs_[0].head<2>()) - margin;
+    hi = hi.cwiseMax(crumbs_[0].head<2>()) + margin;
+    if (!frontier_->set_area(lo, hi, p)) ++frontier_areas_cut_;
+  }
   const FrontierResult r =
       home ? frontier_->search_goal(in.map.context, in.map.value_at, p, crumbs_[0].head<2>())
            : frontier_->search_frontier(in.map.context, in.map.value_at, p);
@@ -410,10 +423,7 @@ ExplorerDecision Explorer::step(const ExplorerInput& in) noexcept {
     crumbs_[crumb_count_++] = in.pose.position_m;
     reset_timers(t, p);
   }
-  if (recentre_frontier_ && frontier_) {
-    frontier_->recentre(p);
-    recentre_frontier_ = false;
-  }
+
   // Junctions only matter without the map search (it decides where a dead end leads).
   const bool map_search = frontier_ && in.map.valid();
   if (!map_search) update_taken(p);

@@ -77,10 +77,12 @@ struct ExplorerConfig {
   // The frontier search over the map (used when frontier.map_size_x_m > 0 and the input
   // carries a map); its max_path_points is capped at max_path_points.
   FrontierSearchConfig frontier{};
-  // > 0: the frontier search covers a square this wide (m) centred on the first pose
-  // (frontier.map_origin_m and map_size_* are then ignored): no map extent known in
-  // advance, as on a real vehicle. 0: the frontier config as given (or none).
-  double frontier_area_m = 0.0;
+  // > 0: no map extent known in advance, as on a real vehicle: each search covers the
+  // map's known part (ExplorerMap::known_bounds) plus frontier_margin_m, in at most this
+  // many coarse cells preallocated (a larger known part: a window around the vehicle).
+  // frontier.map_origin_m and map_size_* are then ignored. 0: the frontier config as given.
+  uint32_t frontier_max_cells = 0;
+  double frontier_margin_m = 2.0;
   uint32_t route_refresh_every = 10;     // steps between searches while returning
   double route_ahead_m = 3.0;            // goal override this far along the route
 };
@@ -95,6 +97,9 @@ struct ExplorerMap {
   const void* context = nullptr;
   uint8_t (*value_at)(const void* context, double x_m, double y_m) noexcept = nullptr;
   double resolution_m = 0.05;
+  // The rectangle holding every known cell (world metres); false when nothing is known.
+  // Optional; needed by ExplorerConfig::frontier_max_cells.
+  bool (*known_bounds)(const void* context, Eigen::Vector2d& lo_m, Eigen::Vector2d& hi_m) noexcept = nullptr;
   bool valid() const noexcept { return value_at != nullptr && resolution_m > 0.0; }
 };
 
@@ -154,6 +159,8 @@ class Explorer {
   uint32_t dead_ends() const noexcept { return dead_ends_; }
   uint32_t oscillations_broken() const noexcept { return oscillations_; }
   uint32_t frontiers_given_up() const noexcept { return frontier_ ? frontier_->given_up_count() : 0; }
+  // Searches whose known map did not fit frontier_max_cells (a window was searched).
+  uint32_t frontier_areas_cut() const noexcept { return frontier_areas_cut_; }
   bool uses_frontier_search() const noexcept { return frontier_.has_value(); }
   bool has_home() const noexcept { return crumb_count_ > 0; }
   Eigen::Vector3d home_m() const noexcept { return crumb_count_ > 0 ? crumbs_[0] : Eigen::Vector3d::Zero(); }
@@ -210,7 +217,8 @@ class Explorer {
   uint32_t route_next_ = 0;
   Eigen::Vector2d route_unknown_dir_ = Eigen::Vector2d::UnitX();
   uint32_t route_tick_ = 0;
-  bool recentre_frontier_ = false;  // frontier_area_m: centre the search on the first pose
+  uint32_t frontier_areas_cut_ = 0;
+  bool frontier_on_known_map_ = false;  // frontier_max_cells: the area follows the map
 };
 
 }  // namespace adit

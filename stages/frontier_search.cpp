@@ -53,7 +53,9 @@ Expected<FrontierSearch> FrontierSearch::create(const FrontierSearchConfig& c) {
   f.sub_ = static_cast<int32_t>(std::lround(q));
   f.nx_ = static_cast<int32_t>(std::ceil(c.map_size_x_m / c.cell_m));
   f.ny_ = static_cast<int32_t>(std::ceil(c.map_size_y_m / c.cell_m));
-  const auto n = static_cast<std::size_t>(f.nx_) * static_cast<std::size_t>(f.ny_);
+  if (c.max_cells > (1U << 26)) return field_error("max_cells", c.max_cells, "must be <= 2^26");
+  const auto n = std::max(static_cast<std::size_t>(f.nx_) * static_cast<std::size_t>(f.ny_),
+                          static_cast<std::size_t>(c.max_cells));
   f.flags_.assign(n, 0);
   f.stamp_.assign(n, 0);
   f.parent_.assign(n, -1);
@@ -63,13 +65,40 @@ Expected<FrontierSearch> FrontierSearch::create(const FrontierSearchConfig& c) {
   return f;
 }
 
-void FrontierSearch::recentre(const Eigen::Vector2d& centre_m) noexcept {
-  if (!centre_m.allFinite()) return;
+bool FrontierSearch::set_area(const Eigen::Vector2d& lo_m, const Eigen::Vector2d& hi_m,
+                              const Eigen::Vector2d& keep_m) noexcept {
+  if (!lo_m.allFinite() || !hi_m.allFinite() || !keep_m.allFinite()) return false;
   const double r = config_.map_resolution_m;
-  const Eigen::Vector2d half(0.5 * config_.map_size_x_m, 0.5 * config_.map_size_y_m);
-  const Eigen::Vector2d corner = centre_m - half - config_.map_lattice_m;
-  config_.map_origin_m = config_.map_lattice_m + Eigen::Vector2d(std::round(corner.x() / r) * r,
-                                                                 std::round(corner.y() / r) * r);
+  const double cell = config_.cell_m;
+  Eigen::Vector2d lo = lo_m.cwiseMin(keep_m);
+  Eigen::Vector2d hi = hi_m.cwiseMax(keep_m);
+  double nx = std::ceil((hi.x() - lo.x()) / cell) + 1.0;
+  double ny = std::ceil((hi.y() - lo.y()) / cell) + 1.0;
+  const auto capacity = static_cast<double>(capacity_cells());
+  bool whole = true;
+  if (nx * ny > capacity) {
+    // A window around keep_m: shrink the longer side first, keep the shorter if it fits.
+    whole = false;
+    const double side = std::floor(std::sqrt(capacity));
+    if (ny <= side) {
+      nx = std::floor(capacity / ny);
+    } else if (nx <= side) {
+      ny = std::floor(capacity / nx);
+    } else {
+      nx = side;
+      ny = side;
+    }
+    lo.x() = std::max(lo.x(), std::min(keep_m.x() - 0.5 * nx * cell, hi.x() - nx * cell));
+    lo.y() = std::max(lo.y(), std::min(keep_m.y() - 0.5 * ny * cell, hi.y() - ny * cell));
+  }
+  const Eigen::Vector2d corner = lo - config_.map_lattice_m;
+  config_.map_origin_m = config_.map_lattice_m + Eigen::Vector2d(std::floor(corner.x() / r) * r,
+                                                                 std::floor(corner.y() / r) * r);
+  nx_ = static_cast<int32_t>(nx);
+  ny_ = static_cast<int32_t>(ny);
+  config_.map_size_x_m = nx * cell;
+  config_.map_size_y_m = ny * cell;
+  return whole;
 }
 
 Eigen::Vector2d FrontierSearch::centre_of(int32_t cx, int32_t cy) const noexcept {

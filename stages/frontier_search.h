@@ -31,7 +31,7 @@ namespace adit {
 
 struct FrontierSearchConfig {
   Eigen::Vector2d map_origin_m = Eigen::Vector2d::Zero();  // corner of the searched area
-  // The map's cell lattice (a corner of one of its cells): recentre() keeps the searched
+  // The map's cell lattice (a corner of one of its cells): set_area() keeps the searched
   // area's corner on it, so the search samples map cell centres.
   Eigen::Vector2d map_lattice_m = Eigen::Vector2d::Zero();
   double map_size_x_m = 0.0;          // extent along x, > 0
@@ -44,6 +44,9 @@ struct FrontierSearchConfig {
   double given_up_radius_m = 1.5;
   uint32_t max_given_up = 256;
   uint32_t max_path_points = 1024;
+  // Coarse cells preallocated: 0 = exactly the map_size area; more lets set_area() grow the
+  // searched area up to this many cells at run time.
+  uint32_t max_cells = 0;
 };
 
 // The map as the explorer reads it: value 0-100, 255 unknown, at a world point.
@@ -77,10 +80,13 @@ class FrontierSearch {
   FrontierResult search_goal(const void* map, FrontierMapValue value_at,
                              const Eigen::Vector2d& from_m, const Eigen::Vector2d& goal_m) noexcept;
 
-  // Moves the searched area (same size) to be centred on centre_m, its corner snapped on
-  // the map lattice, e.g. on the first pose when no map extent is known in advance.
+  // Makes [lo_m, hi_m] the searched area (its corner snapped on the map lattice), e.g. the
+  // known part of a map with no extent known in advance. At most capacity_cells() coarse
+  // cells: a larger area is cut to a window of that many around keep_m (false then).
   // Between searches only; the frontiers given up stay given up (they are world points).
-  void recentre(const Eigen::Vector2d& centre_m) noexcept;
+  bool set_area(const Eigen::Vector2d& lo_m, const Eigen::Vector2d& hi_m,
+                const Eigen::Vector2d& keep_m) noexcept;
+  std::size_t capacity_cells() const noexcept { return flags_.size(); }
   // The frontier near `point_m` is not to be chosen again (false when the list is full).
   bool give_up(const Eigen::Vector2d& point_m) noexcept;
   uint32_t given_up_count() const noexcept { return given_up_count_; }

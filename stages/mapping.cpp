@@ -47,4 +47,14 @@ uint8_t occupancy_map_value(const void* map, double x_m, double y_m) noexcept {
   return static_cast<const OccupancyMap*>(map)->value_at(x_m, y_m);
 }
 
+bool occupancy_map_bounds(const void* map, Eigen::Vector2d& lo_m, Eigen::Vector2d& hi_m) noexcept {
+  const auto* m = static_cast<const OccupancyMap*>(map);
+  int32_t lo_x = 0, lo_y = 0, hi_x = 0, hi_y = 0;
+  if (!m->known_bounds(lo_x, lo_y, hi_x, hi_y)) return false;
+  const double r = m->config().resolution_m;
+  lo_m = m->config().origin_m + Eigen::Vector2d(lo_x, lo_y) * r;
+  hi_m = m->config().origin_m + Eigen::Vector2d(hi_x + 1, hi_y + 1) * r;
+  return true;
+}
+
 }  // namespace adit

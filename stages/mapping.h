@@ -49,7 +49,9 @@ class MappingStage {
   uint64_t cells_dropped_ = 0;
 };
 
-// The ExplorerMap / FrontierSearch reader of an OccupancyMap (context: the map).
+// The ExplorerMap / FrontierSearch readers of an OccupancyMap (context: the map): a cell's
+// value, and the rectangle of its blocks in world metres (false when it has none).
 uint8_t occupancy_map_value(const void* map, double x_m, double y_m) noexcept;
+bool occupancy_map_bounds(const void* map, Eigen::Vector2d& lo_m, Eigen::Vector2d& hi_m) noexcept;
 
 }  // namespace adit

@@ -107,7 +107,7 @@ TEST(AllocFree, SimulatedMineThroughRealStagesDoesNotAllocate) {
   c.map.band_floor_m = 0.0;
   c.map.band_ceiling_m = 1.0;
   c.map.origin_m = sim->world().origin_m();
-  c.explorer.frontier_area_m = 100.0;  // the explorer's frontier search runs too
+  c.explorer.frontier_max_cells = 1U << 18;  // the explorer's frontier search runs too
   SimSource source(*sim, c.period_ms / 1000.0);
   auto ex = Executor::create(c, source);
   ASSERT_TRUE(ex) << ex.error().message;

@@ -44,9 +44,10 @@ PipelineConfig closed_loop_pipeline_config() {
   c.astar.robot_radius_m = 0.4;    // vehicle radius 0.175 m + margin for tracking; a 1 m door passes
   c.astar.obstacle_weight = 10.0;  // prefer the middle of a tunnel
   c.astar.clearance_ref_m = 1.0;
-  // No map extent known in advance: the frontier search covers 400 m x 400 m around the
-  // start (the subt mine spans about 300 m).
-  c.explorer.frontier_area_m = 400.0;
+  // No map extent known in advance: the frontier search covers the known map, in up to
+  // 4 M coarse cells of 0.2 m (52 MB; 400 m x 400 m of known map, the subt mine ~490 m x
+  // 110 m).
+  c.explorer.frontier_max_cells = 1U << 22;
   return c;
 }
 

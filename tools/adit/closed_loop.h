@@ -52,7 +52,7 @@ struct ClosedLoopResult {
 
 // The closed-loop pipeline defaults: A* keeps a margin beyond the vehicle radius and is
 // pushed away from walls (the pure-pursuit vehicle cuts corners of a wall-hugging path);
-// the explorer's frontier search covers 400 m around the start.
+// the explorer's frontier search covers the vehicle's known map (no extent in advance).
 PipelineConfig closed_loop_pipeline_config();
 
 class ClosedLoopDriver final : public PlanSink, public SimVehicle {

@@ -61,7 +61,7 @@ void bind_pipeline_config(ConfigBinder& b, PipelineConfig& c, PolicyNames& polic
   b.add("map.band_ceiling_m", &c.map.band_ceiling_m, -1000.0, 1000.0);
 
   b.add_bool("explore.enabled", &c.explore_enabled);
-  b.add("explore.frontier_area_m", &c.explorer.frontier_area_m, 0.0, 10000.0);
+  b.add("explore.frontier_max_cells", &c.explorer.frontier_max_cells, uint32_t{0}, uint32_t{1} << 26);
 
   b.add("threshold.occupied_above", &c.threshold.occupied_above, 0, 100);
   b.add_bool("threshold.unknown_is_occupied", &c.threshold.unknown_is_occupied);
