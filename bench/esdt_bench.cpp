@@ -2,13 +2,15 @@
 // random 30%-occupied grids (BM_EsdtRandom/N), and on the frames `adit run --scripted`
 // feeds the pipeline (BM_EsdtScripted/N: 64 frames along the small mine's route, thresholded,
 // cycled; each iteration a different frame, as in the ring), alone and shared with a
-// helper thread (BM_EsdtScriptedSplit/N, real time). tools/scripts/esdt_vs_scipy.py builds
-// the same tunnel frame; keep the two in step.
+// helper thread (BM_EsdtScriptedSplit/N, real time); and on every frame kind of
+// tools/sim/frame_kinds.h (BM_EsdtKind/KIND/N, issue 15: the worst kind bounds the stage).
+// tools/scripts/esdt_vs_scipy.py builds the same tunnel frame; keep the two in step.
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
 #include <cstdlib>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "bench/cube_frame.h"
@@ -17,6 +19,7 @@
 #include "runtime/fork_join.h"
 #include "stages/esdt.h"
 #include "stages/threshold.h"
+#include "tools/sim/frame_kinds.h"
 #include "tools/sim/scripted_source.h"
 
 namespace {
@@ -174,6 +177,24 @@ void BM_EsdtScriptedSplit(benchmark::State& state) {
   state.counters["helper_share"] =
       static_cast<double>(fork_join.helper_chunks()) / static_cast<double>(chunks == 0 ? 1 : chunks);
 }
+
+// One benchmark per frame kind and size, named BM_EsdtKind/KIND/N.
+void BM_EsdtKind(benchmark::State& state, adit::sim::FrameKind kind, int n) {
+  run(state, adit::sim::make_kind_frame(kind, n), n);
+}
+
+const bool kKindsRegistered = [] {
+  for (int n : {50, 100}) {
+    for (int k = 0; k < adit::sim::kFrameKindCount; ++k) {
+      const adit::sim::FrameKind kind = adit::sim::all_frame_kinds()[k];
+      const std::string name =
+          std::string("BM_EsdtKind/") + adit::sim::frame_kind_name(kind) + "/" + std::to_string(n);
+      benchmark::RegisterBenchmark(name.c_str(), BM_EsdtKind, kind, n)
+          ->Unit(benchmark::kMicrosecond);
+    }
+  }
+  return true;
+}();
 
 }  // namespace
 

@@ -18,6 +18,7 @@
 #include "stages/esdt.h"
 #include "stages/threshold.h"
 #include "tools/adit/commands.h"
+#include "tools/sim/frame_kinds.h"
 
 namespace adit::cli {
 namespace {
@@ -27,6 +28,8 @@ constexpr int kMaxRepeat = 100000;
 void print_help(std::FILE* out) {
   std::fputs(
       "usage: adit esdt IN OUT [--resolution R] [--threshold T] [--unknown-occupied] [--repeat N]\n"
+      "       adit esdt --kind KIND --size N [--seed S] OUT [options]\n"
+      "       adit esdt --list-kinds\n"
       "\n"
       "Signed Euclidean distance transform (metres; + in free space, - inside obstacles) of\n"
       "an occupancy map, written as a float32 .npy of the input's shape.\n"
@@ -47,6 +50,12 @@ void print_help(std::FILE* out) {
       "  --repeat N         run threshold + ESDT N times, each from scratch, and print\n"
       "                     {\"median_ms\": X, \"runs\": N, \"shape\": [...]} (no I/O timed)\n"
       "  --dump-occupied P  also write the thresholded grid (uint8, 1 occupied) to P (.npy)\n"
+      "  --kind KIND        instead of IN, a synthetic N^3 frame of a 5 m cube (resolution\n"
+      "                     5/N m unless --resolution is given) of this kind (--list-kinds;\n"
+      "                     tools/sim/frame_kinds.h), values 0 free / 100 occupied\n"
+      "  --size N           the --kind frame's voxels per axis, 1..512 (required with --kind)\n"
+      "  --seed S           the --kind frame's seed (default 1)\n"
+      "  --list-kinds       print the kind names, one a line, and exit\n"
       "\n"
       "Bad input: one line 'adit esdt: ...' on stderr and exit code 2.\n",
       out);
@@ -151,6 +160,9 @@ int esdt_main(int argc, char** argv) {
   ThresholdConfig threshold_config;
   long long repeat = 0;
   std::string dump_occupied;
+  std::string kind_name;
+  long long kind_size = 0;
+  long long kind_seed = 1;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     const char* next = a + 1 < argc ? argv[a + 1] : nullptr;
@@ -182,22 +194,56 @@ int esdt_main(int argc, char** argv) {
       if (next == nullptr) return fail("--dump-occupied needs a path");
       dump_occupied = next;
       ++a;
+    } else if (arg == "--kind") {
+      sim::FrameKind kind{};
+      if (next == nullptr || !sim::parse_frame_kind(next, &kind)) {
+        return fail("--kind '" + std::string(next ? next : "") + "': not a frame kind (see --list-kinds)");
+      }
+      kind_name = next;
+      ++a;
+    } else if (arg == "--size") {
+      if (!parse_int(next, &kind_size) || kind_size < 1 || kind_size > 512) {
+        return fail("--size '" + std::string(next ? next : "") + "': must be an integer in 1..512");
+      }
+      ++a;
+    } else if (arg == "--seed") {
+      if (!parse_int(next, &kind_seed) || kind_seed < 0) {
+        return fail("--seed '" + std::string(next ? next : "") + "': must be an integer >= 0");
+      }
+      ++a;
+    } else if (arg == "--list-kinds") {
+      for (int k = 0; k < sim::kFrameKindCount; ++k) {
+        std::printf("%s\n", sim::frame_kind_name(sim::all_frame_kinds()[k]));
+      }
+      return 0;
     } else if (!arg.empty() && arg[0] == '-') {
       return fail("unknown option '" + arg + "' (see adit esdt --help)");
     } else {
       positional.push_back(arg);
     }
   }
-  if (positional.size() != 2) {
-    return fail("expected IN and OUT, got " + std::to_string(positional.size()) +
-                " arguments (see adit esdt --help)");
+  const bool synthetic = !kind_name.empty();
+  if (synthetic != (kind_size > 0)) return fail("--kind and --size go together (see adit esdt --help)");
+  const std::size_t want = synthetic ? 1 : 2;
+  if (positional.size() != want) {
+    return fail(std::string(synthetic ? "expected OUT" : "expected IN and OUT") + ", got " +
+                std::to_string(positional.size()) + " arguments (see adit esdt --help)");
   }
-  const std::string& in_path = positional[0];
-  const std::string& out_path = positional[1];
+  const std::string in_path = synthetic ? "kind " + kind_name : positional[0];
+  const std::string& out_path = positional.back();
   if (!ends_with(out_path, ".npy")) return fail(out_path + ": OUT must be a .npy file");
 
-  Expected<Input> input = load_input(in_path);
+  Expected<Input> input = synthetic ? Expected<Input>(Input{}) : load_input(in_path);
   if (!input) return fail(input.error().message);
+  if (synthetic) {
+    sim::FrameKind kind{};
+    (void)sim::parse_frame_kind(kind_name, &kind);
+    const int n = static_cast<int>(kind_size);
+    input->shape = GridShape{n, n, n};
+    input->occupancy = sim::make_kind_frame(kind, n, static_cast<uint64_t>(kind_seed));
+    for (uint8_t& v : input->occupancy) v = v != 0 ? 100 : 0;
+    input->resolution_m = sim::kFrameKindSideM / n;
+  }
   if (have_resolution) input->resolution_m = resolution_m;
   const GridShape shape = input->shape;
 

@@ -11,6 +11,10 @@ sampling = resolution. Both timings are medians over --repeat runs of the transf
 (adit's `--repeat` line times threshold + signed EDT, no file I/O). The outputs are compared
 once (max abs difference, metres). Exit code 0 when every size ran and agreed, 1 otherwise.
 With --json PATH the rows are also written to PATH as a JSON list (for tools/scripts/ratios.sh).
+
+With --kinds K... (or --kinds all) the frames are instead adit's synthetic frame kinds
+(tools/sim/frame_kinds.h, `adit esdt --kind K --size N`): adit builds each frame and dumps
+its thresholded grid, which scipy then transforms, so both time the very same voxels.
 """
 import argparse
 import json
@@ -58,7 +62,12 @@ def time_scipy(frame, res, repeat):
 
 def run_adit(adit, path_in, path_out, res, repeat):
     """Returns (median_ms, error message or None)."""
-    cmd = [adit, "esdt", path_in, path_out, "--resolution", repr(res), "--repeat", str(repeat)]
+    return run_adit_cmd([adit, "esdt", path_in, path_out, "--resolution", repr(res),
+                         "--repeat", str(repeat)])
+
+
+def run_adit_cmd(cmd):
+    """Runs an `adit esdt ... --repeat N` command line; returns (median_ms, error or None)."""
     try:
         proc = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
     except (OSError, subprocess.TimeoutExpired) as e:
@@ -82,6 +91,8 @@ def main():
     ap.add_argument("--sizes", type=int, nargs="+", default=[50, 100], help="frame edge in voxels")
     ap.add_argument("--repeat", type=int, default=11, help="runs per timing (median)")
     ap.add_argument("--json", metavar="PATH", help="also write the rows to PATH as JSON")
+    ap.add_argument("--kinds", nargs="+", metavar="KIND",
+                    help="adit's synthetic frame kinds instead of the tunnel ('all': every kind)")
     args = ap.parse_args()
     if args.repeat < 1:
         ap.error(f"--repeat must be >= 1, got {args.repeat}")
@@ -91,17 +102,39 @@ def main():
         print(f"esdt_vs_scipy: --adit {args.adit}: not an executable file", file=sys.stderr)
         return 2
 
+    kinds = [None]
+    if args.kinds:
+        kinds = args.kinds
+        if kinds == ["all"]:
+            proc = subprocess.run([args.adit, "esdt", "--list-kinds"], capture_output=True, text=True)
+            if proc.returncode != 0:
+                print(f"esdt_vs_scipy: adit esdt --list-kinds failed: {proc.stderr.strip()}",
+                      file=sys.stderr)
+                return 2
+            kinds = proc.stdout.split()
     ok = True
     rows = []
     with tempfile.TemporaryDirectory(prefix="esdt_vs_scipy_") as tmp:
-        for n in args.sizes:
+        for n, kind in [(n, k) for n in args.sizes for k in kinds]:
             res = FRAME_SIZE_M / n
-            frame = tunnel_frame(n)
-            path_in = os.path.join(tmp, f"tunnel_{n}.npy")
             path_out = os.path.join(tmp, f"esdf_{n}.npy")
-            np.save(path_in, frame)
+            if kind is None:
+                frame = tunnel_frame(n)
+                path_in = os.path.join(tmp, f"tunnel_{n}.npy")
+                np.save(path_in, frame)
+                adit_ms, err = run_adit(args.adit, path_in, path_out, res, args.repeat)
+            else:
+                path_occ = os.path.join(tmp, f"{kind}_{n}.npy")
+                adit_ms, err = run_adit_cmd([args.adit, "esdt", "--kind", kind, "--size", str(n),
+                                             path_out, "--dump-occupied", path_occ,
+                                             "--repeat", str(args.repeat)])
+                frame = np.load(path_occ).astype(np.uint8) * 100 if err is None else None
+                if frame is None:
+                    print(f"{kind} {n}: {err}", file=sys.stderr)
+                    ok = False
+                    rows.append((n, kind, n ** 3, float("nan"), float("nan"), None, None))
+                    continue
             scipy_ms, reference = time_scipy(frame, res, args.repeat)
-            adit_ms, err = run_adit(args.adit, path_in, path_out, res, args.repeat)
             diff = None
             if err is None:
                 try:
@@ -119,19 +152,21 @@ def main():
             elif diff > 1e-5 * FRAME_SIZE_M:
                 print(f"size {n}: outputs disagree, max abs diff {diff:.3g} m", file=sys.stderr)
                 ok = False
-            rows.append((n, frame.size, float(np.mean(frame > 70)), scipy_ms, adit_ms, diff))
+            rows.append((n, kind, frame.size, float(np.mean(frame > 70)), scipy_ms, adit_ms, diff))
 
-    print(f"{'size':>6} {'voxels':>9} {'occ':>5} {'scipy ms':>10} {'adit ms':>9} {'ratio':>7} "
-          f"{'max|diff| m':>12}")
-    for n, voxels, occ, scipy_ms, adit_ms, diff in rows:
+    print(f"{'kind':>12} {'size':>6} {'voxels':>9} {'occ':>5} {'scipy ms':>10} {'adit ms':>9} "
+          f"{'ratio':>7} {'max|diff| m':>12}")
+    for n, kind, voxels, occ, scipy_ms, adit_ms, diff in rows:
         adit_text = f"{adit_ms:9.3f}" if adit_ms is not None else f"{'failed':>9}"
         ratio_text = f"{scipy_ms / adit_ms:6.1f}x" if adit_ms else f"{'-':>7}"
         diff_text = f"{diff:12.3g}" if diff is not None else f"{'-':>12}"
-        print(f"{n:>6} {voxels:>9} {occ:5.2f} {scipy_ms:10.2f} {adit_text} {ratio_text} {diff_text}")
+        print(f"{kind or 'tunnel':>12} {n:>6} {voxels:>9} {occ:5.2f} {scipy_ms:10.2f} {adit_text} "
+              f"{ratio_text} {diff_text}")
     if args.json:
-        doc = [{"size": n, "voxels": voxels, "occupied_fraction": occ, "scipy_ms": scipy_ms,
-                "adit_ms": adit_ms, "ratio": (scipy_ms / adit_ms) if adit_ms else None,
-                "max_abs_diff_m": diff} for n, voxels, occ, scipy_ms, adit_ms, diff in rows]
+        doc = [{"size": n, "kind": kind, "voxels": voxels, "occupied_fraction": occ,
+                "scipy_ms": scipy_ms, "adit_ms": adit_ms,
+                "ratio": (scipy_ms / adit_ms) if adit_ms else None,
+                "max_abs_diff_m": diff} for n, kind, voxels, occ, scipy_ms, adit_ms, diff in rows]
         try:
             with open(args.json, "w") as f:
                 json.dump({"ok": ok, "repeat": args.repeat, "rows": doc}, f, indent=1)

@@ -11,7 +11,9 @@
 #
 # Runs, one after the other:
 #   1. tools/scripts/esdt_vs_scipy.py at 50^3 and 100^3: signed EDT vs scipy.ndimage
-#      distance_transform_edt (medians over --repeat runs; the outputs are compared).
+#      distance_transform_edt (medians over --repeat runs; the outputs are compared), on the
+#      tunnel frame and then on every synthetic frame kind (`adit esdt --list-kinds`); the
+#      worst kind of each size is also held to issue 15's bound (50^3 <= 1 ms, 100^3 <= 8 ms).
 #   2. adit_bench --benchmark_filter=AstarVsBgl, then =Handoff, --benchmark_format=json:
 #      AstarStage vs boost::astar_search on the same Moving AI queries (path lengths must be
 #      identical), FrameRing vs boost::lockfree::spsc_queue hand-off latency (one
@@ -85,6 +87,8 @@ status=0
 echo "== 1/3 signed EDT vs scipy (repeat $repeat)" >&2
 "$py" "$here/esdt_vs_scipy.py" --adit "$adit" --sizes 50 100 --repeat "$repeat" \
   --json "$work/esdt.json" >&2 || status=1
+"$py" "$here/esdt_vs_scipy.py" --adit "$adit" --sizes 50 100 --repeat "$repeat" --kinds all \
+  --json "$work/esdt_kinds.json" >&2 || status=1
 
 echo "== 2/3 adit_bench: A* vs Boost Graph, hand-off vs boost spsc_queue" >&2
 # Two invocations, each bounded: a hung pair (the hand-off threads run at SCHED_FIFO) loses
@@ -149,6 +153,26 @@ for r in (esdt or {}).get("rows", []):
                  f"{r['scipy_ms']:.2f} ms", fmt_ratio(ratio), ">= 25x",
                  "yes" if ratio is not None and ratio >= 25 and agree else
                  ("no (outputs differ)" if not agree else "no")))
+
+# 1b. every frame kind: each held to >= 25x, and the worst kind of a size to the time bound.
+kinds = load("esdt_kinds.json")
+worst = {}
+for r in (kinds or {}).get("rows", []):
+    ratio = r["ratio"]
+    agree = r["max_abs_diff_m"] is not None and r["max_abs_diff_m"] <= 5e-5
+    rows.append((f"signed EDT {r['size']}^3, kind {r['kind']} ({r['occupied_fraction']:.0%} occ) vs scipy",
+                 f"{r['adit_ms']:.2f} ms" if r["adit_ms"] else "failed",
+                 f"{r['scipy_ms']:.2f} ms", fmt_ratio(ratio), ">= 25x",
+                 "yes" if ratio is not None and ratio >= 25 and agree else
+                 ("no (outputs differ)" if not agree else "no")))
+    if r["adit_ms"] and (r["size"] not in worst or r["adit_ms"] > worst[r["size"]]["adit_ms"]):
+        worst[r["size"]] = r
+for size, bound in ((50, 1.0), (100, 8.0)):
+    r = worst.get(size)
+    if r is None:
+        continue
+    rows.append((f"signed EDT {size}^3, worst kind ({r['kind']})", f"{r['adit_ms']:.2f} ms", "-", "-",
+                 f"<= {bound:g} ms", "yes" if r["adit_ms"] <= bound else "no"))
 
 # 2. adit_bench pairs
 bench = load("bench.json")
