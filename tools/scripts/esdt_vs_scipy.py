@@ -47,6 +47,11 @@ def scipy_signed(frame, res):
     free = ~occupied
     to_occupied = ndimage.distance_transform_edt(free, sampling=res)
     to_free = ndimage.distance_transform_edt(occupied, sampling=res)
+    # scipy has no convention for a grid without the other class; adit's is +-inf.
+    if not occupied.any():
+        to_occupied = np.full(frame.shape, np.inf)
+    if not free.any():
+        to_free = np.full(frame.shape, np.inf)
     return np.where(occupied, -to_free, to_occupied)
 
 
@@ -145,7 +150,11 @@ def main():
                     if got.shape != reference.shape:
                         err = f"adit's output shape {got.shape} != input shape {reference.shape}"
                     else:
-                        diff = float(np.max(np.abs(got.astype(np.float64) - reference)))
+                        g64 = got.astype(np.float64)
+                        with np.errstate(invalid="ignore"):
+                            d = np.abs(g64 - reference)
+                        d[g64 == reference] = 0.0  # equal infinities agree
+                        diff = float(np.max(d))
             if err is not None:
                 print(f"size {n}: {err}", file=sys.stderr)
                 ok = False
