@@ -9,27 +9,30 @@
 // one voxel away from the other class, so no magnitude is ever 0.
 //
 // Passes: x by run lengths (exact for binary input: the nearest voxel of the other class
-// along a row is just past either end of the voxel's run), then y and z by the
-// Felzenszwalb-Huttenlocher lower envelope of parabolas on integer squared distances.
-// The envelope splits per run: for a voxel in a run [a, b] of one class, the voxels at
-// a-1 and b+1 are targets at distance 0 along this axis, so no site beyond them can win
-// (its parabola is at least the boundary's there). Each run thus gets its own envelope of
-// sites {a-1 (value 0), the run's own voxels, b+1 (value 0)}, queried only at the run.
-// Each parabola keeps the first integer where it is the minimum (one division per site),
-// and the query walks the envelope entry by entry, stepping g + d^2 by additions. Voxels with
-// no site yet (+-kInf: the rock above and below a tunnel) are skipped 4 at a time.
-// Cluttered columns first try a branch-free 5-voxel window (window_pass), exact whenever
-// its result is small; the envelope runs only where that test fails.
+// along a row is just past either end of the voxel's run); rows of three runs or more
+// (clutter) go through a branch-free vector form of the same, eight rows at once
+// (esdt_sweep.h rows_x). Then y and z: up to kBlock adjacent columns are copied as rows of
+// a row-major block and swept together, one SIMD lane a column, by increasing offset until
+// every voxel's minimum is proven (esdt_sweep.h; cost set by how far the answers are, not by
+// how the sites are arranged: issue 15). Columns not proven within kSweepRadius fall back to
+// the exact Felzenszwalb-Huttenlocher envelope below, which is cheap exactly there (few, far
+// sites). The envelope splits per run: for a voxel in a run [a, b] of one class, the voxels
+// at a-1 and b+1 are targets at distance 0 along this axis, so no site beyond them can win.
+// Each run gets its own envelope of sites {a-1 (value 0), the run's own voxels, b+1 (value
+// 0)}, queried only at the run; each parabola keeps the first integer where it is the
+// minimum (one division per site). Voxels with no site yet (+-kInf: the rock above and below
+// a tunnel) are skipped 4 at a time. The last pass writes metres into the float output. x
+// and y run one z slice at a time, so the y pass finds the slice in cache; a slice of one
+// class skips the y pass.
 //
-// Columns along y and z are strided; they are copied up to kBlock adjacent columns at a
-// time into contiguous scratch with 4x4 register transposes, processed, and written back;
-// the last pass writes metres into the float output directly. x and y run one z slice at
-// a time, so the y pass finds the slice in cache; a slice of one class skips the y pass.
-//
-// Measured and dropped: strided in-place columns (no copy) were slower; branch-free
-// two-sweep rows in the x pass were slower than the run loop even on random grids; 32-bit
-// rational breakpoints made no difference against 64-bit ones.
+// Measured and dropped: strided in-place columns (no copy) were slower; 32-bit rational
+// breakpoints made no difference against 64-bit ones; the 5-voxel window shortcut before the
+// envelope (succeeded on ~0 % of cluttered columns, issue 15); a sweep reach of 16 voxels
+// (more columns fell to the envelope, slower on tunnels and forest than 64); scalar
+// branch-free x rows (3 ns a voxel; the compiler also turned their selects into branches).
 #include "stages/esdt.h"
+
+#include "stages/esdt_sweep.h"
 
 #include <algorithm>
 #include <cstring>
@@ -54,7 +57,14 @@ constexpr int32_t kMaxAxis = 16384;
 constexpr std::size_t kMaxVoxels = std::size_t{1} << 30;
 // Columns per block. Wide blocks make the copy-in read whole rows (nx ints, contiguous in
 // one page, which the hardware prefetcher follows) instead of one cache line per page.
+// A multiple of the sweep's lanes.
 constexpr int kBlock = 128;
+static_assert(kBlock % esdt_detail::kSweepLanes == 0, "blocks are whole lane groups");
+static_assert(kInf == esdt_detail::kSweepInf, "one encoding of 'no site'");
+// The sweep's reach (voxels): a column whose answer is farther than this somewhere gets the
+// exact envelope instead. Such columns have few, far sites (open space, deep rock), which is
+// where the envelope is cheap; measured on the frame kinds (bench BM_EsdtKind).
+constexpr int32_t kSweepRadius = 64;
 // Work units of the split form (prepare/run_chunk): about 1/25 of a 100^3 frame each, so
 // two threads finish within one chunk of each other.
 constexpr int32_t kSlicesPerChunk = 4;
@@ -69,9 +79,14 @@ std::unique_ptr<T[]> allocate(std::size_t n) {
 
 // Per worker: the buffers of one thread's line passes.
 struct LineScratch {
-  std::unique_ptr<int32_t[]> columns;  // kBlock columns of the longest axis, contiguous
-  std::unique_ptr<float[]> metres;     // the same block converted to metres (last pass)
-  std::unique_ptr<int32_t[]> window;   // one column: the window shortcut's result
+  // kBlock columns of the longest axis as rows (element (i, x) at i * pitch + x): the pass's
+  // input, output, and the sweep's magnitudes.
+  std::unique_ptr<int32_t[]> block_in;
+  std::unique_ptr<int32_t[]> block_out;
+  std::unique_ptr<int32_t[]> magnitudes;
+  std::unique_ptr<uint8_t[]> needs_envelope;  // kBlock flags from the sweep
+  std::unique_ptr<int32_t[]> column;          // one column for the envelope, contiguous
+  std::unique_ptr<int32_t[]> rows;            // rows_x's scratch: 2 * nx * kSweepLanes
   // One envelope (the run plus its two boundary sites): site position q, f = site value +
   // q^2 (what the push compares), and the first integer where the site is the minimum.
   std::unique_ptr<int32_t[]> v;
@@ -114,12 +129,31 @@ int32_t run_end(const uint8_t* p, int32_t i, int32_t n, bool occupied) noexcept 
 
 // Returns true when every voxel of these rows has the same class (then every value is
 // +-kInf, which the y pass would leave as it is: solid rock above and below a tunnel).
-bool pass_x(const uint8_t* occ, int32_t* h, int32_t nx, std::size_t rows) noexcept {
+bool pass_x(const uint8_t* occ, int32_t* h, int32_t nx, std::size_t rows,
+            int32_t* row_scratch) noexcept {
   bool uniform = true;
+  // Cluttered rows wait here to go through rows_x kSweepLanes at a time.
+  const uint8_t* group_in[esdt_detail::kSweepLanes];
+  int32_t* group_out[esdt_detail::kSweepLanes];
+  int32_t group = 0;
   const bool first_occupied = occ[0] != 0;
   for (std::size_t r = 0; r < rows; ++r) {
     const uint8_t* p = occ + r * static_cast<std::size_t>(nx);
     int32_t* o = h + r * static_cast<std::size_t>(nx);
+    // Rows of three runs or more (clutter) take the branch-free vector pass (rows_x): the run
+    // loop below mispredicts once a run, which on i.i.d. clutter was most of the frame's
+    // time, and a scalar branch-free row still cost 3 ns a voxel.
+    const int32_t end0 = run_end(p, 1, nx, p[0] != 0);
+    if (end0 < nx && run_end(p, end0 + 1, nx, p[end0] != 0) < nx) {
+      uniform = false;
+      group_in[group] = p;
+      group_out[group] = o;
+      if (++group == esdt_detail::kSweepLanes) {
+        esdt_detail::rows_x(group_in, group_out, group, nx, row_scratch);
+        group = 0;
+      }
+      continue;
+    }
     int32_t a = 0;
     while (a < nx) {
       const bool occupied = p[a] != 0;
@@ -142,6 +176,7 @@ bool pass_x(const uint8_t* occ, int32_t* h, int32_t nx, std::size_t rows) noexce
       a = b + 1;
     }
   }
+  if (group > 0) esdt_detail::rows_x(group_in, group_out, group, nx, row_scratch);
   return uniform;
 }
 
@@ -283,50 +318,6 @@ void column_pass(C c, int32_t n, const Envelope& e) noexcept {
   }
 }
 
-// Window shortcut for cluttered columns: the exact result wherever it is below (R+1)^2,
-// since every site more than R voxels away adds at least (R+1)^2. Computes the minimum over
-// the 2R+1 nearest sites of each voxel into out and returns true when every voxel passes
-// that test (the column is then done); false means the caller must run the envelope.
-// Branch-free and vectorised, it costs a few operations per voxel, against the envelope's
-// branch mispredictions on every short run.
-constexpr int32_t kWindow = 2;
-
-inline int32_t site_value(int32_t hk, int32_t hu) noexcept {
-  // A voxel of the other class is a target (0); one of the same class carries its distance.
-  const int32_t m = hk < 0 ? -hk : hk;
-  return (hk ^ hu) < 0 ? 0 : m;
-}
-
-bool window_pass(const int32_t* c, int32_t* out, int32_t n) noexcept {
-  constexpr int32_t kLimit = (kWindow + 1) * (kWindow + 1);
-  int32_t bad = 0;
-  const int32_t lo = std::min(kWindow, n);
-  const int32_t hi = std::max(lo, n - kWindow);
-  for (int32_t u = lo; u < hi; ++u) {
-    const int32_t hu = c[u];
-    int32_t best = hu < 0 ? -hu : hu;
-    for (int32_t d = 1; d <= kWindow; ++d) {
-      best = std::min(best, site_value(c[u - d], hu) + d * d);
-      best = std::min(best, site_value(c[u + d], hu) + d * d);
-    }
-    bad |= best >= kLimit ? 1 : 0;
-    out[u] = hu < 0 ? -best : best;
-  }
-  auto edge = [&](int32_t u) {
-    const int32_t hu = c[u];
-    int32_t best = hu < 0 ? -hu : hu;
-    for (int32_t d = 1; d <= kWindow; ++d) {
-      if (u - d >= 0) best = std::min(best, site_value(c[u - d], hu) + d * d);
-      if (u + d < n) best = std::min(best, site_value(c[u + d], hu) + d * d);
-    }
-    bad |= best >= kLimit ? 1 : 0;
-    out[u] = hu < 0 ? -best : best;
-  };
-  for (int32_t u = 0; u < lo; ++u) edge(u);
-  for (int32_t u = hi; u < n; ++u) edge(u);
-  return bad == 0;
-}
-
 // Signed squared distances (voxels^2) to signed metres; kInf to infinity.
 void to_metres(const int32_t* h, float* out, std::size_t n, float resolution_m) noexcept {
   std::size_t i = 0;
@@ -356,80 +347,46 @@ void to_metres(const int32_t* h, float* out, std::size_t n, float resolution_m) 
   }
 }
 
-// dst[c * dst_stride + r] = src[r * src_stride + c] for r < rows, c < cols; 4-byte T.
-template <class T>
-void transpose(const T* src, std::size_t src_stride, T* dst, std::size_t dst_stride,
-               std::size_t rows, std::size_t cols) noexcept {
-  static_assert(sizeof(T) == 4, "transpose moves 4-byte elements");
-  std::size_t r0 = 0;
-#if defined(__SSE2__)
-  // 4 x 4 tiles in registers: 8 vector loads/stores instead of 32 scalar ones.
-  for (; r0 + 4 <= rows; r0 += 4) {
-    std::size_t c0 = 0;
-    for (; c0 + 4 <= cols; c0 += 4) {
-      const T* s = src + r0 * src_stride + c0;
-      const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s));
-      const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s + src_stride));
-      const __m128i c = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s + 2 * src_stride));
-      const __m128i d = _mm_loadu_si128(reinterpret_cast<const __m128i*>(s + 3 * src_stride));
-      const __m128i ab_lo = _mm_unpacklo_epi32(a, b);
-      const __m128i cd_lo = _mm_unpacklo_epi32(c, d);
-      const __m128i ab_hi = _mm_unpackhi_epi32(a, b);
-      const __m128i cd_hi = _mm_unpackhi_epi32(c, d);
-      T* t = dst + c0 * dst_stride + r0;
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(t), _mm_unpacklo_epi64(ab_lo, cd_lo));
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(t + dst_stride), _mm_unpackhi_epi64(ab_lo, cd_lo));
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(t + 2 * dst_stride), _mm_unpacklo_epi64(ab_hi, cd_hi));
-      _mm_storeu_si128(reinterpret_cast<__m128i*>(t + 3 * dst_stride), _mm_unpackhi_epi64(ab_hi, cd_hi));
-    }
-    for (; c0 < cols; ++c0) {
-      for (std::size_t r = r0; r < r0 + 4; ++r) dst[c0 * dst_stride + r] = src[r * src_stride + c0];
-    }
-  }
-#endif
-  for (; r0 < rows; ++r0) {
-    for (std::size_t c = 0; c < cols; ++c) dst[c * dst_stride + r0] = src[r0 * src_stride + c];
-  }
-}
-
-// Runs column_pass on every column along one axis. Columns are indexed by x (adjacent in
-// memory) and an outer index; element i of a column is at base + i * len_stride.
-// With `out` set this is the last pass and writes metres there instead of back into h.
+// Folds one axis into every column along it. Columns are indexed by x (adjacent in memory)
+// and an outer index; element i of a column is at base + i * len_stride. Up to kBlock
+// adjacent columns are copied as rows into a row-major block, swept together
+// (stages/esdt_sweep.h), and the few columns the sweep could not prove get the exact
+// envelope. With `out` set this is the last pass and writes metres there instead of h.
 void pass_axis(int32_t* h, int32_t nx, int32_t n_outer, std::size_t outer_stride, int32_t len,
-               std::size_t len_stride, int32_t* cols, int32_t* window, float* metres, const Envelope& s,
-               float* out, float resolution_m) noexcept {
+               std::size_t len_stride, LineScratch& l, const Envelope& s, float* out,
+               float resolution_m) noexcept {
   const std::size_t ulen = static_cast<std::size_t>(len);
-  constexpr int32_t kMaxBackoff = 31;
-  int32_t backoff = 0;
-  int32_t skip = 0;
+  int32_t* const in = l.block_in.get();
+  int32_t* const res = l.block_out.get();
+  int32_t* const col = l.column.get();
   for (int32_t o = 0; o < n_outer; ++o) {
     const std::size_t base = static_cast<std::size_t>(o) * outer_stride;
     for (int32_t x0 = 0; x0 < nx; x0 += kBlock) {
       const int32_t w = std::min(kBlock, nx - x0);
+      const int32_t pitch = (w + esdt_detail::kSweepLanes - 1) / esdt_detail::kSweepLanes *
+                            esdt_detail::kSweepLanes;
       const std::size_t uw = static_cast<std::size_t>(w);
+      const std::size_t up = static_cast<std::size_t>(pitch);
       const std::size_t bx = base + static_cast<std::size_t>(x0);
-      transpose(h + bx, len_stride, cols, ulen, ulen, uw);
-      for (std::size_t cx = 0; cx < uw; ++cx) {
-        int32_t* const col = cols + cx * ulen;
-        // Neighbouring columns look alike: after a failed window try, skip the try on the
-        // next columns, backing off exponentially, so open space pays ~nothing for it.
-        if (skip > 0) {
-          --skip;
-          column_pass(col, len, s);
-        } else if (window_pass(col, window, len)) {
-          std::memcpy(col, window, ulen * sizeof(int32_t));
-          backoff = 0;
-        } else {
-          column_pass(col, len, s);
-          backoff = std::min(2 * backoff + 1, kMaxBackoff);
-          skip = backoff;
-        }
+      esdt_detail::copy_rows(in, up, h + bx, len_stride, ulen, uw);
+      // Padding lanes: a free voxel next to an obstacle, proven at once, never written.
+      for (std::size_t i = 0; i < ulen; ++i) {
+        for (std::size_t x = uw; x < up; ++x) in[i * up + x] = 1;
+      }
+      esdt_detail::sweep_columns(in, res, l.magnitudes.get(), len, pitch, kSweepRadius,
+                                 l.needs_envelope.get());
+      for (std::size_t x = 0; x < uw; ++x) {
+        if (l.needs_envelope[x] == 0) continue;
+        for (std::size_t i = 0; i < ulen; ++i) col[i] = in[i * up + x];
+        column_pass(col, len, s);
+        for (std::size_t i = 0; i < ulen; ++i) res[i * up + x] = col[i];
       }
       if (out != nullptr) {
-        to_metres(cols, metres, uw * ulen, resolution_m);
-        transpose(metres, ulen, out + bx, len_stride, uw, ulen);
+        for (std::size_t i = 0; i < ulen; ++i) {
+          to_metres(res + i * up, out + bx + i * len_stride, uw, resolution_m);
+        }
       } else {
-        transpose(cols, ulen, h + bx, len_stride, uw, ulen);
+        esdt_detail::copy_rows(h + bx, len_stride, res, up, ulen, uw);
       }
     }
   }
@@ -464,16 +421,22 @@ Expected<EsdtStage> EsdtStage::create(const EsdtConfig& config) {
   scratch->h = allocate<int32_t>(m.voxels());
   scratch->lines = std::make_unique<LineScratch[]>(config.workers);
   bool ok = scratch->h != nullptr;
-  const std::size_t block = axis * static_cast<std::size_t>(std::min(kBlock, m.nx));
+  const std::size_t lanes = static_cast<std::size_t>(kBlock);
+  const std::size_t block = axis * lanes;
   for (uint32_t w = 0; w < config.workers; ++w) {
     LineScratch& l = scratch->lines[w];
-    l.columns = allocate<int32_t>(block);
-    l.metres = allocate<float>(block);
-    l.window = allocate<int32_t>(axis);
+    l.block_in = allocate<int32_t>(block);
+    l.block_out = allocate<int32_t>(block);
+    l.magnitudes = allocate<int32_t>(block);
+    l.needs_envelope = allocate<uint8_t>(lanes);
+    l.column = allocate<int32_t>(axis);
+    l.rows = allocate<int32_t>(2 * static_cast<std::size_t>(m.nx) *
+                               static_cast<std::size_t>(esdt_detail::kSweepLanes));
     l.v = allocate<int32_t>(axis + 3);
     l.f = allocate<int32_t>(axis + 3);
     l.t = allocate<int32_t>(axis + 3);
-    ok = ok && l.columns && l.metres && l.window && l.v && l.f && l.t;
+    ok = ok && l.block_in && l.block_out && l.magnitudes && l.needs_envelope && l.column && l.rows && l.v &&
+         l.f && l.t;
   }
   if (!ok) {
     return make_error("esdt: cannot allocate scratch for max_shape " + shape_text);
@@ -519,10 +482,10 @@ void EsdtStage::run_chunk(int phase, int chunk, uint32_t worker) noexcept {
       int32_t* const hz = h + z * slice;
       float* const out = do_z ? nullptr : frame_.esdf_m.data + z * slice;
       const bool uniform =
-          pass_x(frame_.occupied.data + z * slice, hz, sh.nx, static_cast<std::size_t>(sh.ny));
+          pass_x(frame_.occupied.data + z * slice, hz, sh.nx, static_cast<std::size_t>(sh.ny),
+                 l.rows.get());
       if (do_y && !uniform) {
-        pass_axis(hz, sh.nx, 1, slice, sh.ny, nx, l.columns.get(), l.window.get(),
-                  l.metres.get(), env, out, res);
+        pass_axis(hz, sh.nx, 1, slice, sh.ny, nx, l, env, out, res);
       } else if (out != nullptr) {
         to_metres(hz, out, slice, res);
       }
@@ -532,8 +495,8 @@ void EsdtStage::run_chunk(int phase, int chunk, uint32_t worker) noexcept {
     const int32_t y0 = chunk * kRowsPerChunk;
     const int32_t y1 = std::min(sh.ny, y0 + kRowsPerChunk);
     const std::size_t offset = static_cast<std::size_t>(y0) * nx;
-    pass_axis(h + offset, sh.nx, y1 - y0, nx, sh.nz, slice, l.columns.get(), l.window.get(),
-              l.metres.get(), env, frame_.esdf_m.data + offset, res);
+    pass_axis(h + offset, sh.nx, y1 - y0, nx, sh.nz, slice, l, env, frame_.esdf_m.data + offset,
+              res);
   }
 }
 
