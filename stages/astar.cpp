@@ -816,6 +816,56 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path) noexcept {
 
 }  // namespace
 
+namespace {
+
+// Flood fill from the goal over traversable voxels, 26-connected, marking closed[] with the
+// current stamp and queueing voxel indices in the heap's storage (free before the search).
+// Every A* move joins two 26-neighbours that are both traversable, so a path from the start
+// would be found by this fill from its other end: when the fill runs out of voxels within
+// `limit` without meeting the start, there is none. True: sealed (unreachable). False: the
+// start was met, or the pocket is larger than `limit` (then the search decides).
+// Cost: at most limit * 26 voxel tests.
+template <class NodesT>
+bool goal_sealed(NodesT& nodes, const float* esdf, GridShape s, double radius, std::size_t goal,
+                 std::size_t start, uint32_t limit) noexcept {
+  uint32_t* const closed = nodes.closed;
+  HeapEntry* const queue = nodes.heap;
+  const uint32_t stamp = nodes.stamp;
+  const std::size_t nx = static_cast<std::size_t>(s.nx);
+  const std::size_t plane = nx * static_cast<std::size_t>(s.ny);
+  std::size_t head = 0, tail = 0;
+  closed[goal] = stamp;
+  queue[tail++].node = static_cast<uint32_t>(goal);
+  while (head < tail) {
+    const std::size_t n = queue[head++].node;
+    const int z = static_cast<int>(n / plane);
+    const int y = static_cast<int>((n - static_cast<std::size_t>(z) * plane) / nx);
+    const int x = static_cast<int>(n - static_cast<std::size_t>(z) * plane - static_cast<std::size_t>(y) * nx);
+    for (int dz = -1; dz <= 1; ++dz) {
+      const int vz = z + dz;
+      if (vz < 0 || vz >= s.nz) continue;
+      for (int dy = -1; dy <= 1; ++dy) {
+        const int vy = y + dy;
+        if (vy < 0 || vy >= s.ny) continue;
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int vx = x + dx;
+          if (vx < 0 || vx >= s.nx) continue;
+          const std::size_t v = static_cast<std::size_t>(vz) * plane +
+                                static_cast<std::size_t>(vy) * nx + static_cast<std::size_t>(vx);
+          if (closed[v] == stamp || !(static_cast<double>(esdf[v]) > radius)) continue;
+          if (v == start) return false;
+          if (tail >= limit) return false;  // larger than a pocket: let the search decide
+          closed[v] = stamp;
+          queue[tail++].node = static_cast<uint32_t>(v);
+        }
+      }
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 AstarResult AstarStage::plan(GridView<const float> esdf_m, double resolution_m, Index3 start,
                              Index3 goal, const AstarBudget& budget, PathView& path) noexcept {
   path.count = 0;
@@ -874,11 +924,22 @@ AstarResult AstarStage::plan(GridView<const float> esdf_m, double resolution_m, 
   result.goal = goal;
 
   Nodes& nodes = *nodes_;
-  if (nodes.stamp == kMaxStamp) {
-    // Once every 67 M queries: forget all stamps so that they can be reused.
+  // Two stamps a query: the goal-side flood's, then the search's.
+  if (nodes.stamp >= kMaxStamp - 1) {
+    // Once every 33 M queries: forget all stamps so that they can be reused.
     std::memset(static_cast<void*>(nodes.node.get()), 0, nodes.capacity * sizeof(Node));
     std::memset(nodes.closed, 0, nodes.capacity * sizeof(uint32_t));
     nodes.stamp = 0;
+  }
+  if (config_.goal_pocket_voxels > 0 && goal != start) {
+    ++nodes.stamp;
+    if (goal_sealed(nodes, esdf_m.data, shape, radius, shape.index(goal), shape.index(start),
+                    config_.goal_pocket_voxels)) {
+      result.status = AstarStatus::kNoPath;
+      result.goal = goal;
+      result.goal_sealed = true;
+      return result;
+    }
   }
   ++nodes.stamp;
   nodes.heap_size = 0;

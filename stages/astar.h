@@ -25,7 +25,15 @@ struct AstarConfig {
                                      // d = ESDF (m) of the voxel entered; > 0
   double goal_search_radius_m = 0.5; // a blocked goal moves to the nearest traversable voxel
                                      // within this radius
-  uint32_t max_expansions = 0;       // node budget; 0 = no limit besides the grid
+  uint32_t max_expansions = 0;       // node budget; 0 = no limit besides the grid. When it
+                                     // ends: kPartial, the path to the expanded voxel closest
+                                     // (by h) to the goal
+  uint32_t goal_pocket_voxels = 4096;  // before the search, flood the goal's side up to this
+                                     // many traversable voxels (26-connected, any move A*
+                                     // could make and more): if it closes off without
+                                     // reaching the start the goal is unreachable, kNoPath at
+                                     // once (a goal sealed in a pocket otherwise costs a
+                                     // search of all the start's free space). 0 = off
   bool prefault = true;              // touch every page of the node arrays at create() so the
                                      // run phase never page-faults; off for huge offline grids
                                      // (Moving AI A1: 89 M voxels) where only the searched
@@ -38,7 +46,8 @@ enum class AstarStatus : uint8_t {
   kPartial,       // budget hit: path to the expanded node closest (by h) to the goal
   kStartBlocked,  // start outside the grid or not traversable
   kGoalBlocked,   // goal outside the grid, or blocked with no traversable voxel in radius
-  kNoPath,        // search space exhausted
+  kNoPath,        // search space exhausted, or the goal's pocket closed off (expansions 0,
+                  // AstarResult::goal_sealed)
   kPathTooLong,   // the path does not fit the caller's buffer (count = 0)
   kBadInput,      // shape too large, bad resolution
 };
@@ -55,6 +64,7 @@ struct AstarResult {
   double cost = 0.0;             // g of the last path voxel (voxel units, incl. f_dist)
   double length = 0.0;           // geometric length of the path (voxel units)
   uint32_t expansions = 0;
+  bool goal_sealed = false;      // kNoPath found by the goal-side flood, before any search
 };
 
 class AstarStage {

@@ -342,12 +342,48 @@ TEST_F(AstarStatusTest, BlockedGoalMovesToNearestTraversableVoxel) {
 TEST_F(AstarStatusTest, NoPathWhenWalledOff) {
   o.free[o.shape.index({10, 19, 0})] = 0;  // close the gap
   esdf = plus_minus_one(o);
+  AstarConfig c = exact_config(o.shape);
+  c.goal_pocket_voxels = 0;  // no goal-side flood: the search itself must find out
+  AstarStage stage = make_stage(c);
+  PathView path = buffer.view();
+  const AstarResult r = stage.plan(view(), 0.1, {2, 2, 0}, {18, 2, 0}, {}, path);
+  EXPECT_EQ(r.status, AstarStatus::kNoPath);
+  EXPECT_FALSE(r.goal_sealed);
+  EXPECT_EQ(path.count, 0u);
+  EXPECT_GT(r.expansions, 100u);  // it searched the whole left half
+}
+
+// The goal-side flood (issue 15): a goal sealed off in a pocket smaller than
+// goal_pocket_voxels is rejected before any expansion; a larger pocket is left to the
+// search, which reaches the same verdict; reachable goals are not affected.
+TEST_F(AstarStatusTest, SealedGoalRejectedBeforeTheSearch) {
+  o.free[o.shape.index({10, 19, 0})] = 0;  // close the gap: the right half is a pocket
+  esdf = plus_minus_one(o);
   AstarStage stage = make_stage(exact_config(o.shape));
   PathView path = buffer.view();
   const AstarResult r = stage.plan(view(), 0.1, {2, 2, 0}, {18, 2, 0}, {}, path);
   EXPECT_EQ(r.status, AstarStatus::kNoPath);
+  EXPECT_TRUE(r.goal_sealed);
+  EXPECT_EQ(r.expansions, 0u);
   EXPECT_EQ(path.count, 0u);
-  EXPECT_GT(r.expansions, 100u);  // it searched the whole left half
+
+  AstarConfig small = exact_config(o.shape);
+  small.goal_pocket_voxels = 10;  // the pocket is larger than this: undecided, so search
+  AstarStage searching = make_stage(small);
+  const AstarResult s = searching.plan(view(), 0.1, {2, 2, 0}, {18, 2, 0}, {}, path);
+  EXPECT_EQ(s.status, AstarStatus::kNoPath);
+  EXPECT_FALSE(s.goal_sealed);
+  EXPECT_GT(s.expansions, 100u);
+
+  // Repeated queries on one stage: the flood's marks never leak into the next search.
+  o.free[o.shape.index({10, 19, 0})] = 1;  // reopen the gap
+  esdf = plus_minus_one(o);
+  for (int i = 0; i < 3; ++i) {
+    const AstarResult f = stage.plan(view(), 0.1, {2, 2, 0}, {18, 2, 0}, {}, path);
+    EXPECT_EQ(f.status, AstarStatus::kFound);
+    EXPECT_FALSE(f.goal_sealed);
+    EXPECT_NEAR(check_path(o, path, {2, 2, 0}, {18, 2, 0}), f.length, 1e-12);
+  }
 }
 
 TEST_F(AstarStatusTest, PartialUnderATinyExpansionBudget) {
