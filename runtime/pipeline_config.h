@@ -18,13 +18,30 @@
 namespace adit {
 
 // Time each stage may take (ms). Exceeding it is a kStageOverrun event, not by itself a
-// miss; the sum should leave room within deadline_ms.
+// miss; the sum should leave room within deadline_ms. esdt and astar come from the worst
+// frame kind measured (issue 15, bench BM_EsdtKind / BM_AstarKind and
+// tools/scripts/esdt_vs_scipy.py --kinds all, at 100^3 = 0.05 m, the stress case), with the
+// margin beside them; threshold and endpoint were not re-measured.
 struct StageBudgetsMs {
   double threshold_ms = 10.0;
-  double esdt_ms = 30.0;
+  double esdt_ms = 15.0;   // worst kind ~10 ms single-threaded on a loaded 2-core x86 (blobs1,
+                           // forest); x1.5
   double endpoint_ms = 5.0;
-  double astar_ms = 40.0;
+  double astar_ms = 10.0;  // the expansion budget below at the worst ns per expansion, 4.9 ms;
+                           // x2 for a slower core (TX2)
 };
+
+// astar.max_expansions of the pipeline: 20 000 expansions = 4.9 ms at the worst measured
+// 245 ns an expansion (BM_AstarKind/blobs10/100 on a loaded machine; 175-245 ns on the large
+// searches of every kind), so that A* stays within its 5 ms target. A frame that needs more
+// ends kPartial (the path to the expanded voxel nearest the goal), counted in the summary's
+// plan_status. The stage's own default (0, no limit) stays for offline use.
+inline constexpr uint32_t kPipelineAstarMaxExpansions = 20000;
+inline AstarConfig pipeline_astar_defaults() noexcept {
+  AstarConfig c;
+  c.max_expansions = kPipelineAstarMaxExpansions;
+  return c;
+}
 
 struct PipelineThreads {
   rt::ThreadConfig release{"adit-release", 1, rt::SchedPolicy::kFifo, 80};
@@ -57,7 +74,7 @@ struct PipelineConfig {
   ThresholdConfig threshold{};
   EsdtConfig esdt{};        // max_shape is set from max_shape() by the executor
   EndpointConfig endpoint{};
-  AstarConfig astar{};      // max_shape is set from max_shape() by the executor
+  AstarConfig astar = pipeline_astar_defaults();  // max_shape is set by the executor
 
   // Voxels per edge: round(local_map_size_m / resolution_m).
   int32_t voxels_per_edge() const noexcept;

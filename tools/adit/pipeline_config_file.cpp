@@ -55,6 +55,7 @@ void bind_pipeline_config(ConfigBinder& b, PipelineConfig& c, PolicyNames& polic
   b.add("astar.clearance_ref_m", &c.astar.clearance_ref_m, 0.0, 100.0);
   b.add("astar.goal_search_radius_m", &c.astar.goal_search_radius_m, 0.0, 100.0);
   b.add("astar.max_expansions", &c.astar.max_expansions, uint32_t{0}, uint32_t{1} << 30);
+  b.add("astar.goal_pocket_voxels", &c.astar.goal_pocket_voxels, uint32_t{0}, uint32_t{1} << 30);
 }
 
 void apply_policies(const PolicyNames& policies, PipelineConfig& config) {
