@@ -59,7 +59,7 @@ constexpr std::size_t kMaxVoxels = std::size_t{1} << 30;
 // one page, which the hardware prefetcher follows) instead of one cache line per page.
 // A multiple of the sweep's lanes.
 constexpr int kBlock = 128;
-static_assert(kBlock % esdt_detail::kSweepLanes == 0, "blocks are whole lane groups");
+static_assert(kBlock % (2 * esdt_detail::kSweepLanes) == 0, "blocks are whole lane groups");
 static_assert(kInf == esdt_detail::kSweepInf, "one encoding of 'no site'");
 // The sweep's reach (voxels): a column whose answer is farther than this somewhere gets the
 // exact envelope instead. Such columns have few, far sites (open space, deep rock), which is
@@ -354,7 +354,8 @@ void to_metres(const int32_t* h, float* out, std::size_t n, float resolution_m) 
 // envelope. With `out` set this is the last pass and writes metres there instead of h.
 void pass_axis(int32_t* h, int32_t nx, int32_t n_outer, std::size_t outer_stride, int32_t len,
                std::size_t len_stride, LineScratch& l, const Envelope& s, float* out,
-               float resolution_m) noexcept {
+               float resolution_m, bool narrow) noexcept {
+  const int32_t lanes = narrow ? 2 * esdt_detail::kSweepLanes : esdt_detail::kSweepLanes;
   const std::size_t ulen = static_cast<std::size_t>(len);
   int32_t* const in = l.block_in.get();
   int32_t* const res = l.block_out.get();
@@ -363,8 +364,7 @@ void pass_axis(int32_t* h, int32_t nx, int32_t n_outer, std::size_t outer_stride
     const std::size_t base = static_cast<std::size_t>(o) * outer_stride;
     for (int32_t x0 = 0; x0 < nx; x0 += kBlock) {
       const int32_t w = std::min(kBlock, nx - x0);
-      const int32_t pitch = (w + esdt_detail::kSweepLanes - 1) / esdt_detail::kSweepLanes *
-                            esdt_detail::kSweepLanes;
+      const int32_t pitch = (w + lanes - 1) / lanes * lanes;
       const std::size_t uw = static_cast<std::size_t>(w);
       const std::size_t up = static_cast<std::size_t>(pitch);
       const std::size_t bx = base + static_cast<std::size_t>(x0);
@@ -373,8 +373,13 @@ void pass_axis(int32_t* h, int32_t nx, int32_t n_outer, std::size_t outer_stride
       for (std::size_t i = 0; i < ulen; ++i) {
         for (std::size_t x = uw; x < up; ++x) in[i * up + x] = 1;
       }
-      esdt_detail::sweep_columns(in, res, l.magnitudes.get(), len, pitch, kSweepRadius,
-                                 l.needs_envelope.get());
+      if (narrow) {
+        esdt_detail::sweep_columns_narrow(in, res, l.magnitudes.get(), len, pitch, kSweepRadius,
+                                          l.needs_envelope.get());
+      } else {
+        esdt_detail::sweep_columns(in, res, l.magnitudes.get(), len, pitch, kSweepRadius,
+                                   l.needs_envelope.get());
+      }
       for (std::size_t x = 0; x < uw; ++x) {
         if (l.needs_envelope[x] == 0) continue;
         for (std::size_t i = 0; i < ulen; ++i) col[i] = in[i * up + x];
@@ -454,6 +459,10 @@ EsdtStatus EsdtStage::prepare(GridView<const uint8_t> occupied, double resolutio
   frame_.occupied = occupied;
   frame_.esdf_m = esdf_m;
   frame_.resolution_m = static_cast<float>(resolution_m);
+  // 16-bit sweep lanes when every squared distance of the frame fits them (up to 115^3).
+  const int64_t span2 = int64_t{sh.nx - 1} * (sh.nx - 1) + int64_t{sh.ny - 1} * (sh.ny - 1) +
+                        int64_t{sh.nz - 1} * (sh.nz - 1);
+  frame_.narrow = span2 < esdt_detail::kSweepNarrowLimit && sh.ny < 200 && sh.nz < 200;
   frame_.chunks[0] = (sh.nz + kSlicesPerChunk - 1) / kSlicesPerChunk;
   frame_.chunks[1] = sh.nz > 1 ? (sh.ny + kRowsPerChunk - 1) / kRowsPerChunk : 0;
   return EsdtStatus::kOk;
@@ -485,7 +494,7 @@ void EsdtStage::run_chunk(int phase, int chunk, uint32_t worker) noexcept {
           pass_x(frame_.occupied.data + z * slice, hz, sh.nx, static_cast<std::size_t>(sh.ny),
                  l.rows.get());
       if (do_y && !uniform) {
-        pass_axis(hz, sh.nx, 1, slice, sh.ny, nx, l, env, out, res);
+        pass_axis(hz, sh.nx, 1, slice, sh.ny, nx, l, env, out, res, frame_.narrow);
       } else if (out != nullptr) {
         to_metres(hz, out, slice, res);
       }
@@ -496,7 +505,7 @@ void EsdtStage::run_chunk(int phase, int chunk, uint32_t worker) noexcept {
     const int32_t y1 = std::min(sh.ny, y0 + kRowsPerChunk);
     const std::size_t offset = static_cast<std::size_t>(y0) * nx;
     pass_axis(h + offset, sh.nx, y1 - y0, nx, sh.nz, slice, l, env, frame_.esdf_m.data + offset,
-              res);
+              res, frame_.narrow);
   }
 }
 

@@ -62,6 +62,7 @@ class EsdtStage {
     GridView<const uint8_t> occupied{};
     GridView<float> esdf_m{};
     float resolution_m = 1.0f;
+    bool narrow = false;  // 16-bit sweep lanes (stages/esdt_sweep.h): the frame is small enough
     int chunks[kPhases] = {0, 0};
   };
   EsdtStage(const EsdtConfig& config, std::unique_ptr<Scratch> scratch);

@@ -44,6 +44,16 @@ typedef int32_t V __attribute__((vector_size(kSweepLanes * sizeof(int32_t))));
 constexpr int32_t kNoBoundary = int32_t{1} << 15;
 static_assert(kNoBoundary * kNoBoundary == kSweepInf, "no boundary squares to kSweepInf");
 
+typedef uint16_t W __attribute__((vector_size(kSweepLanes * sizeof(int32_t))));  // 16 lanes
+typedef int32_t V2 __attribute__((vector_size(2 * kSweepLanes * sizeof(int32_t))));
+constexpr int32_t kNarrowLanes = 2 * kSweepLanes;
+constexpr uint16_t kNarrowInf = kSweepNarrowLimit;  // "no site" on 16-bit lanes
+constexpr uint16_t kNarrowCap = 200;                // "no boundary": 200^2 = kNarrowInf
+constexpr int32_t kNarrowMaxRadius = 64;
+static_assert(kNarrowCap * kNarrowCap == kNarrowInf, "no boundary squares to no site");
+static_assert(kNarrowInf + (kNarrowMaxRadius + 4) * (kNarrowMaxRadius + 4) < 65536,
+              "the narrow sweep never wraps");
+
 using SweepFn = void (*)(const int32_t*, int32_t*, int32_t*, int32_t, int32_t, int32_t,
                          uint8_t*) noexcept;
 using RowsXFn = void (*)(const uint8_t* const*, int32_t* const*, int32_t, int32_t,
@@ -77,9 +87,11 @@ bool use_avx2() noexcept {
 const bool kAvx2 = use_avx2();
 #if defined(ADIT_SWEEP_X86)
 const SweepFn kSweep = kAvx2 ? avx2::sweep : generic::sweep;
+const SweepFn kSweepNarrow = kAvx2 ? avx2::sweep_narrow : generic::sweep_narrow;
 const RowsXFn kRowsX = kAvx2 ? avx2::rows_x : generic::rows_x;
 #else
 const SweepFn kSweep = generic::sweep;
+const SweepFn kSweepNarrow = generic::sweep_narrow;
 const RowsXFn kRowsX = generic::rows_x;
 #endif
 
@@ -88,6 +100,17 @@ const RowsXFn kRowsX = generic::rows_x;
 void sweep_columns(const int32_t* in, int32_t* out, int32_t* mag, int32_t len, int32_t pitch,
                    int32_t max_radius, uint8_t* needs_envelope) noexcept {
   kSweep(in, out, mag, len, pitch, max_radius, needs_envelope);
+}
+
+void sweep_columns_narrow(const int32_t* in, int32_t* out, int32_t* mag, int32_t len,
+                          int32_t pitch, int32_t max_radius, uint8_t* needs_envelope) noexcept {
+  kSweepNarrow(in, out, mag, len, pitch, max_radius, needs_envelope);
+}
+
+void sweep_columns_narrow_baseline(const int32_t* in, int32_t* out, int32_t* mag, int32_t len,
+                                   int32_t pitch, int32_t max_radius,
+                                   uint8_t* needs_envelope) noexcept {
+  generic::sweep_narrow(in, out, mag, len, pitch, max_radius, needs_envelope);
 }
 
 void sweep_columns_baseline(const int32_t* in, int32_t* out, int32_t* mag, int32_t len,

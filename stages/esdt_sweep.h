@@ -28,6 +28,17 @@ void sweep_columns(const int32_t* in, int32_t* out, int32_t* mag, int32_t len, i
 void rows_x(const uint8_t* const* rows, int32_t* const* outs, int32_t count, int32_t nx,
             int32_t* scratch) noexcept;
 
+// The same on 16-bit lanes (twice the columns a vector), exact when every finite squared
+// distance the pass can produce is below kSweepNarrowLimit, i.e. the grid's
+// (nx-1)^2 + (ny-1)^2 + (nz-1)^2 < kSweepNarrowLimit (up to 115^3), and len < 200. pitch a
+// multiple of 2 * kSweepLanes; max_radius is capped at 64. Same contract otherwise.
+constexpr int32_t kSweepNarrowLimit = 40000;
+void sweep_columns_narrow(const int32_t* in, int32_t* out, int32_t* mag, int32_t len,
+                          int32_t pitch, int32_t max_radius, uint8_t* needs_envelope) noexcept;
+void sweep_columns_narrow_baseline(const int32_t* in, int32_t* out, int32_t* mag, int32_t len,
+                                   int32_t pitch, int32_t max_radius,
+                                   uint8_t* needs_envelope) noexcept;
+
 // sweep_columns on the baseline build whatever the CPU (for the tests: both builds agree).
 void sweep_columns_baseline(const int32_t* in, int32_t* out, int32_t* mag, int32_t len,
                             int32_t pitch, int32_t max_radius, uint8_t* needs_envelope) noexcept;

@@ -133,3 +133,127 @@ void rows_x(const uint8_t* const* rows, int32_t* const* outs, int32_t count, int
     for (std::size_t x = 0; x < n; ++x) o[x] = fwd[x * kL + l];
   }
 }
+
+// The same sweep on 16-bit lanes, twice the columns a vector (see sweep_columns_narrow in
+// the header for when it is exact). Plain (wrapping) arithmetic never wraps here: every
+// finite magnitude is < kNarrowInf, kNarrowInf + (kNarrowMaxRadius + kUnroll)^2 < 2^16, and
+// kNarrowCap (no boundary) squares to kNarrowInf. A voxel still at kNarrowInf when proven
+// has no finite site at all (every finite answer is < kNarrowInf), so kSweepInf is exact.
+inline W wmin(W a, W b) { return a < b ? a : b; }  // pminuw / vpminuw / umin
+inline W wselect(W mask, W a, W b) { return (mask & a) | (~mask & b); }
+inline W wload(const uint16_t* p) {
+  W v;
+  std::memcpy(&v, p, sizeof(W));
+  return v;
+}
+inline void wstore(uint16_t* p, W v) { std::memcpy(p, &v, sizeof(W)); }
+// 16 int32 lanes travel as two 8-lane halves: GCC scalarised compares on one 64-byte vector
+// without AVX-512.
+struct Pair {
+  V lo, hi;
+};
+inline Pair load2(const int32_t* p) { return {load(p), load(p + kSweepLanes)}; }
+inline void store2(int32_t* p, Pair v) {
+  store(p, v.lo);
+  store(p + kSweepLanes, v.hi);
+}
+inline W narrow(Pair v) {
+  V2 t;
+  std::memcpy(&t, &v.lo, sizeof(V));
+  std::memcpy(reinterpret_cast<char*>(&t) + sizeof(V), &v.hi, sizeof(V));
+  return __builtin_convertvector(t, W);
+}
+inline Pair widen(W w) {
+  const V2 t = __builtin_convertvector(w, V2);
+  Pair v;
+  std::memcpy(&v.lo, &t, sizeof(V));
+  std::memcpy(&v.hi, reinterpret_cast<const char*>(&t) + sizeof(V), sizeof(V));
+  return v;
+}
+inline Pair sign_of(Pair a) { return {a.lo >> 31, a.hi >> 31}; }
+// |a| with kSweepInf mapped to kNarrowInf.
+inline V narrow_magnitude(V a) {
+  const V s = a >> 31;
+  const V m = (a ^ s) - s;
+  const V none = m >= kSweepInf;
+  return (none & kNarrowInf) | (~none & m);
+}
+// sign * b with kNarrowInf mapped back to kSweepInf.
+inline V wide_signed(V b, V s) {
+  const V none = b == kNarrowInf;
+  const V w = (none & kSweepInf) | (~none & b);
+  return (w ^ s) - s;
+}
+inline bool any_lane_w(W v) {
+  V x;
+  std::memcpy(&x, &v, sizeof(V));
+  return any_lane(x);
+}
+
+void sweep_narrow(const int32_t* in, int32_t* out, int32_t* scratch, int32_t len, int32_t pitch,
+                  int32_t max_radius, uint8_t* needs_envelope) noexcept {
+  const std::size_t p = static_cast<std::size_t>(pitch);
+  const std::size_t n = static_cast<std::size_t>(len);
+  uint16_t* const mag = reinterpret_cast<uint16_t*>(scratch);
+  uint16_t* const tmp = mag + n * p;
+  const int32_t radius = max_radius < kNarrowMaxRadius ? max_radius : kNarrowMaxRadius;
+  const W wz = {};
+  const W one = wz + 1;
+  const W cap = wz + kNarrowCap;
+  const W inf = wz + kNarrowInf;
+  for (std::size_t c = 0; c < p; c += kNarrowLanes) {
+    W floor_free = inf;
+    W floor_occupied = inf;
+    W prev = narrow(sign_of(load2(in + c)));
+    W f = cap;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Pair a = load2(in + i * p + c);
+      const W m = narrow({narrow_magnitude(a.lo), narrow_magnitude(a.hi)});
+      const W cls = narrow(sign_of(a));
+      wstore(mag + i * p + c, m);
+      floor_free = wmin(floor_free, wselect(cls, inf, m));
+      floor_occupied = wmin(floor_occupied, wselect(cls, m, inf));
+      f = wselect(cls ^ prev, one, wmin(f + 1, cap));
+      wstore(tmp + i * p + c, f);
+      prev = cls;
+    }
+    W g = cap;
+    for (std::size_t i = n; i-- > 0;) {
+      const W cls = narrow(sign_of(load2(in + i * p + c)));
+      g = wselect(cls ^ prev, one, wmin(g + 1, cap));
+      prev = cls;
+      const W b = wmin(wload(tmp + i * p + c), g);
+      wstore(tmp + i * p + c, wmin(b * b, wload(mag + i * p + c)));
+    }
+    W envelope = wz;
+    for (std::size_t i = 0; i < n; ++i) {
+      W best = wload(tmp + i * p + c);
+      const Pair s = sign_of(load2(in + i * p + c));
+      const W cls = narrow(s);
+      const W floor = wselect(cls, floor_occupied, floor_free);
+      for (int32_t d = 1;; d += kUnroll) {
+        const W bad = reinterpret_cast<W>(best > floor + static_cast<uint16_t>(d * d)) & ~envelope;
+        if (!any_lane_w(bad)) break;
+        if (d >= len) break;
+        if (d > radius) {
+          envelope |= bad;
+          break;
+        }
+        for (int32_t k = 0; k < kUnroll; ++k) {
+          const int32_t e = d + k;
+          const std::size_t ue = static_cast<std::size_t>(e);
+          const std::size_t lo = i >= ue ? i - ue : 0;
+          const std::size_t hi = i + ue < n ? i + ue : n - 1;
+          const uint16_t ee = static_cast<uint16_t>(e * e);
+          best = wmin(best, wload(mag + lo * p + c) + ee);
+          best = wmin(best, wload(mag + hi * p + c) + ee);
+        }
+      }
+      const Pair b32 = widen(best);
+      store2(out + i * p + c, {wide_signed(b32.lo, s.lo), wide_signed(b32.hi, s.hi)});
+    }
+    for (int32_t l = 0; l < kNarrowLanes; ++l) {
+      needs_envelope[c + static_cast<std::size_t>(l)] = envelope[l] != 0 ? 1 : 0;
+    }
+  }
+}

@@ -113,12 +113,23 @@ int32_t brute_column(const std::vector<int32_t>& in, int32_t len, int32_t pitch,
   return hu < 0 ? -b : b;
 }
 
-TEST(EsdtSweep, BothBuildsMatchBruteForceOnRandomBlocks) {
-  std::mt19937 rng(15);
+using SweepFn = void (*)(const int32_t*, int32_t*, int32_t*, int32_t, int32_t, int32_t,
+                         uint8_t*) noexcept;
+
+// Both widths: 32-bit lanes, and 16-bit lanes (exact here: every answer < 4000 + 70^2).
+class EsdtSweep : public ::testing::TestWithParam<bool> {};
+
+TEST_P(EsdtSweep, BothBuildsMatchBruteForceOnRandomBlocks) {
+  const bool narrow = GetParam();
+  const SweepFn dispatched = narrow ? esdt_detail::sweep_columns_narrow : esdt_detail::sweep_columns;
+  const SweepFn baseline =
+      narrow ? esdt_detail::sweep_columns_narrow_baseline : esdt_detail::sweep_columns_baseline;
+  const int32_t group = narrow ? 2 * esdt_detail::kSweepLanes : esdt_detail::kSweepLanes;
+  std::mt19937 rng(narrow ? 16 : 15);
   int proven = 0, handed_back = 0;
   for (int t = 0; t < 400; ++t) {
     const int32_t len = std::uniform_int_distribution<int32_t>(1, 70)(rng);
-    const int32_t pitch = esdt_detail::kSweepLanes * std::uniform_int_distribution<int32_t>(1, 4)(rng);
+    const int32_t pitch = group * std::uniform_int_distribution<int32_t>(1, 4)(rng);
     const int32_t radius = std::uniform_int_distribution<int32_t>(0, 72)(rng);
     const double p_inf = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
     const double p_occ = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
@@ -133,9 +144,8 @@ TEST(EsdtSweep, BothBuildsMatchBruteForceOnRandomBlocks) {
     }
     std::vector<int32_t> out_a(in.size()), out_b(in.size()), mag(in.size());
     std::vector<uint8_t> needs_a(static_cast<std::size_t>(pitch)), needs_b(needs_a.size());
-    esdt_detail::sweep_columns(in.data(), out_a.data(), mag.data(), len, pitch, radius, needs_a.data());
-    esdt_detail::sweep_columns_baseline(in.data(), out_b.data(), mag.data(), len, pitch, radius,
-                                        needs_b.data());
+    dispatched(in.data(), out_a.data(), mag.data(), len, pitch, radius, needs_a.data());
+    baseline(in.data(), out_b.data(), mag.data(), len, pitch, radius, needs_b.data());
     ASSERT_EQ(needs_a, needs_b) << "case " << t;
     for (int32_t lane = 0; lane < pitch; ++lane) {
       if (needs_a[static_cast<std::size_t>(lane)] != 0) {
@@ -150,13 +160,18 @@ TEST(EsdtSweep, BothBuildsMatchBruteForceOnRandomBlocks) {
         ASSERT_EQ(out_b[i], out_a[i]) << "case " << t << " lane " << lane << " voxel " << u;
       }
     }
-    if (radius >= len) {
+    if (radius >= len && !narrow) {
       for (uint8_t f : needs_a) ASSERT_EQ(f, 0) << "case " << t << ": a radius >= len proves every lane";
     }
   }
   EXPECT_GT(proven, 0);
   EXPECT_GT(handed_back, 0);
 }
+
+INSTANTIATE_TEST_SUITE_P(Widths, EsdtSweep, ::testing::Values(false, true),
+                         [](const ::testing::TestParamInfo<bool>& i) {
+                           return i.param ? std::string("Narrow16") : std::string("Wide32");
+                         });
 
 }  // namespace
 }  // namespace adit
