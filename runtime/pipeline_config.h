@@ -27,16 +27,18 @@ struct StageBudgetsMs {
   double esdt_ms = 15.0;   // worst kind ~10 ms single-threaded on a loaded 2-core x86 (blobs1,
                            // forest); x1.5
   double endpoint_ms = 5.0;
-  double astar_ms = 10.0;  // the expansion budget below at the worst ns per expansion, 4.9 ms;
-                           // x2 for a slower core (TX2)
+  double astar_ms = 15.0;  // the expansion budget below at the worst ns per expansion,
+                           // 9.8 ms; x1.5
 };
 
-// astar.max_expansions of the pipeline: 20 000 expansions = 4.9 ms at the worst measured
-// 245 ns an expansion (BM_AstarKind/blobs10/100 on a loaded machine; 175-245 ns on the large
-// searches of every kind), so that A* stays within its 5 ms target. A frame that needs more
-// ends kPartial (the path to the expanded voxel nearest the goal), counted in the summary's
-// plan_status. The stage's own default (0, no limit) stays for offline use.
-inline constexpr uint32_t kPipelineAstarMaxExpansions = 20000;
+// astar.max_expansions of the pipeline: 40 000 expansions = 9.8 ms at the worst measured
+// 245 ns an expansion (BM_AstarKind/blobs10/100 on a loaded 2-core x86; 175-245 ns on the
+// large searches of every kind), i.e. the searches that fit a 10 ms share of the frame. A
+// frame that needs more ends kPartial (the path to the expanded voxel nearest the goal),
+// counted in the summary's plan_status. 20 000 (5 ms) was tried and made the closed loop
+// worse (office seed 1 at 0.1 m: 193 s and a collision instead of 156 s); 40 000 left it
+// unchanged. The stage's own default (0, no limit) stays for offline use.
+inline constexpr uint32_t kPipelineAstarMaxExpansions = 40000;
 inline AstarConfig pipeline_astar_defaults() noexcept {
   AstarConfig c;
   c.max_expansions = kPipelineAstarMaxExpansions;
