@@ -18,32 +18,28 @@
 namespace adit {
 
 // Time each stage may take (ms). Exceeding it is a kStageOverrun event, not by itself a
-// miss; the sum should leave room within deadline_ms. esdt and astar come from the worst
-// frame kind measured (issue 15, bench BM_EsdtKind / BM_AstarKind and
-// tools/scripts/esdt_vs_scipy.py --kinds all, at 100^3 = 0.05 m, the stress case), with the
-// margin beside them; threshold and endpoint were not re-measured.
+// miss; the sum should leave room within deadline_ms. esdt comes from the worst frame kind
+// measured at 100^3 = 0.05 m, the stress case (issue 15: bench BM_EsdtKind and
+// tools/scripts/esdt_vs_scipy.py --kinds all), margin beside it; the others were not
+// re-measured.
 struct StageBudgetsMs {
   double threshold_ms = 10.0;
-  double esdt_ms = 15.0;   // worst kind ~10 ms single-threaded on a loaded 2-core x86 (blobs1,
-                           // forest); x1.5
+  double esdt_ms = 15.0;   // worst kind single-threaded: 7.0 ms (blobs1, fastest of 3 paired
+                           // bench rounds) to 13.1 ms (median of 11, load average 3-5 on 2
+                           // cores); x2 / x1.15. The pipeline shares a frame with a helper
+                           // thread: office at 0.05 m in real time, esdt p99.9 4.3 ms
   double endpoint_ms = 5.0;
-  double astar_ms = 15.0;  // the expansion budget below at the worst ns per expansion,
-                           // 9.8 ms; x1.5
+  double astar_ms = 40.0;  // not lowered: A* is still bounded only by the deadline (below)
 };
 
-// astar.max_expansions of the pipeline: 40 000 expansions = 9.8 ms at the worst measured
-// 245 ns an expansion (BM_AstarKind/blobs10/100 on a loaded 2-core x86; 175-245 ns on the
-// large searches of every kind), i.e. the searches that fit a 10 ms share of the frame. A
-// frame that needs more ends kPartial (the path to the expanded voxel nearest the goal),
-// counted in the summary's plan_status. 20 000 (5 ms) was tried and made the closed loop
-// worse (office seed 1 at 0.1 m: 193 s and a collision instead of 156 s); 40 000 left it
-// unchanged. The stage's own default (0, no limit) stays for offline use.
-inline constexpr uint32_t kPipelineAstarMaxExpansions = 40000;
-inline AstarConfig pipeline_astar_defaults() noexcept {
-  AstarConfig c;
-  c.max_expansions = kPipelineAstarMaxExpansions;
-  return c;
-}
+// astar.max_expansions stays 0 (no cap) in the pipeline, on measurement: an expansion costs
+// 175-245 ns (BM_AstarKind, loaded 2-core x86), so a 5 ms A* would be a cap of ~20 000; but
+// a search the cap ends returns kPartial, a path to the expanded voxel nearest the goal, and
+// the closed loop follows it: with 20 000 at 0.1 m, `adit run --world office --seed 1 --fast`
+// took 193 s with a collision instead of 156 s; with 40 000 at 0.05 m it was stuck at 22 %
+// explored after 900 s instead of 100 % in 146 s (40 000 at 0.1 m: unchanged). The key is
+// there to set per deployment; what a stuck search costs is bounded by the frame deadline
+// (the executor's AstarBudget) and, for goals sealed in a pocket, by astar.goal_pocket_voxels.
 
 struct PipelineThreads {
   rt::ThreadConfig release{"adit-release", 1, rt::SchedPolicy::kFifo, 80};
@@ -76,7 +72,7 @@ struct PipelineConfig {
   ThresholdConfig threshold{};
   EsdtConfig esdt{};        // max_shape is set from max_shape() by the executor
   EndpointConfig endpoint{};
-  AstarConfig astar = pipeline_astar_defaults();  // max_shape is set by the executor
+  AstarConfig astar{};      // max_shape is set from max_shape() by the executor
 
   // Voxels per edge: round(local_map_size_m / resolution_m).
   int32_t voxels_per_edge() const noexcept;

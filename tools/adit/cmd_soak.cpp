@@ -309,7 +309,7 @@ int soak_main(int argc, char** argv) {
   };
   plan.bad_scan_every = every(23, 1);
   plan.bad_map_every = every(31, 3);
-  // Endpoint +20 ms is over its 5 ms budget, A* +45 ms over its 15 ms one; a frame takes
+  // Endpoint +20 ms is over its 5 ms budget, A* +45 ms over its 40 ms one; a frame takes
   // under 10 ms, so both fit the 100 ms deadline. A* +130 ms does not.
   OverrunInjection endpoint, astar;
   endpoint.fault = FaultInjection{StageId::kEndpoint, every(29, 5), 20.0};
