@@ -144,27 +144,24 @@ def fmt_ratio(r):
 
 
 # 1. signed EDT vs scipy
-esdt = load("esdt.json")
-for r in (esdt or {}).get("rows", []):
+def edt_row(label, r):
     ratio = r["ratio"]
     agree = r["max_abs_diff_m"] is not None and r["max_abs_diff_m"] <= 5e-5
-    rows.append((f"signed EDT {r['size']}^3 vs scipy edt (median of {esdt['repeat']})",
-                 f"{r['adit_ms']:.2f} ms" if r["adit_ms"] else "failed",
+    rows.append((label, f"{r['adit_ms']:.2f} ms" if r["adit_ms"] else "failed",
                  f"{r['scipy_ms']:.2f} ms", fmt_ratio(ratio), ">= 25x",
                  "yes" if ratio is not None and ratio >= 25 and agree else
                  ("no (outputs differ)" if not agree else "no")))
+
+
+esdt = load("esdt.json")
+for r in (esdt or {}).get("rows", []):
+    edt_row(f"signed EDT {r['size']}^3 vs scipy edt (median of {esdt['repeat']})", r)
 
 # 1b. every frame kind: each held to >= 25x, and the worst kind of a size to the time bound.
 kinds = load("esdt_kinds.json")
 worst = {}
 for r in (kinds or {}).get("rows", []):
-    ratio = r["ratio"]
-    agree = r["max_abs_diff_m"] is not None and r["max_abs_diff_m"] <= 5e-5
-    rows.append((f"signed EDT {r['size']}^3, kind {r['kind']} ({r['occupied_fraction']:.0%} occ) vs scipy",
-                 f"{r['adit_ms']:.2f} ms" if r["adit_ms"] else "failed",
-                 f"{r['scipy_ms']:.2f} ms", fmt_ratio(ratio), ">= 25x",
-                 "yes" if ratio is not None and ratio >= 25 and agree else
-                 ("no (outputs differ)" if not agree else "no")))
+    edt_row(f"signed EDT {r['size']}^3, kind {r['kind']} ({r['occupied_fraction']:.0%} occ) vs scipy", r)
     if r["adit_ms"] and (r["size"] not in worst or r["adit_ms"] > worst[r["size"]]["adit_ms"]):
         worst[r["size"]] = r
 for size, bound in ((50, 1.0), (100, 8.0)):
