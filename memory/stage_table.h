@@ -36,12 +36,18 @@ struct StageInfo {
   const char* budget_key;   // config file key of that budget, under [budgets_ms]
 };
 
-// The frame's stages in pipeline order. Budgets: the measured worst cases at 0.05 m with
-// the margins in README "Stage budgets".
+// The frame's stages in pipeline order. Budgets (ms):
+//   map 10: the map stage at 0.05 m in real time, p99.9 3.2 ms on the small mine (README);
+//   esdt 15: the worst frame kind at 100^3 = 0.05 m single-threaded, 7.0 ms (blobs1,
+//     fastest of 3 paired bench rounds, BM_EsdtKind) to 13.1 ms (median of 11, load
+//     average 3-5 on 2 cores): x2 / x1.15. The pipeline shares a frame with a helper
+//     thread: office at 0.05 m in real time, esdt p99.9 4.3 ms;
+//   astar 40: not lowered, A* is still bounded only by the deadline (see astar.h);
+//   threshold 10, endpoint 5: not re-measured.
 inline constexpr std::array<StageInfo, 5> kFrameStages{{
     {StageId::kMap, "map", "adit-map", 10.0, "map_ms"},
     {StageId::kThreshold, "threshold", "adit-threshold", 10.0, "threshold_ms"},
-    {StageId::kEsdt, "esdt", "adit-esdt", 30.0, "esdt_ms"},
+    {StageId::kEsdt, "esdt", "adit-esdt", 15.0, "esdt_ms"},
     {StageId::kEndpoint, "endpoint", "adit-endpoint", 5.0, "endpoint_ms"},
     {StageId::kAstar, "astar", "adit-astar", 40.0, "astar_ms"},
 }};

@@ -38,6 +38,15 @@ struct StageBudgetsMs {
   }
 };
 
+// astar.max_expansions stays 0 (no cap) in the pipeline, on measurement: an expansion costs
+// 175-245 ns (BM_AstarKind, loaded 2-core x86), so a 5 ms A* would be a cap of ~20 000; but
+// a search the cap ends returns kPartial, a path to the expanded voxel nearest the goal, and
+// the closed loop follows it: with 20 000 at 0.1 m, `adit run --world office --seed 1 --fast`
+// took 193 s with a collision instead of 156 s; with 40 000 at 0.05 m it was stuck at 22 %
+// explored after 900 s instead of 100 % in 146 s (40 000 at 0.1 m: unchanged). The key is
+// there to set per deployment; what a stuck search costs is bounded by the frame deadline
+// (the executor's AstarBudget) and, for goals sealed in a pocket, by astar.goal_pocket_voxels.
+
 struct PipelineThreads {
   rt::ThreadConfig release{"adit-release", 1, rt::SchedPolicy::kFifo, 80};
   // One thread per frame stage, by pipeline position, named as the stage table says.

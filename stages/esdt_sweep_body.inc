@@ -1,0 +1,259 @@
+// The sweep's body (stages/esdt_sweep.cpp), included once per instruction set: plainly for
+// the baseline build and again inside `#pragma GCC target("avx2")` for the AVX2 one, so
+// that every helper below is compiled for the same target as the loop that inlines it.
+// Not a header: it defines functions in the includer's namespace.
+
+constexpr int32_t kUnroll = 4;  // offsets between two tests of "all proven"
+
+inline V vmin(V a, V b) { return a < b ? a : b; }  // pminsd / vpminsd / smin
+inline bool any_lane(V v) {
+#if defined(ADIT_SWEEP_AVX2_BODY)
+  const __m256i x = reinterpret_cast<__m256i>(v);
+  return _mm256_testz_si256(x, x) == 0;
+#else
+  uint64_t w[sizeof(V) / sizeof(uint64_t)];
+  std::memcpy(w, &v, sizeof(V));
+  uint64_t r = 0;
+  for (uint64_t x : w) r |= x;
+  return r != 0;
+#endif
+}
+inline V load(const int32_t* p) {
+  V v;
+  std::memcpy(&v, p, sizeof(V));
+  return v;
+}
+inline void store(int32_t* p, V v) { std::memcpy(p, &v, sizeof(V)); }
+inline V select(V mask, V a, V b) { return (mask & a) | (~mask & b); }
+
+void sweep(const int32_t* in, int32_t* out, int32_t* mag, int32_t len,
+             int32_t pitch, int32_t max_radius, uint8_t* needs_envelope) noexcept {
+  const std::size_t p = static_cast<std::size_t>(pitch);
+  const std::size_t n = static_cast<std::size_t>(len);
+  const V zero = {};
+  const V one = zero + 1;
+  const V cap = zero + kNoBoundary;
+  const V inf = zero + kSweepInf;
+  for (std::size_t c = 0; c < p; c += kSweepLanes) {
+    // Down the column: magnitudes, the distance to the other class below (into out), and
+    // each class's smallest magnitude in the lane (the floor of what its sites can add).
+    V floor_free = inf;
+    V floor_occupied = inf;
+    V prev = load(in + c) >> 31;
+    V f = cap;
+    for (std::size_t i = 0; i < n; ++i) {
+      const V a = load(in + i * p + c);
+      const V s = a >> 31;
+      const V m = (a ^ s) - s;
+      store(mag + i * p + c, m);
+      floor_free = vmin(floor_free, select(s, inf, m));
+      floor_occupied = vmin(floor_occupied, select(s, m, inf));
+      f = select(s ^ prev, one, vmin(f + 1, cap));
+      store(out + i * p + c, f);
+      prev = s;
+    }
+    // Up the column: the distance to the other class above; each voxel starts from
+    // min(its own m, b^2).
+    V g = cap;
+    for (std::size_t i = n; i-- > 0;) {
+      const V s = load(in + i * p + c) >> 31;
+      g = select(s ^ prev, one, vmin(g + 1, cap));
+      prev = s;
+      const V b = vmin(load(out + i * p + c), g);
+      store(out + i * p + c, vmin(b * b, load(mag + i * p + c)));
+    }
+    V envelope = zero;
+    for (std::size_t i = 0; i < n; ++i) {
+      V best = load(out + i * p + c);
+      const V s = load(in + i * p + c) >> 31;
+      // A site of the voxel's own class at offset >= d adds at least floor + d^2; one of the
+      // other class at least d^2 >= b^2, already in best.
+      const V floor = select(s, floor_occupied, floor_free);
+      // Offsets kUnroll at a time, one test a group. Past an end of the column the row index
+      // is clamped: the clamped row is a real site whose offset is smaller than d, so its
+      // candidate with d^2 is larger than one already seen and changes nothing.
+      for (int32_t d = 1;; d += kUnroll) {
+        const V bad = (best > floor + d * d) & ~envelope;
+        if (!any_lane(bad)) break;
+        if (d >= len) break;  // every site seen: exact
+        if (d > max_radius) {
+          envelope |= bad;
+          break;
+        }
+        for (int32_t k = 0; k < kUnroll; ++k) {
+          const int32_t e = d + k;
+          const std::size_t ue = static_cast<std::size_t>(e);
+          const std::size_t lo = i >= ue ? i - ue : 0;
+          const std::size_t hi = i + ue < n ? i + ue : n - 1;
+          best = vmin(best, load(mag + lo * p + c) + e * e);
+          best = vmin(best, load(mag + hi * p + c) + e * e);
+        }
+      }
+      store(out + i * p + c, (best ^ s) - s);
+    }
+    for (int32_t l = 0; l < kSweepLanes; ++l) {
+      needs_envelope[c + static_cast<std::size_t>(l)] = envelope[l] != 0 ? 1 : 0;
+    }
+  }
+}
+
+
+// The x pass of up to kSweepLanes rows at once, one lane a row (see rows_x in the header).
+void rows_x(const uint8_t* const* rows, int32_t* const* outs, int32_t count, int32_t nx,
+            int32_t* scratch) noexcept {
+  const std::size_t n = static_cast<std::size_t>(nx);
+  constexpr std::size_t kL = static_cast<std::size_t>(kSweepLanes);
+  int32_t* const cls = scratch;          // (x, lane): -1 occupied, 0 free
+  int32_t* const fwd = scratch + n * kL;  // (x, lane): distance to the other class on the left
+  for (std::size_t l = 0; l < kL; ++l) {
+    const uint8_t* r = rows[l < static_cast<std::size_t>(count) ? l : 0];
+    for (std::size_t x = 0; x < n; ++x) cls[x * kL + l] = r[x] != 0 ? -1 : 0;
+  }
+  const V zero = {};
+  const V one = zero + 1;
+  const V cap = zero + kNoBoundary;
+  V prev = load(cls);
+  V f = cap;
+  for (std::size_t x = 0; x < n; ++x) {
+    const V s = load(cls + x * kL);
+    f = select(s ^ prev, one, vmin(f + 1, cap));
+    prev = s;
+    store(fwd + x * kL, f);
+  }
+  V g = cap;
+  for (std::size_t x = n; x-- > 0;) {
+    const V s = load(cls + x * kL);
+    g = select(s ^ prev, one, vmin(g + 1, cap));
+    prev = s;
+    const V b = vmin(load(fwd + x * kL), g);
+    store(fwd + x * kL, ((b * b) ^ s) - s);
+  }
+  for (std::size_t l = 0; l < static_cast<std::size_t>(count); ++l) {
+    int32_t* o = outs[l];
+    for (std::size_t x = 0; x < n; ++x) o[x] = fwd[x * kL + l];
+  }
+}
+
+// The same sweep on 16-bit lanes, twice the columns a vector (see sweep_columns_narrow in
+// the header for when it is exact). Plain (wrapping) arithmetic never wraps here: every
+// finite magnitude is < kNarrowInf, kNarrowInf + (kNarrowMaxRadius + kUnroll)^2 < 2^16, and
+// kNarrowCap (no boundary) squares to kNarrowInf. A voxel still at kNarrowInf when proven
+// has no finite site at all (every finite answer is < kNarrowInf), so kSweepInf is exact.
+inline W wmin(W a, W b) { return a < b ? a : b; }  // pminuw / vpminuw / umin
+inline W wselect(W mask, W a, W b) { return (mask & a) | (~mask & b); }
+inline W wload(const uint16_t* p) {
+  W v;
+  std::memcpy(&v, p, sizeof(W));
+  return v;
+}
+inline void wstore(uint16_t* p, W v) { std::memcpy(p, &v, sizeof(W)); }
+// 16 int32 lanes travel as two 8-lane halves: GCC scalarised compares on one 64-byte vector
+// without AVX-512.
+struct Pair {
+  V lo, hi;
+};
+inline Pair load2(const int32_t* p) { return {load(p), load(p + kSweepLanes)}; }
+inline void store2(int32_t* p, Pair v) {
+  store(p, v.lo);
+  store(p + kSweepLanes, v.hi);
+}
+inline W narrow(Pair v) {
+  V2 t;
+  std::memcpy(&t, &v.lo, sizeof(V));
+  std::memcpy(reinterpret_cast<char*>(&t) + sizeof(V), &v.hi, sizeof(V));
+  return __builtin_convertvector(t, W);
+}
+inline Pair widen(W w) {
+  const V2 t = __builtin_convertvector(w, V2);
+  Pair v;
+  std::memcpy(&v.lo, &t, sizeof(V));
+  std::memcpy(&v.hi, reinterpret_cast<const char*>(&t) + sizeof(V), sizeof(V));
+  return v;
+}
+inline Pair sign_of(Pair a) { return {a.lo >> 31, a.hi >> 31}; }
+// |a| with kSweepInf mapped to kNarrowInf.
+inline V narrow_magnitude(V a) {
+  const V s = a >> 31;
+  const V m = (a ^ s) - s;
+  const V none = m >= kSweepInf;
+  return (none & kNarrowInf) | (~none & m);
+}
+// sign * b with kNarrowInf mapped back to kSweepInf.
+inline V wide_signed(V b, V s) {
+  const V none = b == kNarrowInf;
+  const V w = (none & kSweepInf) | (~none & b);
+  return (w ^ s) - s;
+}
+inline bool any_lane_w(W v) {
+  V x;
+  std::memcpy(&x, &v, sizeof(V));
+  return any_lane(x);
+}
+
+void sweep_narrow(const int32_t* in, int32_t* out, int32_t* scratch, int32_t len, int32_t pitch,
+                  int32_t max_radius, uint8_t* needs_envelope) noexcept {
+  const std::size_t p = static_cast<std::size_t>(pitch);
+  const std::size_t n = static_cast<std::size_t>(len);
+  uint16_t* const mag = reinterpret_cast<uint16_t*>(scratch);
+  uint16_t* const tmp = mag + n * p;
+  const int32_t radius = max_radius < kNarrowMaxRadius ? max_radius : kNarrowMaxRadius;
+  const W wz = {};
+  const W one = wz + 1;
+  const W cap = wz + kNarrowCap;
+  const W inf = wz + kNarrowInf;
+  for (std::size_t c = 0; c < p; c += kNarrowLanes) {
+    W floor_free = inf;
+    W floor_occupied = inf;
+    W prev = narrow(sign_of(load2(in + c)));
+    W f = cap;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Pair a = load2(in + i * p + c);
+      const W m = narrow({narrow_magnitude(a.lo), narrow_magnitude(a.hi)});
+      const W cls = narrow(sign_of(a));
+      wstore(mag + i * p + c, m);
+      floor_free = wmin(floor_free, wselect(cls, inf, m));
+      floor_occupied = wmin(floor_occupied, wselect(cls, m, inf));
+      f = wselect(cls ^ prev, one, wmin(f + 1, cap));
+      wstore(tmp + i * p + c, f);
+      prev = cls;
+    }
+    W g = cap;
+    for (std::size_t i = n; i-- > 0;) {
+      const W cls = narrow(sign_of(load2(in + i * p + c)));
+      g = wselect(cls ^ prev, one, wmin(g + 1, cap));
+      prev = cls;
+      const W b = wmin(wload(tmp + i * p + c), g);
+      wstore(tmp + i * p + c, wmin(b * b, wload(mag + i * p + c)));
+    }
+    W envelope = wz;
+    for (std::size_t i = 0; i < n; ++i) {
+      W best = wload(tmp + i * p + c);
+      const Pair s = sign_of(load2(in + i * p + c));
+      const W cls = narrow(s);
+      const W floor = wselect(cls, floor_occupied, floor_free);
+      for (int32_t d = 1;; d += kUnroll) {
+        const W bad = reinterpret_cast<W>(best > floor + static_cast<uint16_t>(d * d)) & ~envelope;
+        if (!any_lane_w(bad)) break;
+        if (d >= len) break;
+        if (d > radius) {
+          envelope |= bad;
+          break;
+        }
+        for (int32_t k = 0; k < kUnroll; ++k) {
+          const int32_t e = d + k;
+          const std::size_t ue = static_cast<std::size_t>(e);
+          const std::size_t lo = i >= ue ? i - ue : 0;
+          const std::size_t hi = i + ue < n ? i + ue : n - 1;
+          const uint16_t ee = static_cast<uint16_t>(e * e);
+          best = wmin(best, wload(mag + lo * p + c) + ee);
+          best = wmin(best, wload(mag + hi * p + c) + ee);
+        }
+      }
+      const Pair b32 = widen(best);
+      store2(out + i * p + c, {wide_signed(b32.lo, s.lo), wide_signed(b32.hi, s.hi)});
+    }
+    for (int32_t l = 0; l < kNarrowLanes; ++l) {
+      needs_envelope[c + static_cast<std::size_t>(l)] = envelope[l] != 0 ? 1 : 0;
+    }
+  }
+}
