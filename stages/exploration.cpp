@@ -303,6 +303,11 @@ bool Explorer::start_route(const ExplorerInput& in, bool home) noexcept {
   }
   route_count_ = n;
   route_unknown_dir_ = r.unknown_dir;
+  // Progress is measured afresh on the new route; another target also restarts the clock.
+  const Eigen::Vector2d target = path_[n - 1].head<2>();
+  progress_rebase_steps_ = 2;
+  progress_new_target_ = (target - progress_target_m_).norm() > config_.arrive_m;
+  progress_target_m_ = target;
   return true;
 }
 
@@ -376,7 +381,32 @@ void Explorer::follow_route(const ExplorerInput& in, ExplorerDecision& d) noexce
   }
   const Eigen::Vector2d target = path_[route_count_ - 1].head<2>();
   const bool arrived = route_next_ + 1 == route_count_ && (target - p).squaredNorm() < arrive2;
-  if ((p - anchor_m_).norm() > config_.no_progress_m) {
+  // Progress is along the route: the distance to go along it no_progress_m shorter than at
+  // the last progress. Moving about does not count: a
+  // vehicle swinging back and forth between two ways round a wall has made none. A new
+  // route (a refresh, or another target) measures afresh from its first step; only another
+  // target, reached by moving, restarts the clock, so a refresh is never progress by itself.
+  // Distance to go: to the next route point, then along the route (not straight to a
+  // later point: that line may cross rock).
+  double remaining_m = (path_[route_next_].head<2>() - p).norm();
+  for (uint32_t i = route_next_; i + 1 < route_count_; ++i) {
+    remaining_m += (path_[i + 1].head<2>() - path_[i].head<2>()).norm();
+  }
+  if (progress_rebase_steps_ > 0) {
+    // A new route: route_next_ settles over its first two steps, so the reference is
+    // taken from them, without credit.
+    --progress_rebase_steps_;
+    progress_remaining_m_ = progress_rebase_steps_ == 1 ? remaining_m : std::min(progress_remaining_m_, remaining_m);
+    // Another target restarts the clock only for a vehicle that moved since the last
+    // progress: one hovering while the search picks a different frontier each second
+    // has made none.
+    if (progress_rebase_steps_ == 0 && progress_new_target_ && (p - anchor_m_).norm() > config_.no_progress_m) {
+      anchor_m_ = p;
+      anchor_time_s_ = t;
+    }
+    if (progress_rebase_steps_ == 0) progress_new_target_ = false;
+  } else if (remaining_m < progress_remaining_m_ - config_.no_progress_m) {
+    progress_remaining_m_ = remaining_m;
     anchor_m_ = p;
     anchor_time_s_ = t;
   }

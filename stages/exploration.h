@@ -218,6 +218,13 @@ class Explorer {
   Eigen::Vector2d route_unknown_dir_ = Eigen::Vector2d::UnitX();
   uint32_t route_tick_ = 0;
   uint32_t frontier_areas_cut_ = 0;
+  // Progress along the route: its target, the route length left at the last progress, and
+  // the steps left in which a new route's reference is taken (and whether it has a new
+  // target).
+  Eigen::Vector2d progress_target_m_ = Eigen::Vector2d::Constant(1e300);
+  double progress_remaining_m_ = 1e300;
+  uint32_t progress_rebase_steps_ = 0;
+  bool progress_new_target_ = false;
   bool frontier_on_known_map_ = false;  // frontier_max_cells: the area follows the map
 };
 

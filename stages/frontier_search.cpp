@@ -68,7 +68,6 @@ Expected<FrontierSearch> FrontierSearch::create(const FrontierSearchConfig& c) {
 bool FrontierSearch::set_area(const Eigen::Vector2d& lo_m, const Eigen::Vector2d& hi_m,
                               const Eigen::Vector2d& keep_m) noexcept {
   if (!lo_m.allFinite() || !hi_m.allFinite() || !keep_m.allFinite()) return false;
-  const double r = config_.map_resolution_m;
   const double cell = config_.cell_m;
   Eigen::Vector2d lo = lo_m.cwiseMin(keep_m);
   Eigen::Vector2d hi = hi_m.cwiseMax(keep_m);
@@ -91,9 +90,12 @@ bool FrontierSearch::set_area(const Eigen::Vector2d& lo_m, const Eigen::Vector2d
     lo.x() = std::max(lo.x(), std::min(keep_m.x() - 0.5 * nx * cell, hi.x() - nx * cell));
     lo.y() = std::max(lo.y(), std::min(keep_m.y() - 0.5 * ny * cell, hi.y() - ny * cell));
   }
+  // The corner on whole coarse cells of the lattice, so that every search, whatever the
+  // area, sees the same coarse cells (a grid shifted by a map cell between two searches
+  // judged walls and clearances differently, and the route flipped between them).
   const Eigen::Vector2d corner = lo - config_.map_lattice_m;
-  config_.map_origin_m = config_.map_lattice_m + Eigen::Vector2d(std::floor(corner.x() / r) * r,
-                                                                 std::floor(corner.y() / r) * r);
+  config_.map_origin_m = config_.map_lattice_m + Eigen::Vector2d(std::floor(corner.x() / cell) * cell,
+                                                                 std::floor(corner.y() / cell) * cell);
   nx_ = static_cast<int32_t>(nx);
   ny_ = static_cast<int32_t>(ny);
   config_.map_size_x_m = nx * cell;

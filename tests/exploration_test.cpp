@@ -317,8 +317,14 @@ ExplorerConfig map_config() {
   return c;
 }
 
+bool tmap_bounds(const void*, Eigen::Vector2d& lo_m, Eigen::Vector2d& hi_m) noexcept {
+  lo_m = {0.5, -10.0};  // the stem and the bar: what TMap knows
+  hi_m = {21.0, 10.0};
+  return true;
+}
+
 ExplorerDecision map_step(Driver& d, const TMap& m, const Eigen::Vector2d& p, double yaw,
-                          EndpointStatus ep) {
+                          EndpointStatus ep, bool with_bounds = false) {
   const LaserScan closed = closed_scan();
   ExplorerInput in;
   in.time_s = d.t;
@@ -331,6 +337,7 @@ ExplorerDecision map_step(Driver& d, const TMap& m, const Eigen::Vector2d& p, do
   in.plan_status = AstarStatus::kFound;
   in.map.context = &m;
   in.map.value_at = &tmap_value;
+  if (with_bounds) in.map.known_bounds = &tmap_bounds;
   in.map.resolution_m = TMap::kRes;
   d.t += 0.1;
   return d.explorer.step(in);
@@ -396,6 +403,103 @@ TEST(Explorer, WithAMapADeadEndLeadsToTheNearestFrontierThenHome) {
   EXPECT_TRUE(dec.path_is_trail);
   ASSERT_EQ(dec.path_count, 1U);
   EXPECT_NEAR(dec.path_m[0].x(), 1.0, 1e-9);
+}
+
+// Flies to the dead end at the bar's south end of a map with nothing unknown left: the
+// explorer then heads home along a map route.
+ExplorerDecision fly_to_home_route(Driver& d, const TMap& m) {
+  for (double x = 1.0; x <= 20.0; x += 0.2) map_step(d, m, {x, 0.0}, 0.0, EndpointStatus::kOk);
+  ExplorerDecision dec;
+  for (double y = 0.0; y >= -9.0 && !dec.dead_end; y -= 0.2) {
+    dec = map_step(d, m, {20.0, y}, -90.0 * kDeg, EndpointStatus::kOk);
+  }
+  for (int steps = 0; !dec.dead_end && steps < 50; ++steps) {
+    dec = map_step(d, m, {20.0, -9.0}, -90.0 * kDeg, EndpointStatus::kNoCandidate);
+  }
+  if (!dec.dead_end || dec.mode != ExplorerMode::kHome) return dec;
+  // Home along the trail until the next map search (every route_refresh_every steps)
+  // gives the route.
+  for (int steps = 0; dec.path_is_trail && steps < 20; ++steps) {
+    dec = map_step(d, m, {20.0, -9.0}, 90.0 * kDeg, EndpointStatus::kOk);
+  }
+  return dec;
+}
+
+TEST(Explorer, SwingingBackAndForthOnARouteIsNoProgress) {
+  TMap m;
+  Driver d = make_driver(map_config());
+  ExplorerDecision dec = fly_to_home_route(d, m);
+  ASSERT_EQ(dec.mode, ExplorerMode::kHome);
+  ASSERT_FALSE(dec.path_is_trail);  // the map route home
+  const uint32_t dead_ends = d.explorer.dead_ends();
+  // Swing 2 m down and up the bar's end, over and over: moving (more than no_progress_m
+  // from where it was), but never nearer home. After no_progress_time_s (8 s) that is a
+  // dead end, and the vehicle takes its own trail home.
+  bool gave_up = false;
+  const double t0 = d.t;
+  for (int k = 0; k < 200 && !gave_up; ++k) {
+    const double y = -9.0 - 2.0 * std::abs(std::sin(0.1 * k));
+    dec = map_step(d, m, {20.0, y}, 90.0 * kDeg, EndpointStatus::kOk);
+    gave_up = dec.dead_end;
+  }
+  // Not before the no-progress time from the route's start (at most 2 s before t0), and
+  // not much after it.
+  EXPECT_GE(d.t - t0, 8.0 - 2.0);
+  EXPECT_LE(d.t - t0, 8.0 + 0.5);
+  ASSERT_TRUE(gave_up);
+  EXPECT_EQ(d.explorer.dead_ends(), dead_ends + 1);
+  EXPECT_EQ(dec.mode, ExplorerMode::kHome);
+  EXPECT_TRUE(dec.path_is_trail);  // its own trail home now
+}
+
+TEST(Explorer, ApproachingSlowlyAlongTheRouteIsProgress) {
+  TMap m;
+  Driver d = make_driver(map_config());
+  ExplorerDecision dec = fly_to_home_route(d, m);
+  ASSERT_EQ(dec.mode, ExplorerMode::kHome);
+  ASSERT_FALSE(dec.path_is_trail);  // the map route home
+  const uint32_t dead_ends = d.explorer.dead_ends();
+  // Along the route home at 0.2 m/s (a metre every 5 s, under the 8 s): never a dead end.
+  ASSERT_GE(dec.path_count, 2U);
+  const std::vector<Eigen::Vector3d> route(dec.path_m, dec.path_m + dec.path_count);
+  double flown_m = 0.0;
+  for (std::size_t i = 1; i < route.size() && flown_m < 12.0; ++i) {
+    const Eigen::Vector2d a = route[i - 1].head<2>();
+    const Eigen::Vector2d b = route[i].head<2>();
+    const int n = static_cast<int>((b - a).norm() / 0.02) + 1;
+    for (int k = 1; k <= n && flown_m < 12.0; ++k) {
+      const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(k) / n);
+      dec = map_step(d, m, p, 90.0 * kDeg, EndpointStatus::kOk);
+      flown_m += (b - a).norm() / n;
+      ASSERT_FALSE(dec.dead_end) << "after " << flown_m << " m at (" << p.x() << ", " << p.y() << ")";
+    }
+  }
+  EXPECT_GE(flown_m, 12.0);
+  EXPECT_EQ(d.explorer.dead_ends(), dead_ends);
+}
+
+TEST(Explorer, WithoutAMapExtentTheSearchCoversTheKnownMap) {
+  TMap m;
+  m.set(19.0, 6.0, 21.0, 10.0, 255);  // the bar's north end is still unknown
+  ExplorerConfig c;
+  c.frontier.map_resolution_m = TMap::kRes;
+  c.frontier.map_lattice_m = {0.0, -12.5};
+  c.frontier_max_cells = 1U << 16;  // 65536 cells of 0.2 m: the 21 m x 20 m known map fits
+  Driver d = make_driver(c);
+  ASSERT_TRUE(d.explorer.uses_frontier_search());
+  for (double x = 1.0; x <= 20.0; x += 0.2) map_step(d, m, {x, 0.0}, 0.0, EndpointStatus::kOk, true);
+  ExplorerDecision dec;
+  for (double y = 0.0; y >= -9.0 && !dec.dead_end; y -= 0.2) {
+    dec = map_step(d, m, {20.0, y}, -90.0 * kDeg, EndpointStatus::kOk, true);
+  }
+  for (int steps = 0; !dec.dead_end && steps < 50; ++steps) {
+    dec = map_step(d, m, {20.0, -9.0}, -90.0 * kDeg, EndpointStatus::kNoCandidate, true);
+  }
+  ASSERT_TRUE(dec.dead_end);
+  ASSERT_EQ(dec.mode, ExplorerMode::kReturn);
+  ASSERT_GE(dec.path_count, 2U);
+  EXPECT_NEAR(dec.path_m[dec.path_count - 1].y(), 5.9, 0.4);  // the unknown north end
+  EXPECT_EQ(d.explorer.frontier_areas_cut(), 0U);
 }
 
 }  // namespace
