@@ -30,6 +30,28 @@ include(AditSanitizers)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(PNG REQUIRED)
+# JSON, TOML and YAML through libraries (README, "Libraries and why"). nlohmann-json and
+# toml++ are header-only (toml++ in its header-only mode, so the cross build needs no arm64
+# copy); yaml-cpp is compiled: the cross build links the arm64 runtime library
+# (libyaml-cpp0.7:arm64) with the host's headers, because libyaml-cpp-dev cannot be
+# installed for two architectures at once.
+find_package(nlohmann_json 3.10 REQUIRED)
+find_path(ADIT_TOMLPLUSPLUS_INCLUDE_DIR toml++/toml.h REQUIRED)
+add_library(adit_tomlplusplus INTERFACE)
+add_library(adit::tomlplusplus ALIAS adit_tomlplusplus)
+target_include_directories(adit_tomlplusplus SYSTEM INTERFACE ${ADIT_TOMLPLUSPLUS_INCLUDE_DIR})
+target_compile_definitions(adit_tomlplusplus INTERFACE TOML_HEADER_ONLY=1 TOML_EXCEPTIONS=0)
+find_package(yaml-cpp 0.7 QUIET)
+add_library(adit_yaml_cpp INTERFACE)
+add_library(adit::yaml_cpp ALIAS adit_yaml_cpp)
+if(TARGET yaml-cpp)
+  target_link_libraries(adit_yaml_cpp INTERFACE yaml-cpp)
+else()
+  find_path(ADIT_YAML_CPP_INCLUDE_DIR yaml-cpp/yaml.h REQUIRED)
+  find_library(ADIT_YAML_CPP_LIBRARY NAMES yaml-cpp libyaml-cpp.so.0.7 REQUIRED)
+  target_include_directories(adit_yaml_cpp SYSTEM INTERFACE ${ADIT_YAML_CPP_INCLUDE_DIR})
+  target_link_libraries(adit_yaml_cpp INTERFACE ${ADIT_YAML_CPP_LIBRARY})
+endif()
 if(ADIT_WITH_DDS)
   find_package(CycloneDDS 0.10 REQUIRED)
 endif()

@@ -14,6 +14,9 @@ set(ADIT_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=unde
 
 add_library(adit_fuzz_loaders STATIC
   ${PROJECT_SOURCE_DIR}/platform/file_bytes.cpp
+  ${PROJECT_SOURCE_DIR}/platform/read_limits.cpp
+  ${PROJECT_SOURCE_DIR}/platform/printable.cpp
+  ${PROJECT_SOURCE_DIR}/platform/json_io.cpp
   ${PROJECT_SOURCE_DIR}/platform/npy.cpp
   ${PROJECT_SOURCE_DIR}/platform/image_io.cpp
   ${PROJECT_SOURCE_DIR}/platform/map_server.cpp
@@ -22,7 +25,10 @@ add_library(adit_fuzz_loaders STATIC
   ${PROJECT_SOURCE_DIR}/platform/config_file.cpp
   ${PROJECT_SOURCE_DIR}/platform/carmen_log.cpp)
 target_include_directories(adit_fuzz_loaders PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(adit_fuzz_loaders PUBLIC adit::memory PRIVATE PNG::PNG)
+# The libraries (toml++ header-only, yaml-cpp's Debian build) are not instrumented: the
+# fuzzers cover adit's use of them, and yaml-cpp's own code through its results.
+target_link_libraries(adit_fuzz_loaders PUBLIC adit::memory nlohmann_json::nlohmann_json
+  PRIVATE PNG::PNG adit::tomlplusplus adit::yaml_cpp)
 target_compile_options(adit_fuzz_loaders PRIVATE -fsanitize=fuzzer-no-link ${ADIT_FUZZ_SANITIZERS})
 adit_set_warnings(adit_fuzz_loaders)
 

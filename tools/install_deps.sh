@@ -13,6 +13,9 @@ packages=(
   libbenchmark-dev                    # benchmarks
   libboost-dev                        # reference implementations in benchmarks (lockfree, graph)
   libpng-dev                          # map images and pictures
+  nlohmann-json3-dev                  # every JSON file adit writes or reads
+  libtomlplusplus-dev                 # the config file (TOML)
+  libyaml-cpp-dev                     # map_server map YAML
   python3 python3-numpy python3-scipy python3-pil  # reference distance transforms in tests
   rt-tests stress-ng                  # cyclictest and load for profiling and soak runs
   clang libclang-rt-14-dev            # libFuzzer targets (tools/scripts/run_fuzzers.sh)

@@ -41,9 +41,14 @@ export ADIT_WERROR="${ADIT_WERROR:-ON}"
 jobs="${JOBS:-2}"
 
 # --- Packages: the cross compiler, the emulator, and the target's libraries through
-# Debian multiarch (":arm64"). Eigen is header-only (Arch: all) and shared with the host.
-host_pkgs=(cmake make g++-${triple} qemu-user-static libeigen3-dev googletest)
-target_pkgs=(libpng-dev:arm64 zlib1g-dev:arm64 libgtest-dev:arm64)
+# Debian multiarch (":arm64"). Eigen and nlohmann-json are header-only (Arch: all) and
+# shared with the host; so are toml++'s headers (the build uses its header-only mode, so
+# no arm64 libtomlplusplus is linked). yaml-cpp is compiled, and libyaml-cpp-dev is not
+# Multi-Arch: same (its amd64 and arm64 copies cannot be installed together): the host's
+# libyaml-cpp-dev gives the headers, libyaml-cpp0.7:arm64 the library the build links.
+host_pkgs=(cmake make g++-${triple} qemu-user-static libeigen3-dev googletest
+           nlohmann-json3-dev libtomlplusplus-dev libyaml-cpp-dev)
+target_pkgs=(libpng-dev:arm64 zlib1g-dev:arm64 libgtest-dev:arm64 libyaml-cpp0.7:arm64)
 missing=()
 for p in "${host_pkgs[@]}" "${target_pkgs[@]}"; do
   if ! dpkg-query -W -f='${Status}' "${p}" 2>/dev/null | grep -q "install ok installed"; then
