@@ -11,6 +11,8 @@
 #include <cstring>
 #include <sstream>
 
+#include "platform/json_io.h"
+
 namespace adit {
 namespace {
 
@@ -33,21 +35,6 @@ int64_t mono_ns() {
   return static_cast<int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
 }
 
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    out += c;
-  }
-  return out + "\"";
-}
-
-std::string seconds(double v) {
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
 
 uint64_t minus(uint64_t end, uint64_t start) { return end > start ? end - start : 0; }
 
@@ -167,24 +154,21 @@ double cpu_steal_s(int cpu) {
 }
 
 std::string to_json(const ProcessSnapshot& start, const ProcessSnapshot& end) {
-  if (!start.ok || !end.ok) {
-    return "{\"error\": " + quoted(!start.ok ? start.error : end.error) + "}";
-  }
-  std::string j = "{\"pid\": " + std::to_string(end.pid);
-  j += ", \"rss_kb_start\": " + std::to_string(start.rss_kb);
-  j += ", \"rss_kb_end\": " + std::to_string(end.rss_kb);
-  j += ", \"rss_growth_kb\": " +
-       std::to_string(static_cast<int64_t>(end.rss_kb) - static_cast<int64_t>(start.rss_kb));
-  j += ", \"rss_anon_kb_start\": " + std::to_string(start.rss_anon_kb);
-  j += ", \"rss_anon_kb_end\": " + std::to_string(end.rss_anon_kb);
-  j += ", \"rss_shmem_kb_start\": " + std::to_string(start.rss_shmem_kb);
-  j += ", \"rss_shmem_kb_end\": " + std::to_string(end.rss_shmem_kb);
-  j += ", \"minor_faults_after_start\": " + std::to_string(minus(end.minor_faults, start.minor_faults));
-  j += ", \"major_faults_after_start\": " + std::to_string(minus(end.major_faults, start.major_faults));
-  j += ", \"seconds_between\": " + seconds(static_cast<double>(end.taken_ns - start.taken_ns) * 1e-9);
-  j += ", \"threads\": [";
-  for (std::size_t i = 0; i < end.threads.size(); ++i) {
-    const ThreadStats& t = end.threads[i];
+  if (!start.ok || !end.ok) return json_text(Json{{"error", !start.ok ? start.error : end.error}});
+  Json j;
+  j["pid"] = end.pid;
+  j["rss_kb_start"] = start.rss_kb;
+  j["rss_kb_end"] = end.rss_kb;
+  j["rss_growth_kb"] = static_cast<int64_t>(end.rss_kb) - static_cast<int64_t>(start.rss_kb);
+  j["rss_anon_kb_start"] = start.rss_anon_kb;
+  j["rss_anon_kb_end"] = end.rss_anon_kb;
+  j["rss_shmem_kb_start"] = start.rss_shmem_kb;
+  j["rss_shmem_kb_end"] = end.rss_shmem_kb;
+  j["minor_faults_after_start"] = minus(end.minor_faults, start.minor_faults);
+  j["major_faults_after_start"] = minus(end.major_faults, start.major_faults);
+  j["seconds_between"] = static_cast<double>(end.taken_ns - start.taken_ns) * 1e-9;
+  Json threads = Json::array();
+  for (const ThreadStats& t : end.threads) {
     const ThreadStats* before = nullptr;
     for (const ThreadStats& b : start.threads) {
       if (b.tid == t.tid) before = &b;
@@ -194,16 +178,17 @@ std::string to_json(const ProcessSnapshot& start, const ProcessSnapshot& end) {
                                       : t.voluntary_ctxt_switches;
     const uint64_t inv_after = before ? minus(t.involuntary_ctxt_switches, before->involuntary_ctxt_switches)
                                       : t.involuntary_ctxt_switches;
-    j += i ? ",\n    " : "\n    ";
-    j += "{\"name\": " + quoted(t.name) + ", \"tid\": " + std::to_string(t.tid) +
-         ", \"cpu_s\": " + seconds(t.cpu_s) + ", \"cpu_s_after_start\": " + seconds(cpu_after) +
-         ", \"voluntary_ctxt_switches\": " + std::to_string(t.voluntary_ctxt_switches) +
-         ", \"involuntary_ctxt_switches\": " + std::to_string(t.involuntary_ctxt_switches) +
-         ", \"voluntary_after_start\": " + std::to_string(vol_after) +
-         ", \"involuntary_after_start\": " + std::to_string(inv_after) + "}";
+    threads.push_back(Json{{"name", t.name},
+                           {"tid", t.tid},
+                           {"cpu_s", t.cpu_s},
+                           {"cpu_s_after_start", cpu_after},
+                           {"voluntary_ctxt_switches", t.voluntary_ctxt_switches},
+                           {"involuntary_ctxt_switches", t.involuntary_ctxt_switches},
+                           {"voluntary_after_start", vol_after},
+                           {"involuntary_after_start", inv_after}});
   }
-  j += end.threads.empty() ? "]}" : "\n  ]}";
-  return j;
+  j["threads"] = threads;
+  return json_text(j);
 }
 
 }  // namespace adit

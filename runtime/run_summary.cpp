@@ -1,45 +1,27 @@
 #include "runtime/run_summary.h"
 
-#include <cmath>
-#include <cstdio>
+#include <iterator>
+#include <tuple>
+
+#include <nlohmann/json.hpp>
 
 #include "runtime/fault_injection.h"
 
 namespace adit {
 namespace {
 
-std::string number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.6g", v);
-  return buf;
-}
+using Json = nlohmann::ordered_json;
 
-std::string percentiles(const Percentiles& p) {
-  return "{\"p50\": " + number(p.p50) + ", \"p99\": " + number(p.p99) +
-         ", \"p999\": " + number(p.p999) + ", \"max\": " + number(p.max) +
-         ", \"count\": " + std::to_string(p.count) + "}";
-}
-
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    out += c;
-  }
-  return out + "\"";
+Json percentiles(const Percentiles& p) {
+  // nlohmann writes NaN and infinities as null (JSON has neither).
+  return Json{{"p50", p.p50}, {"p99", p.p99}, {"p999", p.p999}, {"max", p.max}, {"count", p.count}};
 }
 
 template <class Array>
-std::string per_stage(const Array& a) {
-  std::string out = "{";
-  for (int i = 0; i < kStageCount; ++i) {
-    if (i) out += ", ";
-    out += quoted(stage_name(static_cast<StageId>(i))) + ": " +
-           std::to_string(a[static_cast<std::size_t>(i)]);
-  }
-  return out + "}";
+Json per_stage(const Array& a) {
+  Json out = Json::object();
+  for (int i = 0; i < kStageCount; ++i) out[stage_name(static_cast<StageId>(i))] = a[static_cast<std::size_t>(i)];
+  return out;
 }
 
 }  // namespace
@@ -55,52 +37,47 @@ Percentiles summarize(const LatencyHistogram& h, double ns_per_unit) noexcept {
 }
 
 std::string to_json(const RunSummary& s) {
-  std::string j = "{\n";
-  j += "  \"frames\": " + std::to_string(s.frames) + ",\n";
-  j += "  \"completed\": " + std::to_string(s.completed) + ",\n";
-  j += "  \"misses\": " + std::to_string(s.misses) + ",\n";
-  j += "  \"drops\": " + std::to_string(s.drops) + ",\n";
-  j += "  \"bad\": " + std::to_string(s.bad) + ",\n";
-  j += "  \"misses_by_stage\": " + per_stage(s.misses_by_stage) + ",\n";
-  j += "  \"overruns\": " + per_stage(s.overruns) + ",\n";
-  j += "  \"plan_status\": {";
+  Json j;
+  j["frames"] = s.frames;
+  j["completed"] = s.completed;
+  j["misses"] = s.misses;
+  j["drops"] = s.drops;
+  j["bad"] = s.bad;
+  j["misses_by_stage"] = per_stage(s.misses_by_stage);
+  j["overruns"] = per_stage(s.overruns);
   static constexpr const char* kPlan[] = {"found", "goal_moved", "partial", "start_blocked",
                                           "goal_blocked", "no_path", "path_too_long", "bad_input"};
-  for (std::size_t i = 0; i < s.plan_status.size(); ++i) {
-    j += (i ? ", " : "") + quoted(kPlan[i]) + ": " + std::to_string(s.plan_status[i]);
-  }
-  j += "},\n  \"endpoint_status\": {";
+  static_assert(std::size(kPlan) == std::tuple_size<decltype(s.plan_status)>::value);
+  Json plan = Json::object();
+  for (std::size_t i = 0; i < s.plan_status.size(); ++i) plan[kPlan[i]] = s.plan_status[i];
+  j["plan_status"] = plan;
   static constexpr const char* kEnd[] = {"ok", "no_candidate", "bad_scan", "bad_pose"};
-  for (std::size_t i = 0; i < s.endpoint_status.size(); ++i) {
-    j += (i ? ", " : "") + quoted(kEnd[i]) + ": " + std::to_string(s.endpoint_status[i]);
+  static_assert(std::size(kEnd) == std::tuple_size<decltype(s.endpoint_status)>::value);
+  Json end = Json::object();
+  for (std::size_t i = 0; i < s.endpoint_status.size(); ++i) end[kEnd[i]] = s.endpoint_status[i];
+  j["endpoint_status"] = end;
+  j["events_lost"] = s.events_lost;
+  j["heap_allocs_after_start"] = s.heap_allocs_after_start;
+  j["alloc_counting"] = s.alloc_counting;
+  j["realtime"] = s.realtime;
+  j["memory_locked"] = s.memory_locked;
+  j["period_ms"] = s.period_ms;
+  j["deadline_ms"] = s.deadline_ms;
+  j["resolution_m"] = s.resolution_m;
+  Json threads = Json::array();
+  for (const rt::AppliedThread& t : s.threads) {
+    threads.push_back(Json{{"name", t.name}, {"cpu", t.cpu}, {"policy", rt::to_string(t.policy)},
+                           {"priority", t.priority}});
   }
-  j += "},\n";
-  j += "  \"events_lost\": " + std::to_string(s.events_lost) + ",\n";
-  j += "  \"heap_allocs_after_start\": " + std::to_string(s.heap_allocs_after_start) + ",\n";
-  j += std::string("  \"alloc_counting\": ") + (s.alloc_counting ? "true" : "false") + ",\n";
-  j += std::string("  \"realtime\": ") + (s.realtime ? "true" : "false") + ",\n";
-  j += std::string("  \"memory_locked\": ") + (s.memory_locked ? "true" : "false") + ",\n";
-  j += "  \"period_ms\": " + number(s.period_ms) + ",\n";
-  j += "  \"deadline_ms\": " + number(s.deadline_ms) + ",\n";
-  j += "  \"resolution_m\": " + number(s.resolution_m) + ",\n";
-  j += "  \"threads\": [";
-  for (std::size_t i = 0; i < s.threads.size(); ++i) {
-    const rt::AppliedThread& t = s.threads[i];
-    j += i ? ",\n    " : "\n    ";
-    j += "{\"name\": " + quoted(t.name) + ", \"cpu\": " + std::to_string(t.cpu) +
-         ", \"policy\": " + quoted(rt::to_string(t.policy)) +
-         ", \"priority\": " + std::to_string(t.priority) + "}";
-  }
-  j += "\n  ],\n";
-  j += "  \"latency_ms\": {\n";
+  j["threads"] = threads;
+  Json latency = Json::object();
   for (int i = 0; i < kStageCount; ++i) {
-    j += "    " + quoted(stage_name(static_cast<StageId>(i))) + ": " +
-         percentiles(s.stage_latency_ms[static_cast<std::size_t>(i)]) + ",\n";
+    latency[stage_name(static_cast<StageId>(i))] = percentiles(s.stage_latency_ms[static_cast<std::size_t>(i)]);
   }
-  j += "    \"frame\": " + percentiles(s.frame_latency_ms) + "\n  },\n";
-  j += "  \"jitter_us\": " + percentiles(s.jitter_us) + "\n";
-  j += "}\n";
-  return j;
+  latency["frame"] = percentiles(s.frame_latency_ms);
+  j["latency_ms"] = latency;
+  j["jitter_us"] = percentiles(s.jitter_us);
+  return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace adit

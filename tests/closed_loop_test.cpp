@@ -92,7 +92,7 @@ Flight fly(const std::string& world, uint64_t seed, double max_time_s) {
 
 void expect_explored_without_collision(const Flight& f, double min_explored) {
   const ClosedLoopResult& r = f.result;
-  std::printf("%s, frontiers given up %u\n", r.to_json_fields().c_str(),
+  std::printf("%s, frontiers given up %u\n", json_text(r.to_json()).c_str(),
               f.driver->explorer().frontiers_given_up());
   if (std::getenv("ADIT_KEEP_PICTURES") != nullptr) {
     EXPECT_TRUE(f.driver->write_picture("closed_loop_" + r.world + ".png"));

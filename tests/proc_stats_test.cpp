@@ -86,7 +86,7 @@ TEST(ProcStats, SelfSnapshotSeesNamedThreadAndFaults) {
   for (const char* key : {"\"rss_kb_start\"", "\"rss_kb_end\"", "\"minor_faults_after_start\"",
                           "\"major_faults_after_start\"", "\"threads\"", "\"cpu_s\"",
                           "\"voluntary_ctxt_switches\"", "\"involuntary_ctxt_switches\"",
-                          "\"name\": \"soak-probe\""}) {
+                          "\"name\":\"soak-probe\""}) {
     EXPECT_NE(j.find(key), std::string::npos) << key << " missing in " << j;
   }
 }

@@ -20,30 +20,25 @@ uint8_t map_value(const void* context, double x_m, double y_m) noexcept {
   return m->value(m->cell_x(x_m), m->cell_y(y_m));
 }
 
-std::string number(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.3f", v);
-  return buf;
-}
+// Three decimals, as the summaries have always shown them.
+double rounded(double v) { return std::round(v * 1000.0) / 1000.0; }
 
 }  // namespace
 
-std::string ClosedLoopResult::to_json_fields() const {
-  std::string s;
-  s += "\"world\": \"" + world + "\"";
-  s += ", \"seed\": " + std::to_string(seed);
-  s += ", \"exploration_time_s\": " + number(exploration_time_s);
-  s += ", \"distance_m\": " + number(distance_m);
-  s += ", \"avg_speed_mps\": " + number(avg_speed_mps);
-  s += ", \"collisions\": " + std::to_string(collisions);
-  s += ", \"min_clearance_m\": " + number(min_clearance_m);
-  s += ", \"explored_fraction\": " + number(explored_fraction);
-  s += std::string(", \"returned_home\": ") + (returned_home ? "true" : "false");
-  s += std::string(", \"finished\": ") + (finished ? "true" : "false");
-  s += ", \"dead_ends\": " + std::to_string(dead_ends);
-  s += ", \"oscillations\": " + std::to_string(oscillations);
-  s += ", \"frames\": " + std::to_string(frames);
-  return s;
+Json ClosedLoopResult::to_json() const {
+  return Json{{"world", world},
+              {"seed", seed},
+              {"exploration_time_s", rounded(exploration_time_s)},
+              {"distance_m", rounded(distance_m)},
+              {"avg_speed_mps", rounded(avg_speed_mps)},
+              {"collisions", collisions},
+              {"min_clearance_m", rounded(min_clearance_m)},
+              {"explored_fraction", rounded(explored_fraction)},
+              {"returned_home", returned_home},
+              {"finished", finished},
+              {"dead_ends", dead_ends},
+              {"oscillations", oscillations},
+              {"frames", frames}};
 }
 
 PipelineConfig closed_loop_pipeline_config() {
@@ -241,7 +236,8 @@ Expected<ClosedLoopResult> run_fast(const FastRunOptions& o) {
 
   const double period_s = pc.period_ms * 1e-3;
   auto wall_last = std::chrono::steady_clock::now();
-  for (uint64_t n = 0; !driver.finished(); ++n) {
+  const auto stopped = [&o] { return o.stop != nullptr && o.stop->load() != 0; };
+  for (uint64_t n = 0; !driver.finished() && !stopped(); ++n) {
     // One frame, serially, on one slot: the executor's threads run these same steps
     // (release -> threshold -> ESDT -> end-point -> A*), each on its own thread.
     slot.flags = 0;
@@ -281,6 +277,7 @@ Expected<ClosedLoopResult> run_fast(const FastRunOptions& o) {
   ClosedLoopResult r = driver.result();
   r.world = o.world;
   r.seed = o.seed;
+  r.interrupted = stopped();
   if (!o.picture.empty()) {
     if (Status s = driver.write_picture(o.picture); !s) return s.error();
   }

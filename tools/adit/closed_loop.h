@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include "memory/expected.h"
+#include "platform/json_io.h"
 #include "runtime/frame_slot.h"
 #include "runtime/pipeline_config.h"
 #include "stages/exploration.h"
@@ -37,9 +38,10 @@ struct ClosedLoopResult {
   uint32_t dead_ends = 0;
   uint32_t oscillations = 0;
   uint64_t frames = 0;
+  bool interrupted = false;         // run_fast stopped by FastRunOptions::stop (not in to_json)
 
-  // `"key": value` pairs joined by ", " (no braces), for a summary JSON.
-  std::string to_json_fields() const;
+  // The result as a JSON object (distances and times rounded to 1 mm / 1 ms), for a summary.
+  Json to_json() const;
 };
 
 // The closed-loop pipeline defaults: A* keeps a margin beyond the vehicle radius and is
@@ -122,6 +124,9 @@ struct FastRunOptions {
   bool quiet = true;             // false: a progress line to stderr every 10 s of wall time
   PipelineConfig pipeline = closed_loop_pipeline_config();
   ExplorerConfig explorer{};
+  // Non-zero (set by a SIGINT/SIGTERM handler): stop after the current frame, and return
+  // what was flown so far with `interrupted` set.
+  const std::atomic<int>* stop = nullptr;
 };
 
 // Runs the whole closed loop in simulated time. Errors: bad world / config / picture path.

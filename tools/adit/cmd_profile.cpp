@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "platform/atomic_file.h"
+#include "platform/json_io.h"
 #include "platform/proc_stats.h"
 #include "tools/adit/child_process.h"
 #include "tools/adit/cli_args.h"
@@ -125,14 +127,15 @@ Expected<Options> parse(int argc, char** argv) {
   return o;
 }
 
-std::string pct_json(const SamplePercentiles& p) {
-  return "{\"p50\": " + json_number(p.p50) + ", \"p99\": " + json_number(p.p99) + ", \"p999\": " + json_number(p.p999) +
-         ", \"max\": " + json_number(p.max) + ", \"count\": " + std::to_string(p.count) + "}";
+Json pct_json(const SamplePercentiles& p) {
+  return Json{{"p50", p.p50}, {"p99", p.p99}, {"p999", p.p999}, {"max", p.max}, {"count", p.count}};
 }
 
-std::string member_or_null(const JsonValue& root, const char* key) {
+Json member_or_null(const JsonValue& root, const char* key) {
   const JsonValue* v = root.find(key);
-  return v ? to_json_text(*v) : "null";
+  if (v == nullptr) return nullptr;
+  Expected<Json> j = parse_json_strict(to_json_text(*v), key);
+  return j ? *j : Json(nullptr);
 }
 
 constexpr const char* kStages[4] = {"threshold", "esdt", "endpoint", "astar"};
@@ -368,6 +371,9 @@ int profile_main(int argc, char** argv) {
   }
   const JsonValue& s = *summary;
   const std::vector<TraceRow>& rows = *trace;
+  // A SIGINT/SIGTERM cut the run short: the report says so and gives the time measured.
+  const bool interrupted = g_profile_signal.load() != 0 || s.number_at("stop_signal") != 0.0;
+  const double measured_s = s.number_at("frames") * s.number_at("period_ms", 100.0) / 1000.0;
 
   // Exact percentiles from the trace (the summary's come from log-linear histograms).
   std::vector<double> stage_ms[5], jitter_us;
@@ -411,65 +417,65 @@ int profile_main(int argc, char** argv) {
   for (const std::string& e : plot_errors) std::fprintf(stderr, "adit profile: %s\n", e.c_str());
 
   // profile.json
-  std::string j = "{\n";
-  j += "  \"duration_s\": " + json_number(run_s) + ",\n";
-  j += "  \"resolution_m\": " + member_or_null(s, "resolution_m") + ",\n";
-  j += "  \"period_ms\": " + member_or_null(s, "period_ms") + ",\n";
-  j += "  \"deadline_ms\": " + member_or_null(s, "deadline_ms") + ",\n";
+  Json j;
+  j["duration_s"] = measured_s;
+  j["requested_duration_s"] = run_s;
+  j["interrupted"] = interrupted;
+  j["resolution_m"] = member_or_null(s, "resolution_m");
+  j["period_ms"] = member_or_null(s, "period_ms");
+  j["deadline_ms"] = member_or_null(s, "deadline_ms");
   for (const char* k : {"frames", "completed", "misses", "drops", "bad", "heap_allocs_after_start",
                         "realtime", "memory_locked", "events_lost", "misses_by_stage", "overruns"}) {
-    j += "  \"" + std::string(k) + "\": " + member_or_null(s, k) + ",\n";
+    j[k] = member_or_null(s, k);
   }
-  j += "  \"latency_ms\": {";
-  for (int i = 0; i < 5; ++i) {
-    j += std::string(i ? ",\n    " : "\n    ") + "\"" + (i < 4 ? kStages[i] : "frame") + "\": " + pct_json(lat[i]);
+  Json latency = Json::object();
+  for (int i = 0; i < 5; ++i) latency[i < 4 ? kStages[i] : "frame"] = pct_json(lat[i]);
+  j["latency_ms"] = latency;
+  j["latency_source"] = "trace.csv, good frames (completed or miss), nearest-rank percentiles";
+  j["jitter_us"] = pct_json(jit);
+  j["jitter_us_after_first_frame"] = pct_json(jit_steady);
+  j["summary_latency_ms"] = member_or_null(s, "latency_ms");
+  j["summary_jitter_us"] = member_or_null(s, "jitter_us");
+  j["threads"] = member_or_null(s, "threads");
+  j["release_cpu_steal_ms"] = steal_ms;
+  j["release_cpu_steal_note"] = "steal time of cpu " + std::to_string(kReleaseCpu) +
+                                " from /proc/stat over the run: the hypervisor ran something else while it wanted to run";
+  j["process"] = member_or_null(s, "process");
+  j["process_sampled"] = nullptr;
+  if (first_sample.ok && last_sample.ok) {
+    Expected<Json> sampled = parse_json_strict(to_json(first_sample, last_sample), "process_sampled");
+    if (sampled) j["process_sampled"] = *sampled;
   }
-  j += "\n  },\n";
-  j += "  \"latency_source\": \"trace.csv, good frames (completed or miss), nearest-rank percentiles\",\n";
-  j += "  \"jitter_us\": " + pct_json(jit) + ",\n";
-  j += "  \"jitter_us_after_first_frame\": " + pct_json(jit_steady) + ",\n";
-  j += "  \"summary_latency_ms\": " + member_or_null(s, "latency_ms") + ",\n";
-  j += "  \"summary_jitter_us\": " + member_or_null(s, "jitter_us") + ",\n";
-  j += "  \"threads\": " + member_or_null(s, "threads") + ",\n";
-  j += "  \"release_cpu_steal_ms\": " + json_number(steal_ms) +
-       ",\n  \"release_cpu_steal_note\": \"steal time of cpu " + std::to_string(kReleaseCpu) +
-       " from /proc/stat over the run: the hypervisor ran something else while it wanted to run\",\n";
-  j += "  \"process\": " + member_or_null(s, "process") + ",\n";
-  j += "  \"process_sampled\": " +
-       (first_sample.ok && last_sample.ok ? to_json(first_sample, last_sample) : std::string("null")) + ",\n";
-  j += "  \"process_sampled_note\": \"the child's /proc figures sampled by adit profile: first and last "
-       "1-s sample in which adit-release existed\",\n";
+  j["process_sampled_note"] =
+      "the child's /proc figures sampled by adit profile: first and last 1-s sample in which adit-release existed";
   if (o.cyclictest) {
-    j += "  \"cyclictest\": ";
     if (have_ct) {
       std::string cmd;
       for (const std::string& a : ct_argv) cmd += (cmd.empty() ? "" : " ") + a;
-      j += "{\"command\": \"" + cmd + "\", \"interval_us\": " + std::to_string(kCyclictestIntervalUs) +
-           ", \"priority\": " + std::to_string(kReleasePriority) + ", \"cpu\": " + std::to_string(kReleaseCpu) +
-           ", \"latency_us\": " + pct_json(ctp) + ", \"min_us\": " + json_number(ct_result.min_us) +
-           ", \"avg_us\": " + json_number(ct_result.avg_us) + ", \"overflows\": " + std::to_string(ct_result.overflows) +
-           ", \"note\": \"adit's jitter is the release thread's wake-up lateness at its 100 ms period; "
-           "cyclictest ran at a 1 ms interval for enough samples, same core and priority, at the same time\"},\n";
-      const double r99 = ctp.p99 > 0 ? jit.p99 / ctp.p99 : kNaN;
-      const double r999 = ctp.p999 > 0 ? jit.p999 / ctp.p999 : kNaN;
-      j += "  \"jitter_ratio\": {\"p99\": " + json_number(r99) + ", \"p999\": " + json_number(r999) +
-           ", \"p99_after_first_frame\": " + json_number(ctp.p99 > 0 ? jit_steady.p99 / ctp.p99 : kNaN) +
-           ", \"p999_after_first_frame\": " + json_number(ctp.p999 > 0 ? jit_steady.p999 / ctp.p999 : kNaN) +
-           ", \"definition\": \"adit jitter_us / cyclictest latency_us\"},\n";
+      j["cyclictest"] = Json{{"command", cmd},
+                             {"interval_us", kCyclictestIntervalUs},
+                             {"priority", kReleasePriority},
+                             {"cpu", kReleaseCpu},
+                             {"latency_us", pct_json(ctp)},
+                             {"min_us", ct_result.min_us},
+                             {"avg_us", ct_result.avg_us},
+                             {"overflows", ct_result.overflows},
+                             {"note", "adit's jitter is the release thread's wake-up lateness at its 100 ms period; "
+                                      "cyclictest ran at a 1 ms interval for enough samples, same core and priority, "
+                                      "at the same time"}};
+      j["jitter_ratio"] = Json{{"p99", ctp.p99 > 0 ? jit.p99 / ctp.p99 : kNaN},
+                               {"p999", ctp.p999 > 0 ? jit.p999 / ctp.p999 : kNaN},
+                               {"p99_after_first_frame", ctp.p99 > 0 ? jit_steady.p99 / ctp.p99 : kNaN},
+                               {"p999_after_first_frame", ctp.p999 > 0 ? jit_steady.p999 / ctp.p999 : kNaN},
+                               {"definition", "adit jitter_us / cyclictest latency_us"}};
     } else {
-      j += "{\"error\": " + json_quoted(ct_error) + "},\n";
+      j["cyclictest"] = Json{{"error", ct_error}};
     }
   }
-  j += "  \"files\": [";
-  for (std::size_t i = 0; i < pngs.size(); ++i) j += (i ? ", " : "") + json_quoted(pngs[i]);
-  j += "]\n}\n";
-  {
-    std::ofstream out(dir + "/profile.json");
-    out << j;
-    if (!out) {
-      std::fprintf(stderr, "adit profile: cannot write %s/profile.json\n", dir.c_str());
-      return 1;
-    }
+  j["files"] = pngs;
+  if (Status written = write_file_atomic(dir + "/profile.json", json_text(j, 2) + "\n"); !written) {
+    std::fprintf(stderr, "adit profile: %s\n", written.error().message.c_str());
+    return 1;
   }
 
   // The short table.

@@ -20,8 +20,11 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
+#include "platform/atomic_file.h"
+#include "platform/json_io.h"
 #include "platform/proc_stats.h"
 #include "platform/rt/alloc_counter.h"
 #include "runtime/executor.h"
@@ -280,22 +283,6 @@ void print_table(const RunSummary& s) {
               static_cast<unsigned long long>(s.heap_allocs_after_start));
 }
 
-// Inserts `"key": value,` pairs after the opening brace of the executor's summary object.
-std::string with_extra_fields(const std::string& json, const std::string& fields) {
-  const std::size_t brace = json.find('{');
-  if (brace == std::string::npos || fields.empty()) return json;
-  return json.substr(0, brace + 1) + fields + "," + json.substr(brace + 1);
-}
-
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
 // The closed loop's driver for --world/--seed, frames at the pipeline's resolution.
 Expected<std::unique_ptr<ClosedLoopDriver>> make_driver(const RunOptions& o, const PipelineConfig& config) {
   sim::ClosedLoopConfig loop;
@@ -313,12 +300,10 @@ void print_closed_loop(const ClosedLoopResult& r) {
               r.returned_home ? "yes" : "no");
 }
 
-int write_summary(const std::string& path, const std::string& json) {
+int write_summary(const std::string& path, const Json& summary) {
   if (path.empty()) return 0;
-  std::ofstream out(path);
-  out << json << "\n";
-  if (!out) {
-    std::fprintf(stderr, "adit run: cannot write summary '%s'\n", path.c_str());
+  if (Status written = write_file_atomic(path, json_text(summary, 2) + "\n"); !written) {
+    std::fprintf(stderr, "adit run: --summary: %s\n", written.error().message.c_str());
     return 2;
   }
   return 0;
@@ -336,15 +321,19 @@ int run_fast_mode(const RunOptions& o, const PipelineConfig& config) {
   fast.picture = o.picture_path;
   fast.quiet = o.quiet;
   fast.pipeline = config;
+  fast.stop = &g_stop_signal;  // SIGINT/SIGTERM: the summary of what was flown so far
+  install_signal_handlers();
   auto result = run_fast(fast);
   if (!result) {
     std::fprintf(stderr, "adit run: %s\n", result.error().message.c_str());
     return 2;
   }
   print_closed_loop(*result);
-  return write_summary(o.summary_path, "{\"world\":" + json_string(o.world) + ",\"seed\":" +
-                                           std::to_string(o.seed) + ",\"mode\":\"fast\"," +
-                                           result->to_json_fields() + "}");
+  Json summary{{"mode", "fast"}, {"stop_signal", g_stop_signal.load()}, {"interrupted", result->interrupted}};
+  result->world = o.world;
+  result->seed = o.seed;
+  summary.update(result->to_json());
+  return write_summary(o.summary_path, summary);
 }
 
 }  // namespace
@@ -356,6 +345,16 @@ int run_main(int argc, char** argv) {
     return 2;
   }
   RunOptions& o = *parsed;
+  // Output paths are checked before anything runs: a run is never lost to a bad path.
+  for (const auto& [path, option] : {std::pair<const std::string&, const char*>{o.summary_path, "--summary"},
+                                     {o.trace_path, "--trace"},
+                                     {o.picture_path, "--picture"}}) {
+    if (path.empty()) continue;
+    if (Status ok = check_output_path(path, option); !ok) {
+      std::fprintf(stderr, "adit run: %s\n", ok.error().message.c_str());
+      return 2;
+    }
+  }
 
   // The closed loop's A* keeps a margin beyond the vehicle radius (see closed_loop.h); the
   // scripted source flies the centreline, so it plans with the plain defaults.
@@ -522,15 +521,26 @@ int run_main(int argc, char** argv) {
   }
 
   const RunSummary summary = (*executor)->summary();
-  std::string extra = "\"world\":" + json_string(o.world) + ",\"seed\":" + std::to_string(o.seed) +
-                      ",\"mode\":" + json_string(o.scripted ? "scripted" : "closed_loop") +
-                      ",\"stop_signal\":" + std::to_string(g_stop_signal.load()) +
-                      ",\"expected_bad\":" + std::to_string(o.corruption.expected_bad(summary.frames));
+  Expected<Json> doc = parse_json_strict(to_json(summary), "run summary");
+  if (!doc) {
+    std::fprintf(stderr, "adit run: %s\n", doc.error().message.c_str());
+    return 2;
+  }
+  Json extra{{"world", o.world},
+             {"seed", o.seed},
+             {"mode", o.scripted ? "scripted" : "closed_loop"},
+             {"stop_signal", g_stop_signal.load()},
+             {"interrupted", g_stop_signal.load() != 0},
+             {"expected_bad", o.corruption.expected_bad(summary.frames)}};
   if (driver) {
     ClosedLoopResult result = driver->result();
     result.world = o.world;
     result.seed = o.seed;
-    extra += "," + result.to_json_fields();
+    Json loop = result.to_json();
+    // The executor's `frames` counts releases; the closed loop's, the frames it flew on.
+    loop["loop_frames"] = loop["frames"];
+    loop.erase("frames");
+    extra.update(loop);
     print_closed_loop(result);
     if (!o.picture_path.empty()) {
       if (Status drawn = driver->write_picture(o.picture_path); !drawn) {
@@ -543,28 +553,36 @@ int run_main(int argc, char** argv) {
   if (publisher) {
     publisher->stop();
     const dds::TelemetryStatus ts = publisher->status();
-    extra += ",\"transport\":" + json_string(transport) +
-             ",\"telemetry\":{\"roudi_lost\":" + (ts.roudi_lost ? "true" : "false") +
-             ",\"events_lost\":" + std::to_string(ts.events_lost) +
-             ",\"write_failures\":" + std::to_string(ts.write_failures) +
-             ",\"stats_written\":" + std::to_string(ts.stats_written) +
-             ",\"misses_written\":" + std::to_string(ts.misses_written) +
-             ",\"plans_written\":" + std::to_string(ts.plans_written) +
-             ",\"roudi_sigterms_ignored\":" + std::to_string(g_ignored_roudi_signals.load()) + "}";
+    extra["transport"] = transport;
+    extra["telemetry"] = Json{{"roudi_lost", ts.roudi_lost},
+                              {"events_lost", ts.events_lost},
+                              {"write_failures", ts.write_failures},
+                              {"stats_written", ts.stats_written},
+                              {"misses_written", ts.misses_written},
+                              {"plans_written", ts.plans_written},
+                              {"roudi_sigterms_ignored", g_ignored_roudi_signals.load()}};
   } else {
-    extra += ",\"transport\":\"none\"";
+    extra["transport"] = "none";
   }
 #else
-  extra += ",\"transport\":\"none\"";
+  extra["transport"] = "none";
 #endif
-  extra += ",\"process\":" + to_json(process_start, process_end);
+  Expected<Json> process = parse_json_strict(to_json(process_start, process_end), "process");
+  extra["process"] = process ? *process : Json(nullptr);
   if (trace) {
-    trace->flush();
-    extra += ",\"trace_lines\":" + std::to_string(trace->lines());
+    if (Status closed = trace->finish(); !closed) {
+      std::fprintf(stderr, "adit run: --trace: %s\n", closed.error().message.c_str());
+      return 2;
+    }
+    extra["trace_lines"] = trace->lines();
+  }
+  if (Status merged = merge_json_fields(*doc, extra); !merged) {
+    std::fprintf(stderr, "adit run: summary: %s\n", merged.error().message.c_str());
+    return 2;
   }
 
   print_table(summary);
-  return write_summary(o.summary_path, with_extra_fields(to_json(summary), extra));
+  return write_summary(o.summary_path, *doc);
 }
 
 }  // namespace adit::cli

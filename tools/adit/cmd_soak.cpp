@@ -32,6 +32,8 @@
 #include <string>
 #include <vector>
 
+#include "platform/atomic_file.h"
+#include "platform/json_io.h"
 #include "platform/proc_stats.h"
 #include "tools/adit/child_process.h"
 #include "tools/adit/cli_args.h"
@@ -179,11 +181,12 @@ class OwnedRoudi {
 
   bool start(std::string& why) {
     const std::string toml = dir_ + "/roudi.toml";
-    {
-      // Pools for every adit sample (Plan_ is 3.1 KB: a chunk needs the sample + 64 B).
-      std::ofstream out(toml);
-      out << "[general]\nversion = 1\n[[segment]]\nmempool = [ { size = 256, count = 1024 }, "
-             "{ size = 4096, count = 256 }, { size = 16384, count = 32 } ]\n";
+    // Pools for every adit sample (Plan_ is 3.1 KB: a chunk needs the sample + 64 B).
+    if (Status written = write_file_atomic(toml, "[general]\nversion = 1\n[[segment]]\nmempool = [ { size = 256, count = 1024 }, "
+                                                 "{ size = 4096, count = 256 }, { size = 16384, count = 32 } ]\n");
+        !written) {
+      why = written.error().message;
+      return false;
     }
     ++starts_;
     const std::string log = dir_ + "/roudi-" + std::to_string(starts_) + ".log";
@@ -702,27 +705,44 @@ int soak_main(int argc, char** argv) {
   std::printf("  verdict: %s\n", v.pass ? "PASS" : "FAIL");
   for (const std::string& r : v.reasons) std::printf("    - %s\n", r.c_str());
 
-  std::string j = "{\n  \"duration_s\": " + json_number(o.duration_s) + ",\n  \"stress\": " + (o.stress ? "true" : "false") +
-                  ",\n  \"pass\": " + (v.pass ? "true" : "false") + ",\n  \"reasons\": [";
-  for (std::size_t i = 0; i < v.reasons.size(); ++i) j += (i ? ", " : "") + json_quoted(v.reasons[i]);
-  j += "],\n  \"frames\": " + std::to_string(f.frames) + ", \"completed\": " + std::to_string(f.completed) +
-       ", \"misses\": " + std::to_string(f.misses) + ", \"drops\": " + std::to_string(f.drops) +
-       ", \"bad\": " + std::to_string(f.bad) + ",\n  \"expected_misses\": " + std::to_string(v.expected_misses) +
-       ", \"unexplained_misses\": " + std::to_string(v.unexplained_misses) +
-       ", \"expected_bad\": " + std::to_string(v.expected_bad) +
-       ",\n  \"heap_allocs_after_start\": " + std::to_string(f.heap_allocs_after_start) +
-       ",\n  \"rss_kb_start\": " + std::to_string(f.rss_kb_start) + ", \"rss_kb_end\": " + std::to_string(f.rss_kb_end) +
-       ", \"rss_source\": " + json_quoted(rss_source) + ",\n  \"child_exit_code\": " + std::to_string(f.child_exit_code) +
-       ",\n  \"cpu1_steal_ms\": " + json_number(steal_total_ms) + ", \"cpu1_steal_worst_1s_ms\": " + json_number(steal_worst_ms) +
-       ",\n  \"adit_run\": " + json_quoted(cmd) + ",\n  \"faults\": [";
-  for (std::size_t i = 0; i < f.faults.size(); ++i) {
-    const FaultRecord& r = f.faults[i];
-    j += std::string(i ? ",\n    " : "\n    ") + "{\"what\": " + json_quoted(r.what) + ", \"at_s\": " + json_number(r.at_s) +
-         ", \"survived\": " + (r.survived ? "true" : "false") + ", \"detail\": " + json_quoted(r.detail) + "}";
+  const auto member = [&s](const char* key) -> Json {
+    const JsonValue* m = s.find(key);
+    if (m == nullptr) return nullptr;
+    Expected<Json> copy = parse_json_strict(to_json_text(*m), key);
+    return copy ? *copy : Json(nullptr);
+  };
+  Json j;
+  j["duration_s"] = o.duration_s;
+  j["stress"] = o.stress;
+  j["pass"] = v.pass;
+  j["reasons"] = v.reasons;
+  j["frames"] = f.frames;
+  j["completed"] = f.completed;
+  j["misses"] = f.misses;
+  j["drops"] = f.drops;
+  j["bad"] = f.bad;
+  j["expected_misses"] = v.expected_misses;
+  j["unexplained_misses"] = v.unexplained_misses;
+  j["expected_bad"] = v.expected_bad;
+  j["heap_allocs_after_start"] = f.heap_allocs_after_start;
+  j["rss_kb_start"] = f.rss_kb_start;
+  j["rss_kb_end"] = f.rss_kb_end;
+  j["rss_source"] = rss_source;
+  j["child_exit_code"] = f.child_exit_code;
+  j["cpu1_steal_ms"] = steal_total_ms;
+  j["cpu1_steal_worst_1s_ms"] = steal_worst_ms;
+  j["adit_run"] = cmd;
+  Json fault_list = Json::array();
+  for (const FaultRecord& r : f.faults) {
+    fault_list.push_back(Json{{"what", r.what}, {"at_s", r.at_s}, {"survived", r.survived}, {"detail", r.detail}});
   }
-  j += "\n  ],\n  \"transport\": " + (s.find("transport") ? to_json_text(*s.find("transport")) : "null") +
-       ",\n  \"telemetry\": " + (s.find("telemetry") ? to_json_text(*s.find("telemetry")) : "null") + "\n}\n";
-  std::ofstream(dir + "/soak.json") << j;
+  j["faults"] = fault_list;
+  j["transport"] = member("transport");
+  j["telemetry"] = member("telemetry");
+  if (Status written = write_file_atomic(dir + "/soak.json", json_text(j, 2) + "\n"); !written) {
+    std::fprintf(stderr, "adit soak: %s\n", written.error().message.c_str());
+    return 1;
+  }
   return v.pass ? 0 : 1;
 }
 

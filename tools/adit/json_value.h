@@ -1,6 +1,7 @@
 #pragma once
-// A small JSON reader for the files adit writes itself (run summaries, monitor lines), used
-// by `adit profile` and `adit soak`. Numbers are doubles (exact for integers up to 2^53).
+// The JSON tree of the files adit writes itself (run summaries, monitor lines), used
+// by `adit profile` and `adit soak`; parsed by nlohmann-json (platform/json_io.h:
+// duplicate keys rejected). Numbers are doubles (exact for integers up to 2^53).
 // Tool use only: allocates. Thread-safety: reentrant.
 #include <map>
 #include <memory>

@@ -31,13 +31,4 @@ std::string json_number(double v) {
   return buf;
 }
 
-std::string json_quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) >= 0x20) out += c;
-  }
-  return out + "\"";
-}
-
 }  // namespace adit::cli

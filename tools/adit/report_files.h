@@ -1,6 +1,6 @@
 #pragma once
 // What the report-writing commands (adit profile, adit soak) share: the report directory,
-// and the two JSON scalars they write by hand (numbers and strings).
+// and the number format of the arguments they pass to their children.
 #include <string>
 
 #include "memory/expected.h"
@@ -14,10 +14,8 @@ std::string utc_stamp();
 // created with its parents. The error names the directory.
 Expected<std::string> make_report_dir(const std::string& out_dir, const char* kind);
 
-// A JSON number with 6 significant digits; null for NaN and infinities (JSON has none).
+// A number with 6 significant digits (for command lines and messages; JSON files are
+// written by nlohmann-json, platform/json_io.h); "null" for NaN and infinities.
 std::string json_number(double v);
-
-// A JSON string: quotes and backslashes escaped, control characters dropped.
-std::string json_quoted(const std::string& s);
 
 }  // namespace adit::cli

@@ -1,22 +1,15 @@
 #include "tools/adit/trace_sink.h"
 
-#include <cerrno>
 #include <cmath>
-#include <cstring>
 
 namespace adit::cli {
 
 Expected<std::unique_ptr<TraceSink>> TraceSink::create(const std::string& path, double deadline_ms) {
-  std::FILE* file = std::fopen(path.c_str(), "w");
-  if (file == nullptr) {
-    return make_error("--trace '" + path + "': " + std::strerror(errno));
-  }
-  std::fputs("frame,release_ns,jitter_ns,threshold_ns,esdt_ns,endpoint_ns,astar_ns,latency_ns,outcome\n", file);
-  return std::unique_ptr<TraceSink>(new TraceSink(file, std::llround(deadline_ms * 1e6)));
-}
-
-TraceSink::~TraceSink() {
-  if (file_ != nullptr) std::fclose(file_);
+  Expected<AtomicFile> file = AtomicFile::create(path);
+  if (!file) return make_error("--trace: " + file.error().message);
+  std::fputs("frame,release_ns,jitter_ns,threshold_ns,esdt_ns,endpoint_ns,astar_ns,latency_ns,outcome\n",
+             file->stream());
+  return std::unique_ptr<TraceSink>(new TraceSink(std::move(*file), std::llround(deadline_ms * 1e6)));
 }
 
 void TraceSink::on_event(const TelemetryEvent& e) {
@@ -27,7 +20,9 @@ void TraceSink::on_event(const TelemetryEvent& e) {
     case TelemetryKind::kFrameBad: outcome = "bad"; break;
     default: return;  // misses are also reported as kFrameDone; overruns are not frames
   }
-  std::fprintf(file_, "%llu,%lld,%lld,%lld,%lld,%lld,%lld,%lld,%s\n",
+  std::FILE* out = file_.stream();
+  if (out == nullptr) return;  // finished
+  std::fprintf(out, "%llu,%lld,%lld,%lld,%lld,%lld,%lld,%lld,%s\n",
                static_cast<unsigned long long>(e.frame), static_cast<long long>(e.release_ns),
                static_cast<long long>(e.jitter_ns), static_cast<long long>(e.stage_ns[0]),
                static_cast<long long>(e.stage_ns[1]), static_cast<long long>(e.stage_ns[2]),
@@ -35,6 +30,6 @@ void TraceSink::on_event(const TelemetryEvent& e) {
   ++lines_;
 }
 
-void TraceSink::flush() { std::fflush(file_); }
+Status TraceSink::finish() { return file_.commit(); }
 
 }  // namespace adit::cli

@@ -12,23 +12,26 @@
 #include <vector>
 
 #include "memory/expected.h"
+#include "platform/atomic_file.h"
 #include "runtime/executor.h"
 
 namespace adit::cli {
 
 class TraceSink final : public TelemetrySink {
  public:
-  // Opens (truncates) `path` and writes the header. deadline_ms tells misses from completed.
+  // Starts `path` (an AtomicFile: the file appears, whole, at finish()) with the header.
+  // deadline_ms tells misses from completed.
   static Expected<std::unique_ptr<TraceSink>> create(const std::string& path, double deadline_ms);
-  ~TraceSink() override;
   void on_event(const TelemetryEvent& event) override;
   void on_plan(const PlanEvent&) override {}
-  void flush();
+  // After the executor has joined: checks every write and puts the file in place. Without
+  // it (an error exit) no trace file is left.
+  Status finish();
   uint64_t lines() const { return lines_; }
 
  private:
-  TraceSink(std::FILE* file, int64_t deadline_ns) : file_(file), deadline_ns_(deadline_ns) {}
-  std::FILE* file_;
+  TraceSink(AtomicFile file, int64_t deadline_ns) : file_(std::move(file)), deadline_ns_(deadline_ns) {}
+  AtomicFile file_;
   int64_t deadline_ns_;
   uint64_t lines_ = 0;
 };
