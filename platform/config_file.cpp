@@ -5,12 +5,15 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
 #include <utility>
 #include <variant>
+
+#include <toml++/toml.h>
+
+#include "platform/file_bytes.h"
 
 namespace adit {
 namespace {
@@ -40,58 +43,6 @@ std::string trim(const std::string& s) {
   while (b < e && (s[b] == ' ' || s[b] == '\t' || s[b] == '\r')) ++b;
   while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t' || s[e - 1] == '\r')) --e;
   return s.substr(b, e - b);
-}
-
-// Rest of a line after a value or header: only blanks or a comment may follow.
-bool only_comment(const std::string& rest) {
-  const std::string t = trim(rest);
-  return t.empty() || t[0] == '#';
-}
-
-bool parse_integer(const std::string& token, int64_t* out, bool* overflow) {
-  *overflow = false;
-  std::size_t i = (token[0] == '+' || token[0] == '-') ? 1 : 0;
-  if (i >= token.size()) return false;
-  for (std::size_t j = i; j < token.size(); ++j) {
-    if (token[j] < '0' || token[j] > '9') return false;
-  }
-  errno = 0;
-  const long long v = std::strtoll(token.c_str(), nullptr, 10);
-  if (errno == ERANGE) {
-    *overflow = true;
-    return false;
-  }
-  *out = static_cast<int64_t>(v);
-  return true;
-}
-
-bool parse_float(const std::string& token, double* out) {
-  const std::string body = (token[0] == '+' || token[0] == '-') ? token.substr(1) : token;
-  const double sign = token[0] == '-' ? -1.0 : 1.0;
-  if (body == "inf") {
-    *out = sign * HUGE_VAL;
-    return true;
-  }
-  if (body == "nan") {
-    *out = std::nan("");
-    return true;
-  }
-  bool digit = false;
-  for (char c : body) {
-    if (c >= '0' && c <= '9') {
-      digit = true;
-    } else if (c != '.' && c != 'e' && c != 'E' && c != '+' && c != '-') {
-      return false;  // also keeps strtod's hex floats and "infinity" out
-    }
-  }
-  if (!digit) return false;
-  errno = 0;
-  char* end = nullptr;
-  const double v = std::strtod(token.c_str(), &end);
-  if (end != token.c_str() + token.size()) return false;
-  if (errno == ERANGE && std::isinf(v)) return false;
-  *out = v;
-  return true;
 }
 
 // Shortest %.Ng that reads back to the same double, always looking like a float.
@@ -233,187 +184,260 @@ std::vector<std::string> ConfigBinder::keys() const {
 }
 
 Status ConfigBinder::load_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return make_error(path + ": cannot open config file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) return make_error(path + ": read error");
-  return load_string(text.str(), path);
+  Expected<std::string> text = read_file_bytes(path);
+  if (!text) return make_error(text.error().message + " (config file)");
+  return load_string(*text, path);
+}
+
+namespace {
+
+using Value = std::variant<int64_t, double, bool, std::string>;
+
+// The physical lines of the text (1-based access through line(n)).
+class Lines {
+ public:
+  explicit Lines(const std::string& text) {
+    std::istringstream in(text);
+    std::string raw;
+    while (std::getline(in, raw)) lines_.push_back(raw);
+  }
+  std::string line(std::size_t n) const { return n >= 1 && n <= lines_.size() ? lines_[n - 1] : std::string(); }
+  // The source text of a value: columns [begin, end) of one line (toml++'s 1-based columns).
+  std::string token(const toml::source_region& r) const {
+    const std::string l = line(r.begin.line);
+    if (r.begin.line != r.end.line || r.begin.column < 1 || r.end.column <= r.begin.column) return trim(l.substr(std::min(l.size(), static_cast<std::size_t>(r.begin.column > 0 ? r.begin.column - 1 : 0))));
+    return l.substr(std::min(l.size(), static_cast<std::size_t>(r.begin.column - 1)), r.end.column - r.begin.column);
+  }
+  std::size_t size() const { return lines_.size(); }
+
+ private:
+  std::vector<std::string> lines_;
+};
+
+// A header line "[name]" (not "[[name]]"): its trimmed name, else empty.
+std::string header_name(const std::string& line) {
+  const std::string t = trim(line);
+  if (t.size() < 2 || t[0] != '[' || t[1] == '[') return {};
+  const std::size_t close = t.find(']');
+  return close == std::string::npos ? std::string() : trim(t.substr(1, close - 1));
+}
+
+bool decimal_token(const std::string& t) {
+  std::size_t i = (!t.empty() && (t[0] == '+' || t[0] == '-')) ? 1 : 0;
+  if (i >= t.size()) return false;
+  for (; i < t.size(); ++i) {
+    if (t[i] < '0' || t[i] > '9') return false;
+  }
+  return true;
+}
+
+// A float literal as the config has always taken it: digits, '.', exponent, or inf/nan
+// (no hex, no underscores).
+bool float_token(const std::string& t) {
+  const std::string body = (!t.empty() && (t[0] == '+' || t[0] == '-')) ? t.substr(1) : t;
+  if (body == "inf" || body == "nan") return true;
+  bool digit = false;
+  for (char c : body) {
+    if (c >= '0' && c <= '9') digit = true;
+    else if (c != '.' && c != 'e' && c != 'E' && c != '+' && c != '-') return false;
+  }
+  return digit;
+}
+
+}  // namespace
+
+std::string ConfigBinder::diagnose(const std::string& name, const std::string& text, std::size_t line_no,
+                                   const std::string& description) const {
+  // toml++ found the error; this names it in the config's own terms where it can (the
+  // key, the value as written, the type the field wants).
+  const Lines lines(text);
+  const std::string where = name + ":" + std::to_string(line_no) + ": ";
+  const std::string line = trim(lines.line(line_no));
+  std::string section;
+  std::map<std::string, std::size_t> keys_before, sections_before;
+  for (std::size_t n = 1; n < line_no; ++n) {
+    const std::string l = trim(lines.line(n));
+    if (!header_name(l).empty()) {
+      section = header_name(l);
+      sections_before.emplace(section, n);
+    } else if (const std::size_t eq = l.find('='); eq != std::string::npos && !l.empty() && l[0] != '#') {
+      const std::string k = trim(l.substr(0, eq));
+      keys_before.emplace(section.empty() ? k : section + "." + k, n);
+    }
+  }
+  const std::string fallback = where + description;
+  if (!line.empty() && line[0] == '[') {
+    const std::string header = header_name(line);
+    if (const auto seen = sections_before.find(header); !header.empty() && seen != sections_before.end()) {
+      return where + "section [" + header + "] defined twice (first on line " + std::to_string(seen->second) + ")";
+    }
+    if (line.size() > 1 && line[1] == '[') return where + "arrays of tables ([[...]]) are not supported";
+    return fallback;
+  }
+  const std::size_t eq = line.find('=');
+  if (eq == std::string::npos) {
+    return where + "malformed line, expected `key = value` or `[section]`: " + line;
+  }
+  const std::string key = trim(line.substr(0, eq));
+  if (!valid_dotted_name(key)) return where + "invalid key '" + key + "' (bare keys of A-Z a-z 0-9 _ - and dots)";
+  const std::string full = section.empty() ? key : section + "." + key;
+  if (const auto seen = keys_before.find(full); seen != keys_before.end()) {
+    return where + "duplicate key '" + full + "' (first set on line " + std::to_string(seen->second) + ")";
+  }
+  const Field* field = find(full);
+  if (field == nullptr) return unknown_key_message(where, full);
+  std::string value = trim(line.substr(eq + 1));
+  if (value.empty() || value[0] == '#') return where + full + ": missing value";
+  if (value[0] == '"' || value[0] == '\'') {
+    if (field->type != Type::kString) return where + full + ": " + description;
+    return where + full + ": " + description;
+  }
+  value = trim(value.substr(0, value.find('#')));
+  if (value.find_first_of(" \t") != std::string::npos) return where + full + ": malformed value '" + value + "' (one value a line)";
+  switch (field->type) {
+    case Type::kInteger:
+      return where + full + ": expected an integer, got '" + value + "'" + (decimal_token(value) ? " (too large)" : "");
+    case Type::kFloat: return where + full + ": expected a number, got '" + value + "'";
+    case Type::kBool: return where + full + ": expected true or false, got '" + value + "'";
+    case Type::kString: return where + full + ": expected a quoted string, got '" + value + "'";
+  }
+  return fallback;
+}
+
+std::string ConfigBinder::unknown_key_message(const std::string& where, const std::string& full) const {
+  std::string message = where + "unknown key '" + full + "'";
+  std::size_t best = 4;
+  std::string suggestion;
+  for (const Field& f : fields_) {
+    const std::size_t d = edit_distance(full, f.key);
+    if (d < best) {
+      best = d;
+      suggestion = f.key;
+    }
+  }
+  if (!suggestion.empty()) message += " (did you mean '" + suggestion + "'?)";
+  return message;
 }
 
 Status ConfigBinder::load_string(const std::string& text, const std::string& name) {
   if (!registration_error_.empty()) return make_error(registration_error_);
-  using Value = std::variant<int64_t, double, bool, std::string>;
+  if (text.find('\0') != std::string::npos) {
+    const std::size_t line = 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(text.find('\0')), '\n'));
+    return make_error(name + ":" + std::to_string(line) + ": NUL byte in line");
+  }
+  toml::parse_result parsed = toml::parse(std::string_view(text), std::string_view(name));
+  if (!parsed) {
+    const toml::parse_error& e = parsed.error();
+    return make_error(diagnose(name, text, e.source().begin.line, std::string(e.description())));
+  }
+  const Lines lines(text);
+  // Every error is collected with its line; the first in the file is reported.
+  std::vector<std::pair<std::size_t, std::string>> errors;
   std::vector<std::pair<const Field*, Value>> pending;
-  std::map<std::string, int> key_lines;
-  std::map<std::string, int> section_lines;
-  std::string section;
-  std::istringstream lines(text);
-  std::string raw;
-  int line_no = 0;
-  while (std::getline(lines, raw)) {
-    ++line_no;
-    const std::string where = name + ":" + std::to_string(line_no) + ": ";
-    if (raw.find('\0') != std::string::npos) return make_error(where + "NUL byte in line");
-    const std::string line = trim(raw);
-    if (line.empty() || line[0] == '#') continue;
-
-    if (line[0] == '[') {
-      if (line.size() > 1 && line[1] == '[') {
-        return make_error(where + "arrays of tables ([[...]]) are not supported");
-      }
-      const std::size_t close = line.find(']');
-      if (close == std::string::npos) return make_error(where + "section header without ']': " + line);
-      const std::string header = trim(line.substr(1, close - 1));
-      if (!only_comment(line.substr(close + 1))) {
-        return make_error(where + "unexpected text after section header [" + header + "]");
-      }
-      if (!valid_dotted_name(header)) return make_error(where + "invalid section name '" + header + "'");
-      bool known = false;
-      for (const Field& f : fields_) {
-        if (f.key.compare(0, header.size() + 1, header + ".") == 0) known = true;
-      }
-      if (!known) return make_error(where + "unknown section [" + header + "]");
-      const auto seen = section_lines.find(header);
-      if (seen != section_lines.end()) {
-        return make_error(where + "section [" + header + "] defined twice (first on line " +
-                          std::to_string(seen->second) + ")");
-      }
-      section_lines[header] = line_no;
-      section = header;
-      continue;
+  const auto error_at = [&](std::size_t line, const std::string& what) {
+    errors.emplace_back(line, name + ":" + std::to_string(line) + ": " + what);
+  };
+  const auto is_prefix = [this](const std::string& full) {
+    for (const Field& f : fields_) {
+      if (f.key.compare(0, full.size() + 1, full + ".") == 0) return true;
     }
-
-    const std::size_t eq = line.find('=');
-    if (eq == std::string::npos) {
-      return make_error(where + "malformed line, expected `key = value` or `[section]`: " + line);
-    }
-    const std::string key = trim(line.substr(0, eq));
-    if (!valid_dotted_name(key)) {
-      return make_error(where + "invalid key '" + key + "' (bare keys of A-Z a-z 0-9 _ - and dots)");
-    }
-    const std::string full = section.empty() ? key : section + "." + key;
-    const Field* field = find(full);
-    if (field == nullptr) {
-      std::string message = where + "unknown key '" + full + "'";
-      std::size_t best = 4;
-      std::string suggestion;
-      for (const Field& f : fields_) {
-        const std::size_t d = edit_distance(full, f.key);
-        if (d < best) {
-          best = d;
-          suggestion = f.key;
+    return false;
+  };
+  const std::function<void(const toml::table&, const std::string&)> walk = [&](const toml::table& table,
+                                                                              const std::string& prefix) {
+    for (const auto& [k, node] : table) {
+      const std::string full = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+      const std::size_t line = k.source().begin.line;
+      const std::string where = name + ":" + std::to_string(line) + ": ";
+      const Field* field = find(full);
+      if (const toml::table* sub = node.as_table()) {
+        if (field == nullptr && !is_prefix(full)) {
+          const std::size_t header_line = sub->source().begin.line;
+          if (header_name(lines.line(header_line)) == full) {
+            error_at(header_line, "unknown section [" + full + "]");
+          } else {
+            errors.emplace_back(line, unknown_key_message(where, full));
+          }
+          continue;
         }
+        if (field != nullptr) {
+          error_at(line, full + ": expected a value, got a table");
+          continue;
+        }
+        walk(*sub, full);
+        continue;
       }
-      if (!suggestion.empty()) message += " (did you mean '" + suggestion + "'?)";
-      return make_error(message);
-    }
-    const auto seen = key_lines.find(full);
-    if (seen != key_lines.end()) {
-      return make_error(where + "duplicate key '" + full + "' (first set on line " +
-                        std::to_string(seen->second) + ")");
-    }
-    key_lines[full] = line_no;
-
-    // The value: a quoted string, or a bare token up to a comment.
-    const std::string rest = trim(line.substr(eq + 1));
-    if (rest.empty()) return make_error(where + full + ": missing value");
-    std::string token;
-    bool quoted = false;
-    std::string unquoted;
-    if (rest[0] == '"') {
-      quoted = true;
-      std::size_t i = 1;
-      bool closed = false;
-      for (; i < rest.size(); ++i) {
-        const char c = rest[i];
-        if (c == '"') {
-          closed = true;
+      if (const toml::array* arr = node.as_array(); arr != nullptr && arr->is_array_of_tables() && !arr->empty()) {
+        error_at(line, "arrays of tables ([[...]]) are not supported");
+        continue;
+      }
+      if (field == nullptr) {
+        errors.emplace_back(line, unknown_key_message(where, full));
+        continue;
+      }
+      const std::string token = lines.token(node.source());
+      switch (field->type) {
+        case Type::kInteger: {
+          const auto* v = node.as_integer();
+          if (v == nullptr || !decimal_token(token)) {
+            error_at(line, full + ": expected an integer, got '" + token + "'");
+          } else if (v->get() < field->int_min || v->get() > field->int_max) {
+            error_at(line, full + " = " + token + ": out of range " + std::to_string(field->int_min) + ".." +
+                               std::to_string(field->int_max));
+          } else {
+            pending.emplace_back(field, Value(v->get()));
+          }
           break;
         }
-        if (c == '\\') {
-          if (i + 1 >= rest.size()) break;
-          const char e = rest[++i];
-          switch (e) {
-            case '"': unquoted += '"'; break;
-            case '\\': unquoted += '\\'; break;
-            case 'n': unquoted += '\n'; break;
-            case 't': unquoted += '\t'; break;
-            case 'r': unquoted += '\r'; break;
-            default:
-              return make_error(where + full + ": unsupported escape '\\" + std::string(1, e) +
-                                "' in string");
-          }
-        } else {
-          unquoted += c;
-        }
-      }
-      if (!closed) return make_error(where + full + ": unterminated string: " + rest);
-      token = rest.substr(0, i + 1);
-      if (!only_comment(rest.substr(i + 1))) {
-        return make_error(where + full + ": unexpected text after the string: " + rest);
-      }
-    } else {
-      const std::size_t hash = rest.find('#');
-      token = trim(hash == std::string::npos ? rest : rest.substr(0, hash));
-      if (token.empty()) return make_error(where + full + ": missing value");
-      if (token.find_first_of(" \t") != std::string::npos) {
-        return make_error(where + full + ": malformed value '" + token + "' (one value a line)");
-      }
-    }
-
-    switch (field->type) {
-      case Type::kInteger: {
-        int64_t v = 0;
-        bool overflow = false;
-        if (quoted || !parse_integer(token, &v, &overflow)) {
-          return make_error(where + full + ": expected an integer, got '" + token + "'" +
-                            (overflow ? " (too large)" : ""));
-        }
-        if (v < field->int_min || v > field->int_max) {
-          return make_error(where + full + " = " + token + ": out of range " +
-                            std::to_string(field->int_min) + ".." + std::to_string(field->int_max));
-        }
-        pending.emplace_back(field, Value(v));
-        break;
-      }
-      case Type::kFloat: {
-        double v = 0.0;
-        if (quoted || !parse_float(token, &v)) {
-          return make_error(where + full + ": expected a number, got '" + token + "'");
-        }
-        if (std::isnan(v) || v < field->float_min || v > field->float_max) {
-          return make_error(where + full + " = " + token + ": out of range " +
-                            format_float(field->float_min) + ".." + format_float(field->float_max));
-        }
-        pending.emplace_back(field, Value(v));
-        break;
-      }
-      case Type::kBool:
-        if (quoted || (token != "true" && token != "false")) {
-          return make_error(where + full + ": expected true or false, got '" + token + "'");
-        }
-        pending.emplace_back(field, Value(token == "true"));
-        break;
-      case Type::kString: {
-        if (!quoted) {
-          return make_error(where + full + ": expected a quoted string, got '" + token + "'");
-        }
-        if (!field->allowed.empty()) {
-          bool ok = false;
-          std::string list;
-          for (const std::string& a : field->allowed) {
-            ok = ok || a == unquoted;
-            list += (list.empty() ? "" : ", ") + quote(a);
-          }
+        case Type::kFloat: {
+          double v = 0.0;
+          bool ok = float_token(token);
+          if (const auto* i = node.as_integer()) v = static_cast<double>(i->get());
+          else if (const auto* d = node.as_floating_point()) v = d->get();
+          else ok = false;
           if (!ok) {
-            return make_error(where + full + " = " + token + ": not one of " + list);
+            error_at(line, full + ": expected a number, got '" + token + "'");
+          } else if (std::isnan(v) || v < field->float_min || v > field->float_max) {
+            error_at(line, full + " = " + token + ": out of range " + format_float(field->float_min) + ".." +
+                               format_float(field->float_max));
+          } else {
+            pending.emplace_back(field, Value(v));
           }
+          break;
         }
-        pending.emplace_back(field, Value(unquoted));
-        break;
+        case Type::kBool:
+          if (const auto* b = node.as_boolean()) pending.emplace_back(field, Value(b->get()));
+          else error_at(line, full + ": expected true or false, got '" + token + "'");
+          break;
+        case Type::kString: {
+          const auto* str = node.as_string();
+          if (str == nullptr) {
+            error_at(line, full + ": expected a quoted string, got '" + token + "'");
+            break;
+          }
+          if (!field->allowed.empty()) {
+            bool ok = false;
+            std::string list;
+            for (const std::string& a : field->allowed) {
+              ok = ok || a == str->get();
+              list += (list.empty() ? "" : ", ") + quote(a);
+            }
+            if (!ok) {
+              error_at(line, full + " = " + token + ": not one of " + list);
+              break;
+            }
+          }
+          pending.emplace_back(field, Value(str->get()));
+          break;
+        }
       }
     }
+  };
+  walk(parsed.table(), "");
+  if (!errors.empty()) {
+    std::stable_sort(errors.begin(), errors.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    return make_error(errors.front().second);
   }
   // Everything parsed and validated: apply.
   for (auto& [field, value] : pending) {

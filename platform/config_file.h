@@ -1,6 +1,6 @@
 #pragma once
-// ConfigBinder: the one loader of adit's config file, a TOML subset.
-//
+// ConfigBinder: the one loader of adit's config file, TOML parsed by toml++ (README,
+// "Libraries and why"); what the binder adds is the checking against registered fields:
 //   # comment                      [section] or [section.sub] headers
 //   [threshold]                    key = value, the key's full name is "section.key"
 //   occupied_above = 70            values: integer, float (1.5, 2e-3, inf), bool (true,
@@ -72,6 +72,10 @@ class ConfigBinder {
                    std::function<void(int64_t)> set, std::function<int64_t()> get);
   void add_field(Field field);
   const Field* find(const std::string& key) const;
+  // A toml++ parse error at `line`, in the config's terms (key, value as written, type).
+  std::string diagnose(const std::string& name, const std::string& text, std::size_t line,
+                       const std::string& description) const;
+  std::string unknown_key_message(const std::string& where, const std::string& full) const;
 
   std::vector<Field> fields_;
   std::string registration_error_;  // a programming error, reported by every load
