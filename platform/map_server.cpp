@@ -1,5 +1,5 @@
-// ROS map_server map loading: a small reader for the flat YAML that map_server writes
-// (one `key: value` a line, flow lists, comments, quoted strings), not a general YAML parser.
+// ROS map_server map loading. The YAML is parsed by yaml-cpp (any YAML that map files use:
+// block or flow lists, comments, quoted paths); this file checks the map_server keys.
 //
 // Per-pixel rules (nav2 map_io.cpp loadMapFromFile, which keeps ROS1 map_server's behaviour):
 //   v = grey value; colour images: (R + G + B) / 3 in double precision; in trinary mode an
@@ -23,7 +23,11 @@
 #include <string>
 #include <vector>
 
+#include <yaml-cpp/yaml.h>
+
+#include "platform/file_bytes.h"
 #include "platform/image_io.h"
+#include "platform/printable.h"
 
 namespace adit {
 namespace {
@@ -40,6 +44,9 @@ struct YamlFields {
   MapMode mode = MapMode::kTrinary;
 };
 
+// The largest map_server YAML read: real ones are a few hundred bytes.
+constexpr std::size_t kMaxYamlBytes = 1u << 20;
+
 std::string trim(const std::string& s) {
   std::size_t b = 0, e = s.size();
   while (b < e && (s[b] == ' ' || s[b] == '\t' || s[b] == '\r')) ++b;
@@ -47,36 +54,10 @@ std::string trim(const std::string& s) {
   return s.substr(b, e - b);
 }
 
-// Removes a '#' comment that starts the line or follows whitespace, outside quotes.
-std::string strip_comment(const std::string& line) {
-  char quote = 0;
-  for (std::size_t i = 0; i < line.size(); ++i) {
-    const char c = line[i];
-    if (quote != 0) {
-      if (c == quote) quote = 0;
-    } else if (c == '\'' || c == '"') {
-      quote = c;
-    } else if (c == '#' && (i == 0 || line[i - 1] == ' ' || line[i - 1] == '\t')) {
-      return line.substr(0, i);
-    }
-  }
-  return line;
-}
-
-// A scalar: a quoted string (quotes removed) or the bare text.
-bool unquote(const std::string& text, std::string* out) {
-  if (!text.empty() && (text[0] == '\'' || text[0] == '"')) {
-    if (text.size() < 2 || text.back() != text[0]) return false;
-    *out = text.substr(1, text.size() - 2);
-    return true;
-  }
-  *out = text;
-  return true;
-}
-
+// A finite number in plain decimal notation (no hex, no YAML .inf/.nan).
 bool parse_double(const std::string& text, double* out) {
-  std::string s;
-  if (!unquote(trim(text), &s) || s.empty()) return false;
+  const std::string s = trim(text);
+  if (s.empty() || s.find_first_of("xXpP") != std::string::npos) return false;
   errno = 0;
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
@@ -85,110 +66,106 @@ bool parse_double(const std::string& text, double* out) {
   return true;
 }
 
+std::string line_of(const YAML::Mark& mark) { return std::to_string(mark.line + 1); }
+
 Expected<YamlFields> parse_yaml(const std::string& path) {
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (file == nullptr) return make_error(path + ": cannot open: " + std::strerror(errno));
-  std::string text;
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof buffer, file)) > 0 && text.size() < (1u << 20)) text.append(buffer, n);
-  std::fclose(file);
-  if (text.size() >= (1u << 20)) return make_error(path + ": too large for a map_server YAML");
+  Expected<std::string> bytes = read_file_bytes(path);
+  if (!bytes) return bytes.error();
+  const std::string& text = *bytes;
+  if (text.size() > kMaxYamlBytes) {
+    return make_error(path + ": " + std::to_string(text.size()) + " bytes is too large for a map_server YAML (limit " +
+                      std::to_string(kMaxYamlBytes) + ")");
+  }
+  if (text.find('\0') != std::string::npos) return make_error(path + ": NUL byte: not a YAML text file");
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    return make_error(path + ":" + line_of(e.mark) + ": YAML: " + printable(e.msg));
+  }
+  if (!root.IsMap()) return make_error(path + ": expected a YAML mapping of map_server keys (image, resolution, ...)");
 
   YamlFields f;
   bool seen_image = false, seen_resolution = false, seen_origin = false, seen_negate = false,
        seen_occ = false, seen_free = false, seen_mode = false;
-  std::size_t line_no = 0;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    const std::string raw = text.substr(start, end - start);
-    start = end + 1;
-    ++line_no;
-    const std::string line = trim(strip_comment(raw));
-    if (line.empty() || line == "---") continue;
-    const std::string where = path + ":" + std::to_string(line_no) + ": ";
-    if (raw[0] == ' ' || raw[0] == '\t') {
-      return make_error(where + "indented line '" + line + "': only flat 'key: value' lines are read");
-    }
-    const std::size_t colon = line.find(':');
-    if (colon == std::string::npos) return make_error(where + "expected 'key: value', got '" + line + "'");
-    const std::string key = trim(line.substr(0, colon));
-    const std::string value = trim(line.substr(colon + 1));
-    auto once = [&](bool* seen) -> bool {
-      if (*seen) return false;
-      *seen = true;
-      return true;
-    };
-    if (key == "image") {
-      if (!once(&seen_image)) return make_error(where + "duplicate key 'image'");
-      if (!unquote(value, &f.image) || f.image.empty()) return make_error(where + "image: empty or badly quoted path");
-    } else if (key == "resolution") {
-      if (!once(&seen_resolution)) return make_error(where + "duplicate key 'resolution'");
-      if (!parse_double(value, &f.resolution) || f.resolution <= 0.0) {
-        return make_error(where + "resolution '" + value + "' is not a positive number (metres per pixel)");
-      }
-    } else if (key == "origin") {
-      if (!once(&seen_origin)) return make_error(where + "duplicate key 'origin'");
-      if (value.size() < 2 || value.front() != '[' || value.back() != ']') {
-        return make_error(where + "origin '" + value + "' is not a list [x, y, yaw]");
-      }
-      const std::string inner = value.substr(1, value.size() - 2);
-      std::vector<std::string> items;
-      std::size_t s = 0;
-      for (;;) {
-        const std::size_t comma = inner.find(',', s);
-        items.push_back(inner.substr(s, comma == std::string::npos ? std::string::npos : comma - s));
-        if (comma == std::string::npos) break;
-        s = comma + 1;
-      }
-      if (items.size() != 3) return make_error(where + "origin '" + value + "' does not have 3 numbers [x, y, yaw]");
-      for (std::size_t i = 0; i < 3; ++i) {
-        if (!parse_double(items[i], &f.origin[i])) {
-          return make_error(where + "origin item '" + trim(items[i]) + "' is not a number");
+  try {
+    for (const auto& item : root) {
+      const YAML::Node& k = item.first;
+      const YAML::Node& node = item.second;
+      const std::string where = path + ":" + line_of(k.Mark()) + ": ";
+      if (!k.IsScalar()) return make_error(where + "expected a plain key");
+      const std::string key = k.Scalar();
+      const std::string value = node.IsScalar() ? node.Scalar() : std::string();
+      const std::string shown = printable(value);
+      auto once = [&](bool* seen) -> bool {
+        if (*seen) return false;
+        *seen = true;
+        return true;
+      };
+      bool known = true;
+      bool* seen = key == "image"             ? &seen_image
+                   : key == "resolution"      ? &seen_resolution
+                   : key == "origin"          ? &seen_origin
+                   : key == "negate"          ? &seen_negate
+                   : key == "occupied_thresh" ? &seen_occ
+                   : key == "free_thresh"     ? &seen_free
+                   : key == "mode"            ? &seen_mode
+                                              : (known = false, nullptr);
+      if (!known) return make_error(where + "unknown key '" + printable(key) + "'");
+      if (!once(seen)) return make_error(where + "duplicate key '" + key + "'");
+      if (key != "origin" && !node.IsScalar()) return make_error(where + key + ": expected a single value");
+      if (key == "image") {
+        f.image = value;
+        if (f.image.empty()) return make_error(where + "image: empty path");
+      } else if (key == "resolution") {
+        if (!parse_double(value, &f.resolution) || f.resolution <= 0.0) {
+          return make_error(where + "resolution '" + shown + "' is not a positive number (metres per pixel)");
+        }
+      } else if (key == "origin") {
+        if (!node.IsSequence()) return make_error(where + "origin is not a list [x, y, yaw]");
+        if (node.size() != 3) return make_error(where + "origin does not have 3 numbers [x, y, yaw]");
+        for (std::size_t i = 0; i < 3; ++i) {
+          const YAML::Node& item_i = node[i];
+          if (!item_i.IsScalar() || !parse_double(item_i.Scalar(), &f.origin[i])) {
+            return make_error(where + "origin item '" +
+                              printable(item_i.IsScalar() ? item_i.Scalar() : std::string("(a list)")) +
+                              "' is not a number (item " + std::to_string(i + 1) + " of [x, y, yaw])");
+          }
+        }
+        if (f.origin[2] != 0.0) {
+          return make_error(where + "origin yaw " + printable(node[2].Scalar()) +
+                            " is not supported (adit grids are axis-aligned; use 0)");
+        }
+      } else if (key == "negate") {
+        if (value == "0" || value == "false" || value == "False") {
+          f.negate = 0;
+        } else if (value == "1" || value == "true" || value == "True") {
+          f.negate = 1;
+        } else {
+          return make_error(where + "negate '" + shown + "' is not 0 or 1");
+        }
+      } else if (key == "occupied_thresh") {
+        if (!parse_double(value, &f.occupied_thresh) || f.occupied_thresh < 0.0 || f.occupied_thresh > 1.0) {
+          return make_error(where + "occupied_thresh '" + shown + "' is not a number in [0, 1]");
+        }
+      } else if (key == "free_thresh") {
+        if (!parse_double(value, &f.free_thresh) || f.free_thresh < 0.0 || f.free_thresh > 1.0) {
+          return make_error(where + "free_thresh '" + shown + "' is not a number in [0, 1]");
+        }
+      } else if (key == "mode") {
+        if (value == "trinary") {
+          f.mode = MapMode::kTrinary;
+        } else if (value == "scale") {
+          f.mode = MapMode::kScale;
+        } else if (value == "raw") {
+          f.mode = MapMode::kRaw;
+        } else {
+          return make_error(where + "mode '" + shown + "' is not trinary, scale or raw");
         }
       }
-      if (f.origin[2] != 0.0) {
-        return make_error(where + "origin yaw " + trim(items[2]) + " is not supported (adit grids are axis-aligned; use 0)");
-      }
-    } else if (key == "negate") {
-      if (!once(&seen_negate)) return make_error(where + "duplicate key 'negate'");
-      std::string v;
-      (void)unquote(value, &v);
-      if (v == "0" || v == "false" || v == "False") {
-        f.negate = 0;
-      } else if (v == "1" || v == "true" || v == "True") {
-        f.negate = 1;
-      } else {
-        return make_error(where + "negate '" + value + "' is not 0 or 1");
-      }
-    } else if (key == "occupied_thresh") {
-      if (!once(&seen_occ)) return make_error(where + "duplicate key 'occupied_thresh'");
-      if (!parse_double(value, &f.occupied_thresh) || f.occupied_thresh < 0.0 || f.occupied_thresh > 1.0) {
-        return make_error(where + "occupied_thresh '" + value + "' is not a number in [0, 1]");
-      }
-    } else if (key == "free_thresh") {
-      if (!once(&seen_free)) return make_error(where + "duplicate key 'free_thresh'");
-      if (!parse_double(value, &f.free_thresh) || f.free_thresh < 0.0 || f.free_thresh > 1.0) {
-        return make_error(where + "free_thresh '" + value + "' is not a number in [0, 1]");
-      }
-    } else if (key == "mode") {
-      if (!once(&seen_mode)) return make_error(where + "duplicate key 'mode'");
-      std::string v;
-      (void)unquote(value, &v);
-      if (v == "trinary") {
-        f.mode = MapMode::kTrinary;
-      } else if (v == "scale") {
-        f.mode = MapMode::kScale;
-      } else if (v == "raw") {
-        f.mode = MapMode::kRaw;
-      } else {
-        return make_error(where + "mode '" + value + "' is not trinary, scale or raw");
-      }
-    } else {
-      return make_error(where + "unknown key '" + key + "'");
     }
+  } catch (const YAML::Exception& e) {
+    return make_error(path + ":" + line_of(e.mark) + ": YAML: " + printable(e.msg));
   }
   const char* missing = !seen_image ? "image"
                         : !seen_resolution ? "resolution"

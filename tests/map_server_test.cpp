@@ -297,8 +297,27 @@ TEST_F(MapServerFiles, BadYamlNamesTheKeyOrValue) {
   b.replace(b.find("0.196"), 5, "0.7");
   EXPECT_NE(error_of(b).find("must be below occupied_thresh"), std::string::npos);
   EXPECT_NE(error_of(base + "mode: fancy\n").find("mode 'fancy'"), std::string::npos);
-  EXPECT_NE(error_of(base + "just text\n").find("expected 'key: value'"), std::string::npos);
-  EXPECT_NE(error_of(base + "  nested: 1\n").find("indented"), std::string::npos);
+  // Not YAML, or not map_server's flat mapping: yaml-cpp's error, with the file and line.
+  EXPECT_NE(error_of(base + "just text\n").find("m.yaml:7: "), std::string::npos) << error_of(base + "just text\n");
+  EXPECT_NE(error_of(base + "  nested: 1\n").find(": YAML: "), std::string::npos) << error_of(base + "  nested: 1\n");
+  EXPECT_NE(error_of(base + "extra:\n  nested: 1\n").find("unknown key 'extra'"), std::string::npos);
+  EXPECT_NE(error_of("- a\n- b\n").find("expected a YAML mapping"), std::string::npos);
+  const std::string garbage = error_of(std::string("image: \x01\xff\x7f.pgm\nresolution: \x02\n") + "origin: [0, 0, 0]\n");
+  EXPECT_EQ(garbage.find('\x02'), std::string::npos) << "raw bytes echoed: " << garbage;
+}
+
+// The forms real map files use, which the hand-written reader refused: block lists,
+// comments everywhere, quoted paths and numbers, a document marker.
+TEST_F(MapServerFiles, AcceptsTheYamlThatRealMapFilesUse) {
+  write("img.pgm", std::string("P5\n2 1\n255\n") + std::string("\x00\xff", 2));
+  write("forms.yaml",
+        "%YAML 1.2\n---\n# a map\nimage: \"img.pgm\"   # quoted\nresolution: '0.05'\norigin:\n  - -1.5\n"
+        "  - 2.0\n  - 0.0\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n...\n");
+  Expected<OccupancyMap2D> m = load_map_server(dir_ + "/forms.yaml");
+  ASSERT_TRUE(m.has_value()) << m.error().message;
+  EXPECT_EQ(m->shape.nx, 2);
+  EXPECT_DOUBLE_EQ(m->resolution_m, 0.05);
+  EXPECT_DOUBLE_EQ(m->origin_m.x(), -1.5);
 }
 
 TEST_F(MapServerFiles, BadImageNamesTheImage) {
