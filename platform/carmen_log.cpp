@@ -4,11 +4,16 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
+#include <sstream>
 #include <limits>
+
+#include "platform/file_bytes.h"
+#include "platform/printable.h"
 
 namespace adit {
 namespace {
+
+constexpr double kMaxPositionM = 1e6;
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -56,18 +61,13 @@ Expected<CarmenLog> load_carmen_log(const std::string& path, const CarmenLogConf
     return make_error("carmen.no_return_m = " + std::to_string(config.no_return_m) +
                       ": must be finite and > 0");
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return make_error(path + ": cannot open CARMEN log");
-  {
-    char magic[2] = {0, 0};
-    in.read(magic, 2);
-    if (in.gcount() == 2 && static_cast<unsigned char>(magic[0]) == 0x1f &&
-        static_cast<unsigned char>(magic[1]) == 0x8b) {
-      return make_error(path + ": gzip not supported, gunzip first");
-    }
-    in.clear();
-    in.seekg(0);
+  Expected<std::string> bytes = read_file_bytes(path);
+  if (!bytes) return bytes.error();
+  if (bytes->size() >= 2 && static_cast<unsigned char>((*bytes)[0]) == 0x1f &&
+      static_cast<unsigned char>((*bytes)[1]) == 0x8b) {
+    return make_error(path + ": gzip not supported, gunzip first");
   }
+  std::istringstream in(std::move(*bytes));
   CarmenLog log;
   std::string line;
   std::vector<Token> tokens;
@@ -86,7 +86,7 @@ Expected<CarmenLog> load_carmen_log(const std::string& path, const CarmenLogConf
     if (tokens.size() < 2) return make_error(where + "n: missing");
     long n = 0;
     if (!parse_count(tokens[1], &n)) {
-      return make_error(where + "n: not a count: '" + tokens[1].str() + "'");
+      return make_error(where + "n: not a count: '" + printable(tokens[1].str()) + "'");
     }
     if (n < 2 || n > static_cast<long>(kMaxScanBeams)) {
       return make_error(where + "n: " + tokens[1].str() + " beams, must be in 2.." +
@@ -108,7 +108,7 @@ Expected<CarmenLog> load_carmen_log(const std::string& path, const CarmenLogConf
       double r = 0.0;
       if (!parse_finite(tokens[2 + i], &r) || r < 0.0) {
         return make_error(where + "r_" + std::to_string(i) + ": not a finite range >= 0: '" +
-                          tokens[2 + i].str() + "'");
+                          printable(tokens[2 + i].str()) + "'");
       }
       if (r >= config.no_return_m) {
         s.scan.ranges_m[i] = std::numeric_limits<float>::infinity();
@@ -121,22 +121,26 @@ Expected<CarmenLog> load_carmen_log(const std::string& path, const CarmenLogConf
     for (std::size_t f = 0; f < 6; ++f) {
       const Token& t = tokens[2 + beams + f];
       if (!parse_finite(t, &pose[f])) {
-        return make_error(where + pose_fields[f] + ": not a finite number: '" + t.str() + "'");
+        return make_error(where + pose_fields[f] + ": not a finite number: '" + printable(t.str()) + "'");
+      }
+      // Positions beyond 1000 km are no laser log's; they would overflow the map's cells.
+      if (f != 2 && f != 5 && std::fabs(pose[f]) > kMaxPositionM) {
+        return make_error(where + pose_fields[f] + ": " + printable(t.str()) + " m is beyond +-" +
+                          std::to_string(static_cast<long>(kMaxPositionM)) + " m");
       }
     }
     s.pose.position_m = Eigen::Vector3d(pose[0], pose[1], 0.0);
     s.pose.yaw_rad = pose[2];
     const Token& ts = tokens[2 + beams + 6];
     if (!parse_finite(ts, &s.timestamp_s)) {
-      return make_error(where + "ipc_timestamp: not a finite number: '" + ts.str() + "'");
+      return make_error(where + "ipc_timestamp: not a finite number: '" + printable(ts.str()) + "'");
     }
     double logger_ts = 0.0;
     const Token& lts = tokens[2 + beams + 8];
     if (!parse_finite(lts, &logger_ts)) {
-      return make_error(where + "logger_timestamp: not a finite number: '" + lts.str() + "'");
+      return make_error(where + "logger_timestamp: not a finite number: '" + printable(lts.str()) + "'");
     }
   }
-  if (in.bad()) return make_error(path + ": read error");
   return log;
 }
 

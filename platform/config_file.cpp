@@ -14,6 +14,7 @@
 #include <toml++/toml.h>
 
 #include "platform/file_bytes.h"
+#include "platform/printable.h"
 
 namespace adit {
 namespace {
@@ -185,7 +186,7 @@ std::vector<std::string> ConfigBinder::keys() const {
 
 Status ConfigBinder::load_file(const std::string& path) {
   Expected<std::string> text = read_file_bytes(path);
-  if (!text) return make_error(text.error().message + " (config file)");
+  if (!text) return text.error();
   return load_string(*text, path);
 }
 
@@ -279,7 +280,7 @@ std::string ConfigBinder::diagnose(const std::string& name, const std::string& t
     return where + "malformed line, expected `key = value` or `[section]`: " + line;
   }
   const std::string key = trim(line.substr(0, eq));
-  if (!valid_dotted_name(key)) return where + "invalid key '" + key + "' (bare keys of A-Z a-z 0-9 _ - and dots)";
+  if (!valid_dotted_name(key)) return where + "invalid key '" + printable(key) + "' (bare keys of A-Z a-z 0-9 _ - and dots)";
   const std::string full = section.empty() ? key : section + "." + key;
   if (const auto seen = keys_before.find(full); seen != keys_before.end()) {
     return where + "duplicate key '" + full + "' (first set on line " + std::to_string(seen->second) + ")";
@@ -289,23 +290,22 @@ std::string ConfigBinder::diagnose(const std::string& name, const std::string& t
   std::string value = trim(line.substr(eq + 1));
   if (value.empty() || value[0] == '#') return where + full + ": missing value";
   if (value[0] == '"' || value[0] == '\'') {
-    if (field->type != Type::kString) return where + full + ": " + description;
     return where + full + ": " + description;
   }
   value = trim(value.substr(0, value.find('#')));
-  if (value.find_first_of(" \t") != std::string::npos) return where + full + ": malformed value '" + value + "' (one value a line)";
+  if (value.find_first_of(" \t") != std::string::npos) return where + full + ": malformed value '" + printable(value) + "' (one value a line)";
   switch (field->type) {
     case Type::kInteger:
-      return where + full + ": expected an integer, got '" + value + "'" + (decimal_token(value) ? " (too large)" : "");
-    case Type::kFloat: return where + full + ": expected a number, got '" + value + "'";
-    case Type::kBool: return where + full + ": expected true or false, got '" + value + "'";
-    case Type::kString: return where + full + ": expected a quoted string, got '" + value + "'";
+      return where + full + ": expected an integer, got '" + printable(value) + "'" + (decimal_token(value) ? " (too large)" : "");
+    case Type::kFloat: return where + full + ": expected a number, got '" + printable(value) + "'";
+    case Type::kBool: return where + full + ": expected true or false, got '" + printable(value) + "'";
+    case Type::kString: return where + full + ": expected a quoted string, got '" + printable(value) + "'";
   }
   return fallback;
 }
 
 std::string ConfigBinder::unknown_key_message(const std::string& where, const std::string& full) const {
-  std::string message = where + "unknown key '" + full + "'";
+  std::string message = where + "unknown key '" + printable(full) + "'";
   std::size_t best = 4;
   std::string suggestion;
   for (const Field& f : fields_) {
@@ -328,7 +328,7 @@ Status ConfigBinder::load_string(const std::string& text, const std::string& nam
   toml::parse_result parsed = toml::parse(std::string_view(text), std::string_view(name));
   if (!parsed) {
     const toml::parse_error& e = parsed.error();
-    return make_error(diagnose(name, text, e.source().begin.line, std::string(e.description())));
+    return make_error(diagnose(name, text, e.source().begin.line, printable(e.description(), 200)));
   }
   const Lines lines(text);
   // Every error is collected with its line; the first in the file is reported.
@@ -380,9 +380,9 @@ Status ConfigBinder::load_string(const std::string& text, const std::string& nam
         case Type::kInteger: {
           const auto* v = node.as_integer();
           if (v == nullptr || !decimal_token(token)) {
-            error_at(line, full + ": expected an integer, got '" + token + "'");
+            error_at(line, full + ": expected an integer, got '" + printable(token) + "'");
           } else if (v->get() < field->int_min || v->get() > field->int_max) {
-            error_at(line, full + " = " + token + ": out of range " + std::to_string(field->int_min) + ".." +
+            error_at(line, full + " = " + printable(token) + ": out of range " + std::to_string(field->int_min) + ".." +
                                std::to_string(field->int_max));
           } else {
             pending.emplace_back(field, Value(v->get()));
@@ -396,9 +396,9 @@ Status ConfigBinder::load_string(const std::string& text, const std::string& nam
           else if (const auto* d = node.as_floating_point()) v = d->get();
           else ok = false;
           if (!ok) {
-            error_at(line, full + ": expected a number, got '" + token + "'");
+            error_at(line, full + ": expected a number, got '" + printable(token) + "'");
           } else if (std::isnan(v) || v < field->float_min || v > field->float_max) {
-            error_at(line, full + " = " + token + ": out of range " + format_float(field->float_min) + ".." +
+            error_at(line, full + " = " + printable(token) + ": out of range " + format_float(field->float_min) + ".." +
                                format_float(field->float_max));
           } else {
             pending.emplace_back(field, Value(v));
@@ -407,12 +407,12 @@ Status ConfigBinder::load_string(const std::string& text, const std::string& nam
         }
         case Type::kBool:
           if (const auto* b = node.as_boolean()) pending.emplace_back(field, Value(b->get()));
-          else error_at(line, full + ": expected true or false, got '" + token + "'");
+          else error_at(line, full + ": expected true or false, got '" + printable(token) + "'");
           break;
         case Type::kString: {
           const auto* str = node.as_string();
           if (str == nullptr) {
-            error_at(line, full + ": expected a quoted string, got '" + token + "'");
+            error_at(line, full + ": expected a quoted string, got '" + printable(token) + "'");
             break;
           }
           if (!field->allowed.empty()) {
@@ -423,7 +423,7 @@ Status ConfigBinder::load_string(const std::string& text, const std::string& nam
               list += (list.empty() ? "" : ", ") + quote(a);
             }
             if (!ok) {
-              error_at(line, full + " = " + token + ": not one of " + list);
+              error_at(line, full + " = " + printable(token) + ": not one of " + list);
               break;
             }
           }

@@ -4,6 +4,7 @@
 #include "platform/image_io.h"
 
 #include <png.h>
+#include <sys/stat.h>
 
 #include <cerrno>
 #include <csetjmp>
@@ -12,15 +13,16 @@
 #include <cstring>
 #include <string>
 
+#include "platform/atomic_file.h"
 #include "platform/file_bytes.h"
+#include "platform/read_limits.h"
 
 namespace adit {
 namespace {
 
-// Refuse images whose decoded size would be unreasonable (1 GiB); a map is a few MB.
-constexpr std::size_t kMaxDecodedBytes = std::size_t{1} << 30;
 // Longest side, in pixels, of a PGM or PNG: 52 km at 0.05 m a pixel, for long tunnel maps
-// (the area is bounded by kMaxDecodedBytes). libpng's own default is 10^6.
+// (the area is bounded by the input limit, platform/read_limits.h, checked on the header's
+// width x height before anything is decoded). libpng's own default is 10^6.
 constexpr long kMaxImageSide = 1 << 20;
 
 bool is_pnm_space(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\v' || c == '\f'; }
@@ -66,6 +68,9 @@ struct PngReadState {
   png_uint_32 width;
   png_uint_32 height;
   int channels;           // 1 grey, 2 grey + alpha, 3 RGB, 4 RGBA after normalisation
+  std::size_t max_decoded_bytes;  // the input limit
+  std::size_t decoded_bytes;      // what the header's size needs decoded
+  bool too_large;
   char message[256];
   char last_warning[128];  // libpng warns with the reason, then errors with "Invalid IHDR data"
 };
@@ -120,7 +125,11 @@ bool png_decode(PngReadState* state) {
       row_bytes != std::size_t{state->width} * static_cast<std::size_t>(state->channels)) {
     png_error(state->png, "unexpected pixel layout after normalisation to 8 bits");
   }
-  if (state->width == 0 || state->height == 0 || row_bytes > kMaxDecodedBytes / state->height) {
+  // The header's size against the limit, before a pixel is decoded. What a GrayImage keeps
+  // per pixel (grey, alpha, 16-bit colour sum: up to 4 bytes) is counted with the decoded rows.
+  state->decoded_bytes = (row_bytes + std::size_t{4} * state->width) * state->height;
+  if (state->width == 0 || state->height == 0 || state->decoded_bytes > state->max_decoded_bytes) {
+    state->too_large = true;
     png_error(state->png, "image is too large");
   }
   state->pixels = static_cast<unsigned char*>(std::malloc(row_bytes * state->height));
@@ -227,14 +236,28 @@ Expected<GrayImage> read_pgm(const std::string& path) {
 
 Expected<GrayImage> read_png(const std::string& path) {
   PngReadState state{};
+  state.max_decoded_bytes = static_cast<std::size_t>(max_input_bytes());
   state.file = std::fopen(path.c_str(), "rb");
   if (state.file == nullptr) return make_error(path + ": cannot open: " + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(::fileno(state.file), &st) == 0 && S_ISREG(st.st_mode)) {
+    if (Status fits = check_input_size(path, static_cast<uint64_t>(st.st_size), "file"); !fits) {
+      std::fclose(state.file);
+      return fits.error();
+    }
+  }
   const bool ok = png_decode(&state);
   if (state.png != nullptr) png_destroy_read_struct(&state.png, state.info != nullptr ? &state.info : nullptr, nullptr);
   std::fclose(state.file);
   std::free(state.rows);
   if (!ok) {
     std::free(state.pixels);
+    if (state.too_large) {
+      const Status fits = check_input_size(
+          path, state.decoded_bytes,
+          ("decoded image (" + std::to_string(state.width) + " x " + std::to_string(state.height) + ")").c_str());
+      if (!fits) return fits.error();
+    }
     std::string why = state.message;
     if (why.find("exceeds user limit") != std::string::npos) {
       why += " (images are read up to " + std::to_string(kMaxImageSide) + " pixels a side)";
@@ -302,15 +325,15 @@ Status write_png_rgb(const std::string& path, int32_t width, int32_t height, con
   state.rgb = rgb;
   state.width = static_cast<png_uint_32>(width);
   state.height = static_cast<png_uint_32>(height);
-  state.file = std::fopen(path.c_str(), "wb");
-  if (state.file == nullptr) return make_error(path + ": cannot create: " + std::strerror(errno));
+  // To a temporary beside PATH (AtomicFile): a failed or partial picture is never left.
+  Expected<AtomicFile> file = AtomicFile::create(path);
+  if (!file) return file.error();
+  state.file = file->stream();
   const bool ok = png_encode(&state);
   if (state.png != nullptr) png_destroy_write_struct(&state.png, state.info != nullptr ? &state.info : nullptr);
   std::free(state.rows);
-  const bool closed = std::fclose(state.file) == 0;
   if (!ok) return make_error(path + ": PNG write error: " + state.message);
-  if (!closed) return make_error(path + ": write failed");
-  return {};
+  return file->commit();
 }
 
 }  // namespace adit

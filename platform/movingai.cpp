@@ -4,9 +4,11 @@
 
 #include <charconv>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <string_view>
+#include <utility>
+
+#include "platform/file_bytes.h"
+#include "platform/printable.h"
 
 namespace adit {
 namespace {
@@ -21,12 +23,9 @@ struct Line {
 
 // Reads the whole file and splits it into lines (LF or CRLF).
 Expected<std::vector<Line>> read_lines(const std::string& path, std::string& storage) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return make_error(path + ": cannot open file");
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) return make_error(path + ": read error");
-  storage = buffer.str();
+  Expected<std::string> bytes = read_file_bytes(path);
+  if (!bytes) return bytes.error();
+  storage = std::move(*bytes);
   std::vector<Line> lines;
   std::size_t pos = 0;
   int number = 0;
@@ -71,7 +70,8 @@ std::vector<std::string_view> split(std::string_view s, bool tabs_only) {
 
 std::string where(const std::string& path, int line) { return path + ":" + std::to_string(line); }
 
-std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
+// A token as written, safe for a one-line message (no raw bytes of a garbage file).
+std::string quoted(std::string_view s) { return "'" + printable(s) + "'"; }
 
 // A whole-field non-negative decimal integer that fits int32.
 Expected<int32_t> parse_int(const std::string& path, int line, const char* field,

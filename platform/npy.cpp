@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "platform/atomic_file.h"
 #include "platform/file_bytes.h"
 
 namespace adit {
@@ -240,14 +241,12 @@ Status write_npy(const std::string& path, GridShape shape, const char* descr, co
   head += static_cast<char>((header_len >> 8) & 0xff);
   head += dict;
 
-  std::FILE* file = std::fopen(path.c_str(), "wb");
-  if (file == nullptr) return make_error(path + ": cannot create: " + std::strerror(errno));
-  const std::size_t n = shape.voxels();
-  bool ok = std::fwrite(head.data(), 1, head.size(), file) == head.size();
-  ok = ok && std::fwrite(data, item_size, n, file) == n;
-  ok = (std::fclose(file) == 0) && ok;
-  if (!ok) return make_error(path + ": write failed");
-  return {};
+  // To a temporary beside PATH, renamed over it only when every byte is written.
+  Expected<AtomicFile> file = AtomicFile::create(path);
+  if (!file) return file.error();
+  if (Status w = file->write(head); !w) return w;
+  if (Status w = file->write(std::string_view(static_cast<const char*>(data), shape.voxels() * item_size)); !w) return w;
+  return file->commit();
 }
 
 static_assert(sizeof(float) == 4 && std::numeric_limits<float>::is_iec559, "float32 must be IEEE 754");

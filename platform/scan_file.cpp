@@ -4,9 +4,11 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <sstream>
 #include <string>
+
+#include "platform/file_bytes.h"
+#include "platform/printable.h"
 
 namespace adit {
 namespace {
@@ -28,7 +30,8 @@ std::vector<std::string> tokens_of(const std::string& line) {
 
 // A whole token as a double; strtod accepts "inf", "nan", "-inf" (any case).
 bool parse_double(const std::string& token, double* out) {
-  if (token.empty()) return false;
+  // Decimal only: strtod would also take hex ("0x1p3") and "infinity"/"nan(...)" forms.
+  if (token.empty() || token.find_first_of("xXpP()") != std::string::npos) return false;
   errno = 0;
   char* end = nullptr;
   const double v = std::strtod(token.c_str(), &end);
@@ -55,8 +58,9 @@ bool parse_count(const std::string& token, unsigned long* out) {
 }  // namespace
 
 Expected<std::vector<ScanRecord>> load_scan_file(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return make_error(path + ": cannot open scan file");
+  Expected<std::string> bytes = read_file_bytes(path);
+  if (!bytes) return bytes.error();
+  std::istringstream in(std::move(*bytes));
   std::vector<ScanRecord> records;
   std::string line;
   int line_no = 0;
@@ -73,17 +77,20 @@ Expected<std::vector<ScanRecord>> load_scan_file(const std::string& path) {
                           "angle_min angle_increment n r_0 ... r_{n-1}`)");
       }
       if (!parse_double(tokens[f], &head[f])) {
-        return make_error(where + "field " + pose_fields[f] + ": not a number: '" + tokens[f] + "'");
+        return make_error(where + "field " + pose_fields[f] + ": not a number: '" + printable(tokens[f]) + "'");
       }
       if (!std::isfinite(head[f])) {
         return make_error(where + "field " + pose_fields[f] + ": must be finite, got '" +
                           tokens[f] + "'");
       }
     }
+    if (head[4] == 0.0) {
+      return make_error(where + "field angle_increment: must not be 0 (every beam would point the same way)");
+    }
     if (tokens.size() < 6) return make_error(where + "field n: missing");
     unsigned long n = 0;
     if (!parse_count(tokens[5], &n)) {
-      return make_error(where + "field n: not a non-negative integer: '" + tokens[5] + "'");
+      return make_error(where + "field n: not a non-negative integer: '" + printable(tokens[5]) + "'");
     }
     if (n > kMaxScanBeams) {
       return make_error(where + "field n: " + tokens[5] + " beams is more than the maximum " +
@@ -105,7 +112,12 @@ Expected<std::vector<ScanRecord>> load_scan_file(const std::string& path) {
       const std::string& token = tokens[6 + i];
       double r = 0.0;
       if (!parse_double(token, &r)) {
-        return make_error(where + "field r_" + std::to_string(i) + ": not a number: '" + token + "'");
+        return make_error(where + "field r_" + std::to_string(i) + ": not a number: '" + printable(token) + "'");
+      }
+      // REP 117: +inf no return, -inf too close to measure, NaN an invalid beam; a finite
+      // negative range is none of them.
+      if (std::isfinite(r) && r < 0.0) {
+        return make_error(where + "field r_" + std::to_string(i) + ": negative range '" + token + "'");
       }
       if (std::isfinite(r) && std::fabs(r) > static_cast<double>(FLT_MAX)) {
         return make_error(where + "field r_" + std::to_string(i) + ": out of float range: '" +
@@ -115,7 +127,6 @@ Expected<std::vector<ScanRecord>> load_scan_file(const std::string& path) {
     }
     records.push_back(record);
   }
-  if (in.bad()) return make_error(path + ": read error");
   return records;
 }
 

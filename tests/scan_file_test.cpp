@@ -112,6 +112,11 @@ TEST_F(ScanFileTest, BadFieldsNameFileLineFieldAndToken) {
       {"0 0 -inf 0 0.1 1 5", "field yaw:", "'-inf'"},
       {"0 0 0 nan 0.1 1 5", "field angle_min:", "'nan'"},
       {"0 0 0 0 inf 1 5", "field angle_increment:", "'inf'"},
+      // Issue 17: hex numbers, negative ranges and a zero increment were accepted.
+      {"0x10 0 0 0 0.1 1 5", "field x:", "'0x10'"},
+      {"0 0 0 0 0.1 2 5 0x1p3", "field r_1:", "'0x1p3'"},
+      {"0 0 0 0 0.1 2 5 -0.5", "field r_1:", "negative range '-0.5'"},
+      {"0 0 0 0 0 1 5", "field angle_increment:", "must not be 0"},
   };
   for (const Case& c : cases) {
     const std::string msg = error_of(std::string("# header\n") + c.line + "\n");
@@ -119,6 +124,12 @@ TEST_F(ScanFileTest, BadFieldsNameFileLineFieldAndToken) {
     EXPECT_TRUE(contains(msg, c.field)) << msg;
     EXPECT_TRUE(contains(msg, c.token)) << msg;
   }
+}
+
+TEST_F(ScanFileTest, GarbageIsNotEchoedRaw) {
+  const std::string msg = error_of(std::string("\x01\xfe\x1b[2J 0 0 0 0.1 1 5\n"));
+  EXPECT_TRUE(contains(msg, "scans.txt:1: field x:")) << msg;
+  for (char c : msg) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << "raw byte in: " << msg;
 }
 
 TEST_F(ScanFileTest, CountMismatchAndTooMany) {

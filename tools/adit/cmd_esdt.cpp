@@ -12,9 +12,11 @@
 #include <vector>
 
 #include "memory/grid.h"
+#include "platform/atomic_file.h"
 #include "platform/map_server.h"
 #include "platform/movingai.h"
 #include "platform/npy.h"
+#include "platform/read_limits.h"
 #include "stages/esdt.h"
 #include "stages/threshold.h"
 #include "tools/adit/commands.h"
@@ -48,7 +50,10 @@ void print_help(std::FILE* out) {
       "                     {\"median_ms\": X, \"runs\": N, \"shape\": [...]} (no I/O timed)\n"
       "  --dump-occupied P  also write the thresholded grid (uint8, 1 occupied) to P (.npy)\n"
       "\n"
-      "Bad input: one line 'adit esdt: ...' on stderr and exit code 2.\n",
+      "Bad input: one line 'adit esdt: ...' on stderr and exit code 2.\n"
+      "Exit codes: 0 written; 1 the transform left a voxel unwritten (a bug); 2 bad options,\n"
+      "bad or oversized input (limit: ADIT_MAX_INPUT_MB, default 256), OUT = IN, or OUT cannot\n"
+      "be written (OUT is written to a temporary beside it and renamed when complete).\n",
       out);
 }
 
@@ -195,18 +200,32 @@ int esdt_main(int argc, char** argv) {
   const std::string& in_path = positional[0];
   const std::string& out_path = positional[1];
   if (!ends_with(out_path, ".npy")) return fail(out_path + ": OUT must be a .npy file");
+  // Outputs checked before the input is read: never overwrite the input, never fail late.
+  for (const std::string* out : std::initializer_list<const std::string*>{&out_path, &dump_occupied}) {
+    if (out->empty()) continue;
+    if (*out == in_path || same_file(*out, in_path)) {
+      return fail(*out + ": is the input file; refusing to overwrite it (give another OUT)");
+    }
+    if (Status ok = check_output_path(*out); !ok) return fail(ok.error().message);
+  }
 
   Expected<Input> input = load_input(in_path);
   if (!input) return fail(input.error().message);
   if (have_resolution) input->resolution_m = resolution_m;
   const GridShape shape = input->shape;
+  // The transform's own grids (occupied u8 + distances f32) against the input limit too.
+  if (Status fits = check_input_size(in_path, shape.voxels() * (sizeof(uint8_t) + sizeof(float)),
+                                     ("distance grids for shape " + shape_json(shape)).c_str());
+      !fits) {
+    return fail(fits.error().message);
+  }
 
   Expected<ThresholdStage> threshold = ThresholdStage::create(threshold_config);
   if (!threshold) return fail(threshold.error().message);
   EsdtConfig esdt_config;
   esdt_config.max_shape = shape;
   Expected<EsdtStage> esdt = EsdtStage::create(esdt_config);
-  if (!esdt) return fail(esdt.error().message);
+  if (!esdt) return fail(in_path + ": " + esdt.error().message);
 
   Grid<uint8_t> occupied(shape);
   Grid<float> esdf(shape);

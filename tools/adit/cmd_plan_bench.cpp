@@ -9,10 +9,12 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "memory/grid.h"
 #include "memory/path.h"
+#include "platform/json_io.h"
 #include "platform/movingai.h"
 #include "stages/astar.h"
 #include "stages/esdt.h"
@@ -36,7 +38,9 @@ void usage(std::FILE* out) {
       "  --help             this text\n"
       "Prints one JSON line: scenarios, optimal (|length - published| <= one unit in the last\n"
       "printed digit + 1e-6), max_abs_error, median_us, p99_us, max_us, failures.\n"
-      "Exit 0 if every scenario is optimal, 1 if not, 2 on bad input or usage.\n",
+      "Exit codes: 0 every scenario optimal; 1 some scenario not optimal (the planner's\n"
+      "failure); 2 bad options or input (unreadable or malformed MAP or SCEN, a start or goal\n"
+      "outside the map or in a wall).\n",
       out);
 }
 
@@ -152,6 +156,16 @@ int plan_bench_main(int argc, char** argv) {
   if (!all) return fail(all.error().message);
 
   std::vector<MovingAiScenario> scenarios = *all;
+  // A start or goal in a wall is bad input (exit 2), not a path the planner failed to find.
+  for (std::size_t i = 0; i < scenarios.size(); ++i) {
+    for (const auto& [cell, which] : {std::pair<Index3, const char*>{scenarios[i].start, "start"},
+                                      {scenarios[i].goal, "goal"}}) {
+      if (map->occupancy[map->shape.index(cell)] != 0) {
+        return fail(scen_path + ": scenario " + std::to_string(i) + ": " + which + " (" + std::to_string(cell.x) +
+                    ", " + std::to_string(cell.y) + ", " + std::to_string(cell.z) + ") is blocked in " + map_path);
+      }
+    }
+  }
   if (limit > 0 && static_cast<std::size_t>(limit) < scenarios.size()) {
     scenarios.resize(static_cast<std::size_t>(limit));
   }
@@ -234,14 +248,19 @@ int plan_bench_main(int argc, char** argv) {
   }
   const double mean_expansions =
       scenarios.empty() ? 0.0 : static_cast<double>(expansions) / static_cast<double>(scenarios.size());
-  std::printf(
-      "{\"map\":\"%s\",\"scenarios\":%zu,\"optimal\":%zu,\"failures\":%zu,"
-      "\"max_abs_error\":%.3g,\"median_us\":%.1f,\"p99_us\":%.1f,\"max_us\":%.1f,"
-      "\"mean_expansions\":%.1f,\"epsilon\":%g,\"weight\":%g,\"radius\":%g}\n",
-      map_path.substr(map_path.find_last_of('/') + 1).c_str(), scenarios.size(), optimal,
-      failures, max_abs_error, percentile(times_us, 0.5), percentile(times_us, 0.99),
-      times_us.empty() ? 0.0 : *std::max_element(times_us.begin(), times_us.end()),
-      mean_expansions, epsilon, weight, radius);
+  const Json line{{"map", map_path.substr(map_path.find_last_of('/') + 1)},
+                  {"scenarios", scenarios.size()},
+                  {"optimal", optimal},
+                  {"failures", failures},
+                  {"max_abs_error", max_abs_error},
+                  {"median_us", percentile(times_us, 0.5)},
+                  {"p99_us", percentile(times_us, 0.99)},
+                  {"max_us", times_us.empty() ? 0.0 : *std::max_element(times_us.begin(), times_us.end())},
+                  {"mean_expansions", mean_expansions},
+                  {"epsilon", epsilon},
+                  {"weight", weight},
+                  {"radius", radius}};
+  std::printf("%s\n", json_text(line).c_str());
   return optimal == scenarios.size() ? 0 : 1;
 }
 

@@ -1,5 +1,7 @@
 // adit: the real-time local planner of Jung et al., "Robust Collision-free Lightweight
 // Aerial Autonomy for Unknown Area Exploration". See README.md for the commands.
+#include <signal.h>
+
 #include <cstdio>
 #include <cstring>
 
@@ -46,6 +48,9 @@ constexpr Command kCommands[] = {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A file-size limit (ulimit -f) makes a write fail with EFBIG, which every writer checks
+  // and reports, instead of killing adit half-way through a file.
+  signal(SIGXFSZ, SIG_IGN);
   if (argc < 2) {
     print_usage(stderr);
     return 2;
