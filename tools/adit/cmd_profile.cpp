@@ -24,9 +24,11 @@
 #include "tools/adit/cli_args.h"
 #include "tools/adit/commands.h"
 #include "tools/adit/json_value.h"
+#include "tools/adit/pipeline_config_file.h"
 #include "tools/adit/report_files.h"
 #include "tools/adit/plot.h"
 #include "tools/adit/run_records.h"
+#include "tools/adit/world_names.h"
 
 namespace adit::cli {
 namespace {
@@ -59,7 +61,9 @@ void print_usage(std::FILE* out) {
       "Writes DIR/profile.json, latency_histograms.png, latency_over_time.png and, with\n"
       "--cyclictest, jitter_vs_cyclictest.png; the child's files run_summary.json, trace.csv,\n"
       "run.log (and cyclictest.txt). Exit 0 when the run succeeded, 1 when a child failed,\n"
-      "2 on bad options (also those adit run refuses, e.g. an unknown --world).\n",
+      "2 on bad options (also those adit run refuses, e.g. an unknown --world; checked before\n"
+      "the report directory is made). SIGINT/SIGTERM stop the run early: the report covers the\n"
+      "frames run, with \"interrupted\": true and duration_s the time measured.\n",
       out);
 }
 
@@ -263,6 +267,20 @@ int profile_main(int argc, char** argv) {
   if (o.cyclictest && !program_on_path("cyclictest")) {
     std::fprintf(stderr, "adit profile: --cyclictest: cyclictest is not on PATH (Debian package rt-tests)\n");
     return 2;
+  }
+  // What adit run would refuse is refused here, before a report directory exists.
+  if (!o.world.empty()) {
+    if (Status ok = check_world(o.world); !ok) {
+      std::fprintf(stderr, "adit profile: %s\n", ok.error().message.c_str());
+      return 2;
+    }
+  }
+  if (!o.config.empty()) {
+    PipelineConfig probe;
+    if (Status ok = load_pipeline_config(o.config, probe); !ok) {
+      std::fprintf(stderr, "adit profile: --config: %s\n", ok.error().message.c_str());
+      return 2;
+    }
   }
   Expected<std::string> report_dir = make_report_dir(o.out_dir, "profile");
   if (!report_dir) {

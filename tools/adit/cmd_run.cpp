@@ -36,6 +36,7 @@
 #include "tools/adit/pipeline_config_file.h"
 #include "tools/adit/sim_frame_source.h"
 #include "tools/adit/trace_sink.h"
+#include "tools/adit/world_names.h"
 #include "tools/sim/scripted_source.h"
 #include "tools/sim/sim_world.h"
 
@@ -69,7 +70,12 @@ constexpr const char* kUsage =
     "  --inject-bad-scan EVERY  corrupt the scan of every EVERY-th frame (counted as bad)\n"
     "  --inject-bad-map EVERY   corrupt the map of every EVERY-th frame (counted as bad)\n"
     "  --no-dds                 no telemetry middleware\n"
-    "  --quiet                  no progress line\n";
+    "  --quiet                  no progress line\n"
+    "  SIGINT/SIGTERM stop the run cleanly (also with --fast): the summary of what was run\n"
+    "  so far is written, with \"interrupted\": true.\n"
+    "Exit codes: 0 the run ended (also when interrupted); 2 bad options, config, world or\n"
+    "output path (all checked before the run starts), or an output that could not be\n"
+    "written (outputs are written to a temporary beside them and renamed when complete).\n";
 
 struct RunOptions {
   uint64_t frames = 0;
@@ -217,6 +223,7 @@ Expected<RunOptions> parse_options(int argc, char** argv) {
   if (o.frames != 0 && o.duration_s != 0.0) {
     return make_error("adit run: --frames and --duration exclude each other");
   }
+  if (Status world = check_world(o.world); !world) return make_error("adit run: " + world.error().message);
   if (o.fast && o.scripted) return make_error("adit run: --fast and --scripted exclude each other");
   if (o.scripted && o.world != "small" && o.world != "subt") {
     return make_error("adit run: --scripted flies a mine centreline: --world must be small or subt, not '" +

@@ -42,6 +42,7 @@
 #include "tools/adit/report_files.h"
 #include "tools/adit/run_records.h"
 #include "tools/adit/soak_verdict.h"
+#include "tools/adit/world_names.h"
 
 #ifdef ADIT_WITH_DDS
 #include "platform/dds/transport.h"
@@ -123,7 +124,7 @@ Expected<Options> parse(int argc, char** argv) {
     } else if (args.is("--world")) {
       auto v = args.string_value();
       if (!v) return v.error();
-      o.world = *v;  // adit run checks the name and says what it accepts
+      o.world = *v;  // checked before the report directory is made (world_names.h)
     } else {
       return args.unknown();
     }
@@ -288,6 +289,12 @@ int soak_main(int argc, char** argv) {
   if (o.stress && !program_on_path("stress-ng")) {
     std::fprintf(stderr, "adit soak: --stress: stress-ng is not on PATH (Debian package stress-ng)\n");
     return 2;
+  }
+  if (!o.world.empty()) {
+    if (Status ok = check_world(o.world); !ok) {
+      std::fprintf(stderr, "adit soak: %s\n", ok.error().message.c_str());
+      return 2;
+    }
   }
   Expected<std::string> report_dir = make_report_dir(o.out_dir, "soak");
   if (!report_dir) {

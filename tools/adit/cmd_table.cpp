@@ -1,23 +1,30 @@
 // adit table: the paper's exploration table from fast-mode runs (issue 5): each world with
 // seeds 1..N in simulated time (run_fast, in process), exploration time Avg/Std/Max/Min
 // plus distance, average speed, collisions, explored fraction and returned-home count,
-// beside the paper's figures. Exit 0 when every run ran, 2 on bad usage or a run error.
+// beside the paper's figures. Exit 0 when every run ran, 1 when interrupted, 2 on bad usage
+// or a run error.
+#include <signal.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
+#include "platform/atomic_file.h"
 #include "tools/adit/cli_args.h"
 #include "tools/adit/closed_loop.h"
 #include "tools/adit/commands.h"
+#include "tools/adit/world_names.h"
 
 namespace adit::cli {
 namespace {
+
+std::atomic<int> g_table_signal{0};
+extern "C" void on_table_signal(int signo) { g_table_signal.store(signo); }
 
 void print_help(std::FILE* out) {
   std::fputs(
@@ -31,7 +38,13 @@ void print_help(std::FILE* out) {
       "  --resolution R   frame voxel edge in metres, 0.05..0.2 (default 0.1)\n"
       "  --max-time S     simulated time limit per run, seconds (default 900)\n"
       "  --jobs J         runs in parallel, 1..2 (default 1)\n"
-      "  --pictures DIR   also write DIR/<world>_<seed>.png for every run\n",
+      "  --pictures DIR   also write DIR/<world>_<seed>.png for every run\n"
+      "  Worlds: small, subt, office, forest, or a map file (.yaml, .map).\n"
+      "  SIGINT/SIGTERM: the runs in flight stop, the table of the runs done is printed and\n"
+      "  written (marked interrupted).\n"
+      "Exit codes: 0 every run done; 1 interrupted (the table holds the runs done); 2 bad\n"
+      "options (checked before any run: worlds, --markdown, --pictures), a run's error, or\n"
+      "--markdown could not be written.\n",
       out);
 }
 
@@ -121,31 +134,53 @@ int table_main(int argc, char** argv) {
       return 2;
     }
   }
-  // Check the markdown path before spending minutes on the runs.
-  if (!markdown.empty()) {
-    std::ofstream probe(markdown, std::ios::app);
-    if (!probe) {
-      std::fprintf(stderr, "adit table: cannot write --markdown '%s'\n", markdown.c_str());
+  // Every option checked before spending minutes on the runs: the worlds, the markdown
+  // path (probed with a temporary file; the old probe left an empty file behind) and the
+  // pictures folder.
+  for (const std::string& w : worlds) {
+    if (Status ok = check_world(w, "--worlds"); !ok) {
+      std::fprintf(stderr, "adit table: %s\n", ok.error().message.c_str());
       return 2;
     }
   }
+  if (!markdown.empty()) {
+    if (Status ok = check_output_path(markdown, "--markdown"); !ok) {
+      std::fprintf(stderr, "adit table: %s\n", ok.error().message.c_str());
+      return 2;
+    }
+  }
+  if (!pictures.empty()) {
+    if (Status ok = check_output_path(pictures + "/" + worlds.front() + "_1.png", "--pictures"); !ok) {
+      std::fprintf(stderr, "adit table: %s\n", ok.error().message.c_str());
+      return 2;
+    }
+  }
+  // SIGINT/SIGTERM: the runs in flight stop after their current frame, no new run starts,
+  // and the table of the runs done so far is printed and written, marked interrupted.
+  struct sigaction action {};
+  action.sa_handler = on_table_signal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
 
   struct Job {
     std::string world;
     uint64_t seed = 0;
     bool ok = false;
+    bool interrupted = false;
     std::string error;
     ClosedLoopResult result;
   };
   std::vector<Job> all;
   for (const std::string& w : worlds) {
-    for (uint64_t s = 1; s <= seeds; ++s) all.push_back(Job{w, s, false, "", {}});
+    for (uint64_t s = 1; s <= seeds; ++s) all.push_back(Job{w, s, false, false, "", {}});
   }
   std::atomic<std::size_t> next{0};
   auto worker = [&]() {
-    for (std::size_t i = next.fetch_add(1); i < all.size(); i = next.fetch_add(1)) {
+    for (std::size_t i = next.fetch_add(1); i < all.size() && g_table_signal.load() == 0; i = next.fetch_add(1)) {
       Job& j = all[i];
       FastRunOptions o;
+      o.stop = &g_table_signal;
       o.world = j.world;
       o.seed = j.seed;
       o.resolution_m = resolution;
@@ -156,6 +191,10 @@ int table_main(int argc, char** argv) {
         j.error = r.error().message;
         std::fprintf(stderr, "table: %s seed %llu: error: %s\n", j.world.c_str(),
                      static_cast<unsigned long long>(j.seed), j.error.c_str());
+        continue;
+      }
+      if (r->interrupted) {
+        j.interrupted = true;  // cut short: not a result for the table
         continue;
       }
       j.ok = true;
@@ -173,9 +212,18 @@ int table_main(int argc, char** argv) {
   for (uint64_t i = 1; i < jobs; ++i) threads.emplace_back(worker);
   worker();
   for (std::thread& t : threads) t.join();
+  const bool interrupted = g_table_signal.load() != 0;
   bool failed = false;
-  for (const Job& j : all) failed = failed || !j.ok;
+  std::size_t done = 0;
+  for (const Job& j : all) {
+    failed = failed || (!j.ok && !j.error.empty());
+    done += j.ok ? 1 : 0;
+  }
   if (failed) return 2;
+  if (interrupted) {
+    std::fprintf(stderr, "adit table: interrupted (signal %d): %zu of %zu runs done; the table holds those\n",
+                 g_table_signal.load(), done, all.size());
+  }
 
   std::ostringstream md;
   md << "| world | runs | time avg (s) | std | max | min | distance avg (m) | speed avg (m/s) "
@@ -190,7 +238,7 @@ int table_main(int argc, char** argv) {
     uint64_t collisions = 0;
     int home = 0;
     for (const Job& j : all) {
-      if (j.world != w) continue;
+      if (j.world != w || !j.ok) continue;
       time.push_back(j.result.exploration_time_s);
       dist.push_back(j.result.distance_m);
       speed.push_back(j.result.avg_speed_mps);
@@ -213,16 +261,17 @@ int table_main(int argc, char** argv) {
     md << line;
   }
   if (!markdown.empty()) {
-    std::ofstream out(markdown, std::ios::trunc);
-    out << "# Exploration (adit table, fast mode, seeds 1.." << seeds << ", resolution "
-        << resolution << " m)\n\n"
-        << md.str();
-    if (!out) {
-      std::fprintf(stderr, "adit table: writing '%s' failed\n", markdown.c_str());
+    std::ostringstream doc;
+    doc << "# Exploration (adit table, fast mode, seeds 1.." << seeds << ", resolution " << resolution << " m)\n\n";
+    if (interrupted) doc << "Interrupted: " << done << " of " << all.size() << " runs done.\n\n";
+    doc << md.str();
+    if (Status written = write_file_atomic(markdown, doc.str()); !written) {
+      std::fprintf(stderr, "adit table: --markdown: %s\n", written.error().message.c_str());
       return 2;
     }
     std::printf("markdown: %s\n", markdown.c_str());
   }
+  if (interrupted) return 1;
   return 0;
 }
 
