@@ -299,9 +299,9 @@ TEST_F(EsdtCliTest, RepeatPrintsOneJsonLineAndWritesOutput) {
       test::run_command("cd " + quote(dir_) + " && " + quote(adit_) + " esdt good.npy out.npy --repeat 5");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(std::count(r.output.begin(), r.output.end(), '\n'), 1) << r.output;
-  EXPECT_EQ(r.output.rfind("{\"median_ms\": ", 0), 0u) << r.output;
-  EXPECT_NE(r.output.find("\"runs\": 5"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("\"shape\": [2, 3]"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.rfind("{\"median_ms\":", 0), 0u) << r.output;
+  EXPECT_NE(r.output.find("\"runs\":5"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\"shape\":[2,3]"), std::string::npos) << r.output;
   GridShape shape{};
   Expected<std::vector<float>> out = read_npy_f32(dir_ + "/out.npy", &shape);
   ASSERT_TRUE(out.has_value()) << out.error().message;

@@ -30,6 +30,11 @@ bool env_denies_realtime() noexcept {
 void warn_no_realtime_once(const char* why) noexcept {
   if (g_warned.exchange(true)) return;
   g_warnings.fetch_add(1);
+  if (env_denies_realtime()) {
+    // Asked for, not refused: say so (the old text blamed permissions).
+    std::fprintf(stderr, "adit: real-time scheduling off (ADIT_NO_REALTIME is set); running with SCHED_OTHER\n");
+    return;
+  }
   std::fprintf(stderr,
                "adit: warning: real-time scheduling not permitted (%s); running with "
                "SCHED_OTHER\n",
@@ -85,7 +90,7 @@ AppliedThread apply_to_current_thread(const ThreadConfig& config) noexcept {
   }
 
   if (config.policy == SchedPolicy::kFifo) {
-    int err = EPERM;
+    int err = EPERM;  // also when denied on purpose (set_realtime_denied, ADIT_NO_REALTIME)
     if (!realtime_denied()) {
       sched_param param{};
       param.sched_priority = config.priority;

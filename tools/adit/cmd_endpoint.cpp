@@ -36,7 +36,8 @@ void print_help(std::FILE* out) {
       "  --samples K         number of samples K (default 48)\n"
       "  --dt S              time between consecutive scans in seconds (default 0.1)\n"
       "\n"
-      "Exit codes: 0 done, 2 bad usage or bad input (one-line error naming file:line:field).\n",
+      "Exit codes: 0 done, 2 bad usage or bad input (one-line error naming file:line:field;\n"
+      "a SCANS file over the input limit, ADIT_MAX_INPUT_MB (default 256), is refused unread).\n",
       out);
 }
 

@@ -13,6 +13,7 @@
 
 #include "memory/grid.h"
 #include "platform/atomic_file.h"
+#include "platform/json_io.h"
 #include "platform/map_server.h"
 #include "platform/movingai.h"
 #include "platform/npy.h"
@@ -275,7 +276,12 @@ int esdt_main(int argc, char** argv) {
     std::sort(run_ms.begin(), run_ms.end());
     const std::size_t n = run_ms.size();
     const double median = n % 2 == 1 ? run_ms[n / 2] : 0.5 * (run_ms[n / 2 - 1] + run_ms[n / 2]);
-    std::printf("{\"median_ms\": %.6f, \"runs\": %d, \"shape\": %s}\n", median, runs, shape_json(shape).c_str());
+    Json shape_list = Json::array();
+    if (shape.nz != 1) shape_list.push_back(shape.nz);
+    shape_list.push_back(shape.ny);
+    shape_list.push_back(shape.nx);
+    const Json line{{"median_ms", median}, {"runs", runs}, {"shape", shape_list}};
+    std::printf("%s\n", json_text(line).c_str());
   }
   return 0;
 }

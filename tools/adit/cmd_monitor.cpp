@@ -53,7 +53,10 @@ void print_usage(std::FILE* out) {
       "Transport: CYCLONEDDS_URI if set, else adit's loopback configuration, with iceoryx\n"
       "shared memory when a RouDi is running (ADIT_DDS_SHM=off disables it). When a\n"
       "planner's writers match but nothing comes over shared memory in 3 s (the planner\n"
-      "started before RouDi was restarted), the monitor says so and goes over to UDP.\n",
+      "started before RouDi was restarted), the monitor says so and goes over to UDP.\n"
+      "SIGINT/SIGTERM end it normally (with --json the summary line is printed).\n"
+      "Exit codes: 0 ended (duration over, signal, or the reader of stdout went away);\n"
+      "1 the UDP fall-back subscriber could not be created; 2 bad options or DDS start-up.\n",
       out);
 }
 
@@ -173,9 +176,15 @@ class MonitorView : public dds::TelemetryHandler {
       std::fflush(stdout);
       return;
     }
-    std::snprintf(line, sizeof line, "%s frame %" PRIu64 ": %s %.2f ms (budget %.2f ms)",
-                  m.stage == 4 ? "DROP" : "MISS", m.frame, kStageNames[m.stage],
-                  static_cast<double>(m.latency_ms), static_cast<double>(m.budget_ms));
+    // A miss carries the frame's latency and the deadline it missed (not a stage budget:
+    // overruns of a stage's own budget are counted in the statistics, not sent here).
+    if (m.stage == 4) {
+      std::snprintf(line, sizeof line, "DROP frame %" PRIu64 ": no free slot at release", m.frame);
+    } else {
+      std::snprintf(line, sizeof line, "MISS frame %" PRIu64 ": latency %.2f ms over the %.2f ms deadline (late stage: %s)",
+                    m.frame, static_cast<double>(m.latency_ms), static_cast<double>(m.budget_ms),
+                    kStageNames[m.stage]);
+    }
     if (tty_) {
       recent_[recent_next_ % kRecent] = line;
       ++recent_next_;

@@ -6,7 +6,9 @@
 #include <cstdio>
 #include <string>
 
+#include "platform/atomic_file.h"
 #include "platform/carmen_log.h"
+#include "platform/read_limits.h"
 #include "stages/endpoint.h"
 #include "tools/adit/cli_args.h"
 #include "tools/adit/commands.h"
@@ -25,7 +27,10 @@ void print_help(std::FILE* out) {
       "  --no-return M   ranges >= M metres are no return (default 80; aces uses 50)\n"
       "  --samples K     end-point samples (default 36 when it divides the beam count,\n"
       "                  else the largest divisor <= 36 that is >= 12, else 36)\n"
-      "  --max-scans N   replay only the first N scans (default all)\n",
+      "  --max-scans N   replay only the first N scans (default all)\n"
+      "Exit codes: 0 done; 2 bad options, an unreadable, malformed or oversized log (limit:\n"
+      "ADIT_MAX_INPUT_MB), or a picture that cannot be written (checked before the log is\n"
+      "read; written to a temporary beside it and renamed when complete).\n",
       out);
 }
 
@@ -80,6 +85,10 @@ int replay_main(int argc, char** argv) {
     print_help(stderr);
     return 2;
   }
+  if (Status ok = check_output_path(picture, "--picture"); !ok) {
+    std::fprintf(stderr, "adit replay: %s\n", ok.error().message.c_str());
+    return 2;
+  }
   Expected<CarmenLog> log = load_carmen_log(log_path, log_config);
   if (!log) {
     std::fprintf(stderr, "adit replay: %s\n", log.error().message.c_str());
@@ -119,8 +128,21 @@ int replay_main(int argc, char** argv) {
     y1 = std::max(y1, p.y());
   }
   mc.origin_m = Eigen::Vector2d(x0 - margin, y0 - margin);
-  mc.nx = static_cast<int32_t>(std::ceil((x1 - x0 + 2.0 * margin) / mc.resolution_m));
-  mc.ny = static_cast<int32_t>(std::ceil((y1 - y0 + 2.0 * margin) / mc.resolution_m));
+  // The map's size from the poses' extent, checked (in double: no int overflow) against the
+  // input limit before anything is allocated.
+  const double cells_x = std::ceil((x1 - x0 + 2.0 * margin) / mc.resolution_m);
+  const double cells_y = std::ceil((y1 - y0 + 2.0 * margin) / mc.resolution_m);
+  constexpr double kBytesPerCell = 8.0;  // log-odds, value and picture
+  if (!(cells_x * cells_y * kBytesPerCell <= static_cast<double>(max_input_bytes()))) {
+    std::fprintf(stderr,
+                 "adit replay: %s: the poses span %.0f m x %.0f m, a %.0f x %.0f cell map, over the %llu MB "
+                 "input limit (raise it with %s=MB)\n",
+                 log_path.c_str(), x1 - x0, y1 - y0, cells_x, cells_y,
+                 static_cast<unsigned long long>(max_input_bytes() >> 20), kMaxInputEnv);
+    return 2;
+  }
+  mc.nx = static_cast<int32_t>(cells_x);
+  mc.ny = static_cast<int32_t>(cells_y);
   auto mapper = sim::OccupancyMapper::create(mc);
   if (!mapper) {
     std::fprintf(stderr, "adit replay: %s\n", mapper.error().message.c_str());

@@ -722,6 +722,7 @@ int soak_main(int argc, char** argv) {
   j["duration_s"] = o.duration_s;
   j["stress"] = o.stress;
   j["pass"] = v.pass;
+  j["interrupted"] = interrupted;
   j["reasons"] = v.reasons;
   j["frames"] = f.frames;
   j["completed"] = f.completed;
