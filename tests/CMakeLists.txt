@@ -40,3 +40,10 @@ endforeach()
 if(ADIT_WITH_DDS)
   add_subdirectory(dds)
 endif()
+# Issue 17's malformed, oversized and hostile inputs, re-run against the adit program: exit
+# codes, one printable line, no partial output, peak RSS < 100 MB on the oversized ones,
+# interrupts, and every JSON output parsed with duplicate-key detection.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME malformed_inputs
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/malformed_inputs.py --adit $<TARGET_FILE:adit>)
+set_tests_properties(malformed_inputs PROPERTIES LABELS unit_host_only TIMEOUT 300)
