@@ -1,9 +1,11 @@
 #include "platform/atomic_file.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
@@ -22,6 +24,44 @@ std::string folder_of(const std::string& path) {
 std::string name_of(const std::string& path) {
   const std::size_t slash = path.rfind('/');
   return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+// The open temporaries, for the signal handler: fixed slots of plain chars (a handler may
+// not allocate or lock). A slot is claimed with a CAS on `used`, and its path is written
+// before `ready` is set; the handler unlinks only ready slots.
+constexpr int kSlots = 16;
+struct TempSlot {
+  std::atomic<bool> used{false};
+  std::atomic<bool> ready{false};
+  char path[4096];
+};
+TempSlot g_slots[kSlots];
+
+int register_temp(const std::string& path) {
+  if (path.size() >= sizeof(TempSlot::path)) return -1;
+  for (int i = 0; i < kSlots; ++i) {
+    bool expected = false;
+    if (g_slots[i].used.compare_exchange_strong(expected, true)) {
+      std::memcpy(g_slots[i].path, path.c_str(), path.size() + 1);
+      g_slots[i].ready.store(true);
+      return i;
+    }
+  }
+  return -1;  // more than kSlots at once: that one is not cleaned up on a signal
+}
+
+void unregister_temp(int slot) {
+  if (slot < 0) return;
+  g_slots[slot].ready.store(false);
+  g_slots[slot].used.store(false);
+}
+
+extern "C" void remove_temporaries_and_die(int signo) {
+  for (TempSlot& s : g_slots) {
+    if (s.ready.load()) ::unlink(s.path);
+  }
+  ::signal(signo, SIG_DFL);
+  ::raise(signo);
 }
 
 mode_t file_mode() {
@@ -50,6 +90,7 @@ Expected<AtomicFile> AtomicFile::create(const std::string& path) {
   if (fd < 0) return make_error(path + ": cannot write: " + std::strerror(errno));
   (void)::fchmod(fd, file_mode());
   f.temp_ = templ;
+  f.slot_ = register_temp(templ);
   f.file_ = ::fdopen(fd, "wb");
   if (f.file_ == nullptr) {
     const int err = errno;
@@ -64,7 +105,8 @@ AtomicFile::AtomicFile(AtomicFile&& other) noexcept
     : path_(std::move(other.path_)),
       temp_(std::move(other.temp_)),
       file_(std::exchange(other.file_, nullptr)),
-      error_(std::move(other.error_)) {
+      error_(std::move(other.error_)),
+      slot_(std::exchange(other.slot_, -1)) {
   other.temp_.clear();
 }
 
@@ -75,6 +117,7 @@ void AtomicFile::discard() noexcept {
   file_ = nullptr;
   if (!temp_.empty()) ::unlink(temp_.c_str());
   temp_.clear();
+  unregister_temp(std::exchange(slot_, -1));
 }
 
 Status AtomicFile::fail(const char* what, int err) {
@@ -105,6 +148,7 @@ Status AtomicFile::commit() {
   if (!temp_.empty()) {
     if (::rename(temp_.c_str(), path_.c_str()) != 0) return fail("cannot rename the finished file over it", errno);
     temp_.clear();
+    unregister_temp(std::exchange(slot_, -1));
   }
   return {};
 }
@@ -133,6 +177,13 @@ Status check_output_path(const std::string& path, const std::string& option) {
   ::close(fd);
   ::unlink(templ.c_str());
   return {};
+}
+
+void remove_temporaries_on_signal() {
+  struct sigaction action {};
+  action.sa_handler = remove_temporaries_and_die;
+  sigemptyset(&action.sa_mask);
+  for (int signo : {SIGINT, SIGTERM, SIGHUP}) ::sigaction(signo, &action, nullptr);
 }
 
 bool same_file(const std::string& a, const std::string& b) {

@@ -43,6 +43,7 @@ class AtomicFile {
   std::string temp_;  // empty when writing in place
   std::FILE* file_ = nullptr;
   std::string error_;
+  int slot_ = -1;  // in the signal handler's list of temporaries
 };
 
 // The whole file at once: AtomicFile::create, write, commit.
@@ -55,5 +56,12 @@ Status check_output_path(const std::string& path, const std::string& option = ""
 
 // True when both paths name the same existing file (same device and inode).
 bool same_file(const std::string& a, const std::string& b);
+
+// Installs SIGINT/SIGTERM/SIGHUP handlers that remove the temporaries of every AtomicFile
+// still open and then end the process by the same signal, so a command killed mid-write
+// leaves no ".NAME.tmp-" file either. Commands that stop cleanly on a signal (run, table,
+// profile, soak) install their own handlers over these; their AtomicFiles are then
+// committed or removed by the normal path. Call once from main, before any thread starts.
+void remove_temporaries_on_signal();
 
 }  // namespace adit

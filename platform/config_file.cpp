@@ -69,7 +69,15 @@ std::string quote(const std::string& s) {
       case '\n': out += "\\n"; break;
       case '\t': out += "\\t"; break;
       case '\r': out += "\\r"; break;
-      default: out += c;
+      default:
+        // TOML allows no other control character in a basic string: \uXXXX.
+        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+          char buf[8];
+          std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(static_cast<unsigned char>(c)));
+          out += buf;
+        } else {
+          out += c;
+        }
     }
   }
   return out + "\"";
@@ -296,7 +304,7 @@ std::string ConfigBinder::diagnose(const std::string& name, const std::string& t
   if (value.find_first_of(" \t") != std::string::npos) return where + full + ": malformed value '" + printable(value) + "' (one value a line)";
   switch (field->type) {
     case Type::kInteger:
-      return where + full + ": expected an integer, got '" + printable(value) + "'" + (decimal_token(value) ? " (too large)" : "");
+      return where + full + ": expected an integer, got '" + printable(value) + "'" + (decimal_token(value) && value.size() > 18 ? " (too large)" : "");
     case Type::kFloat: return where + full + ": expected a number, got '" + printable(value) + "'";
     case Type::kBool: return where + full + ": expected true or false, got '" + printable(value) + "'";
     case Type::kString: return where + full + ": expected a quoted string, got '" + printable(value) + "'";

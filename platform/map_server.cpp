@@ -15,6 +15,8 @@
 //          pixel rather than hiding bad data.
 #include "platform/map_server.h"
 
+#include <sys/stat.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -196,6 +198,11 @@ Expected<OccupancyMap2D> load_map_server(const std::string& yaml_path) {
   if (!fields) return fields.error();
   const YamlFields& f = *fields;
   const std::string image_path = resolve_image_path(yaml_path, f.image);
+  // A device or FIFO named as the image could block or never end.
+  struct stat st {};
+  if (::stat(image_path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+    return make_error(yaml_path + ": image: " + printable(image_path) + " is not a regular file");
+  }
   Expected<GrayImage> image = read_gray_image(image_path);
   if (!image) return make_error(yaml_path + ": image: " + image.error().message);
 

@@ -276,6 +276,42 @@ TEST(ConfigFile, RegistrationMistakesAreReported) {
   EXPECT_FALSE(bad_name.load_string("").has_value());
 }
 
+// With toml++ the file is TOML 1.0: its other forms are accepted (literal strings, inline
+// tables, dotted keys at the top), its numbers are still decimal only, and every check of
+// the binder still names the line.
+TEST(ConfigFile, TomlFormsAndTheBindersChecks) {
+  Fixture f;
+  const Status s = f.b.load_string(
+      "sim.world = 'office'\n"  // a literal string, a dotted key before any header
+      "threshold = { occupied_above = 12 }\n"
+      "[sim.deep]\nlabel = \"\"\"multi\nline\"\"\"\n",
+      "cfg.toml");
+  ASSERT_TRUE(s.has_value()) << s.error().message;
+  EXPECT_EQ(f.cfg.world, "office");
+  EXPECT_EQ(f.cfg.threshold.occupied_above, 12);
+  EXPECT_EQ(f.cfg.label, "multi\nline");
+  std::string m = f.error("[threshold]\noccupied_above = 0x10\n");
+  EXPECT_TRUE(has(m, "cfg.toml:2: threshold.occupied_above: expected an integer, got '0x10'")) << m;
+  m = f.error("[threshold]\noccupied_above = 1_0\n");
+  EXPECT_TRUE(has(m, "cfg.toml:2:")) << m;
+  m = f.error("[[endpoint]]\nsamples = 3\n");
+  EXPECT_TRUE(has(m, "cfg.toml:1:")) << m;
+  m = f.error("[sim]\nworld = [\"a\"]\n");
+  EXPECT_TRUE(has(m, "cfg.toml:2: sim.world: expected a quoted string")) << m;
+  m = f.error(std::string("[sim]\nworld = \x01\xfe\n"));
+  for (char c : m) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << "raw byte in: " << m;
+}
+
+TEST(ConfigFile, DumpEscapesControlCharactersSoItReadsBack) {
+  Fixture f;
+  f.cfg.label = std::string("tab\tbell\x07" "del\x7f");
+  const std::string text = f.b.dump();
+  Fixture g;
+  const Status s = g.b.load_string(text, "dump");
+  ASSERT_TRUE(s.has_value()) << s.error().message << "\n" << text;
+  EXPECT_EQ(g.cfg.label, f.cfg.label);
+}
+
 TEST(ConfigFile, LoadFile) {
   const std::string dir = test::make_temp_dir();
   const std::string path = dir + "/adit.toml";
@@ -290,7 +326,7 @@ TEST(ConfigFile, LoadFile) {
   EXPECT_TRUE(has(bad.error().message, path + ":2: threshold.occupied_above = 120")) << bad.error().message;
   const Status missing = f.b.load_file(dir + "/none.toml");
   ASSERT_FALSE(missing.has_value());
-  EXPECT_TRUE(has(missing.error().message, "none.toml")) << missing.error().message;
+  EXPECT_TRUE(has(missing.error().message, "none.toml: cannot open: No such file")) << missing.error().message;
   (void)test::run_command("rm -rf '" + dir + "'");
 }
 

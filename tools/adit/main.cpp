@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstring>
 
+#include "platform/atomic_file.h"
 #include "tools/adit/commands.h"
 
 namespace {
@@ -51,6 +52,8 @@ int main(int argc, char** argv) {
   // A file-size limit (ulimit -f) makes a write fail with EFBIG, which every writer checks
   // and reports, instead of killing adit half-way through a file.
   signal(SIGXFSZ, SIG_IGN);
+  // Killed by a signal mid-write, no temporary of an output is left (atomic_file.h).
+  adit::remove_temporaries_on_signal();
   if (argc < 2) {
     print_usage(stderr);
     return 2;

@@ -7,6 +7,8 @@
 #include <cstring>
 #include <sstream>
 
+#include "platform/file_bytes.h"
+#include "platform/printable.h"
 #include "tools/adit/child_process.h"
 
 namespace adit::cli {
@@ -44,7 +46,8 @@ Expected<std::vector<TraceRow>> parse_trace(const std::string& text, const std::
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line_no == 1) {
       if (line != kTraceHeader) {
-        return make_error(name + ":1: expected the header '" + std::string(kTraceHeader) + "', got '" + line + "'");
+        return make_error(name + ":1: expected the header '" + std::string(kTraceHeader) + "', got '" +
+                          printable(line) + "'");
       }
       continue;
     }
@@ -85,10 +88,9 @@ Expected<std::vector<TraceRow>> parse_trace(const std::string& text, const std::
 }
 
 Expected<std::vector<TraceRow>> read_trace(const std::string& path) {
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) return make_error(path + ": cannot open the trace");
-  std::fclose(f);
-  return parse_trace(read_text_file(path), path);
+  Expected<std::string> text = read_file_bytes(path);  // size-checked, errors with errno's reason
+  if (!text) return text.error();
+  return parse_trace(*text, path);
 }
 
 SamplePercentiles percentiles_of(std::vector<double> v) {
