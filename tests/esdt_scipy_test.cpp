@@ -291,7 +291,7 @@ TEST_F(EsdtCliTest, BadInputsGetOneLineAndExitTwo) {
   expect_error("good.npy out.npy --frobnicate", "unknown option '--frobnicate'");
   expect_error("good.png out.npy", "unknown input type");
   expect_error("good.npy out.txt", "OUT must be a .npy");
-  expect_error("good.npy no/such/dir/out.npy", "cannot create");
+  expect_error("good.npy no/such/dir/out.npy", "no/such/dir/out.npy: cannot write: No such file");
 }
 
 TEST_F(EsdtCliTest, RepeatPrintsOneJsonLineAndWritesOutput) {

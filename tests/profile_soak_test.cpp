@@ -277,13 +277,15 @@ TEST(AditProfile, BadOptionsExit2) {
     EXPECT_EQ(bad.output, line) << args;
   }
   EXPECT_EQ(test::run_command(adit() + " profile --help >/dev/null").exit_code, 0);
-  // An option adit run refuses: exit 2, in adit run's words.
-  const std::string dir = test::make_temp_dir();
+  // A world adit run would refuse: exit 2 before anything runs, naming the built-in worlds,
+  // and no report directory made.
+  const std::string dir = test::make_temp_dir() + "/report";
   const test::CommandResult r =
       test::run_command(adit() + " profile --frames 10 --world nowhere --out " + dir + " 2>&1");
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("adit run: nowhere:"), std::string::npos) << r.output;
-  remove_tree(dir);
+  EXPECT_NE(r.output.find("--world 'nowhere': not a built-in world (small, subt"), std::string::npos) << r.output;
+  EXPECT_NE(test::run_command("test -e '" + dir + "'").exit_code, 0) << "a report directory was made";
+  remove_tree(dir.substr(0, dir.size() - 7));
 }
 
 TEST(AditProfile, ThreeSecondsGiveJsonAndPngs) {
@@ -333,12 +335,12 @@ TEST(AditSoak, BadOptionsExit2) {
     EXPECT_EQ(bad.exit_code, 2) << args;
     EXPECT_EQ(bad.output, line) << args;
   }
-  // An option adit run refuses: exit 2, in adit run's words.
+  // A world adit run would refuse: exit 2 before anything runs, naming the built-in worlds.
   const std::string dir = test::make_temp_dir();
   const test::CommandResult r =
       test::run_command(adit() + " soak --duration 10 --no-roudi --world nowhere --out " + dir + " 2>&1");
   EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("adit run: nowhere:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("--world 'nowhere': not a built-in world (small, subt"), std::string::npos) << r.output;
   remove_tree(dir);
   EXPECT_EQ(test::run_command(adit() + " soak --help >/dev/null").exit_code, 0);
 }
