@@ -533,6 +533,7 @@ int run_main(int argc, char** argv) {
     std::fprintf(stderr, "adit run: %s\n", doc.error().message.c_str());
     return 2;
   }
+  bool output_failed = false;  // a --picture or --trace that could not be written: exit 2
   Json extra{{"world", o.world},
              {"seed", o.seed},
              {"mode", o.scripted ? "scripted" : "closed_loop"},
@@ -551,8 +552,9 @@ int run_main(int argc, char** argv) {
     print_closed_loop(result);
     if (!o.picture_path.empty()) {
       if (Status drawn = driver->write_picture(o.picture_path); !drawn) {
-        std::fprintf(stderr, "adit run: %s\n", drawn.error().message.c_str());
-        return 2;
+        // Reported, and the exit is 2, but the summary of the run is still written.
+        std::fprintf(stderr, "adit run: --picture: %s\n", drawn.error().message.c_str());
+        output_failed = true;
       }
     }
   }
@@ -579,7 +581,7 @@ int run_main(int argc, char** argv) {
   if (trace) {
     if (Status closed = trace->finish(); !closed) {
       std::fprintf(stderr, "adit run: --trace: %s\n", closed.error().message.c_str());
-      return 2;
+      output_failed = true;
     }
     extra["trace_lines"] = trace->lines();
   }
@@ -589,7 +591,8 @@ int run_main(int argc, char** argv) {
   }
 
   print_table(summary);
-  return write_summary(o.summary_path, *doc);
+  const int summary_code = write_summary(o.summary_path, *doc);
+  return output_failed ? 2 : summary_code;
 }
 
 }  // namespace adit::cli
