@@ -14,6 +14,7 @@ set(ADIT_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=unde
 
 add_library(adit_fuzz_loaders STATIC
   ${PROJECT_SOURCE_DIR}/platform/file_bytes.cpp
+  ${PROJECT_SOURCE_DIR}/platform/atomic_file.cpp
   ${PROJECT_SOURCE_DIR}/platform/read_limits.cpp
   ${PROJECT_SOURCE_DIR}/platform/printable.cpp
   ${PROJECT_SOURCE_DIR}/platform/json_io.cpp

@@ -1,4 +1,4 @@
-// libFuzzer target: ConfigBinder::load_string (the TOML subset of adit's config file), with
+// libFuzzer target: ConfigBinder::load_string (adit's config file: TOML through toml++), with
 // a representative set of fields: signed/unsigned/narrow integers, double and float with
 // finite and infinite bounds, bools, free and enumerated strings, nested sections.
 // Properties beyond "no crash": a failed load changes no field, and after a successful

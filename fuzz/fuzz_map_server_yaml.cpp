@@ -1,4 +1,4 @@
-// libFuzzer target: map_server YAML reader. The input is the YAML text; fixed small images
+// libFuzzer target: map_server YAML reader (yaml-cpp). The input is the YAML text; fixed small images
 // lie beside it (map.pgm, a raw-mode raw.pgm, and map.png with grey + alpha), so the seeds
 // reach the pixel rules of every mode.
 #include <cstddef>

@@ -333,6 +333,20 @@ Status ConfigBinder::load_string(const std::string& text, const std::string& nam
     const std::size_t line = 1 + static_cast<std::size_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(text.find('\0')), '\n'));
     return make_error(name + ":" + std::to_string(line) + ": NUL byte in line");
   }
+  // ASCII only: toml++ 3.3.0 (Debian 12) reaches __builtin_unreachable() on some non-ASCII
+  // code points where it looks for whitespace (marzer/tomlplusplus#190, #295; found here by
+  // fuzz_config), and every key and value adit reads is ASCII anyway.
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    if (byte >= 0x80) {
+      const std::size_t line = 1 + static_cast<std::size_t>(
+                                       std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(i), '\n'));
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02x", byte);
+      return make_error(name + ":" + std::to_string(line) + ": non-ASCII byte " + hex +
+                        " (the config file is ASCII text)");
+    }
+  }
   toml::parse_result parsed = toml::parse(std::string_view(text), std::string_view(name));
   if (!parsed) {
     const toml::parse_error& e = parsed.error();

@@ -10,7 +10,7 @@
 // loading starts from the fields' current values (the structs' in-class defaults), so a key
 // missing from the file keeps its value. Rejected, with file:line and the key, value and
 // range: unknown keys, wrong types, out-of-range values, NaN, duplicate keys or sections,
-// malformed lines. A load that fails changes no field. Integer literals are accepted for
+// malformed lines, non-ASCII bytes. A load that fails changes no field. Integer literals are accepted for
 // float fields; float literals are not accepted for integer fields.
 //
 // Start-up only (allocates, not thread-safe). The registered pointers must outlive the binder.

@@ -302,6 +302,16 @@ TEST(ConfigFile, TomlFormsAndTheBindersChecks) {
   for (char c : m) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << "raw byte in: " << m;
 }
 
+// fuzz_config found toml++ 3.3.0 reaching __builtin_unreachable() on U+FBFB (and upstream
+// reports other code points): non-ASCII text is refused before toml++ sees it.
+TEST(ConfigFile, NonAsciiIsRefusedBeforeTomlxxSeesIt) {
+  Fixture f;
+  std::string m = f.error("\xef\xaf\xbb" "dNSt6locale5po= 3.2a0\n");
+  EXPECT_TRUE(has(m, "cfg.toml:1: non-ASCII byte 0xef")) << m;
+  m = f.error("[sim]\nworld = \"\"\"\\\n\xc2\xa7\"\"\"\n");  // marzer/tomlplusplus#190
+  EXPECT_TRUE(has(m, "cfg.toml:3: non-ASCII byte 0xc2")) << m;
+}
+
 TEST(ConfigFile, DumpEscapesControlCharactersSoItReadsBack) {
   Fixture f;
   f.cfg.label = std::string("tab\tbell\x07" "del\x7f");
