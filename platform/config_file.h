@@ -3,8 +3,10 @@
 // "Libraries and why"); what the binder adds is the checking against registered fields:
 //   # comment                      [section] or [section.sub] headers
 //   [threshold]                    key = value, the key's full name is "section.key"
-//   occupied_above = 70            values: integer, float (1.5, 2e-3, inf), bool (true,
-//   unknown_is_occupied = false    false), "quoted string" (escapes \" \\ \n \t)
+//   occupied_above = 70            values: decimal integer, float (1.5, 2e-3, inf), bool,
+//   unknown_is_occupied = false    string (any TOML string form); also TOML's inline tables
+//                                  and dotted keys. toml++'s parse errors are explained in
+//                                  the key's terms (diagnose()).
 //
 // The caller registers typed fields of its config structs by dotted name, with a range;
 // loading starts from the fields' current values (the structs' in-class defaults), so a key

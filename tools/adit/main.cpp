@@ -25,7 +25,9 @@ void print_usage(std::FILE* out) {
       "  table        the paper's exploration table from fast-mode runs (seeds x worlds)\n"
       "  replay       end-points and mapping on a CARMEN laser log: adit replay LOG\n"
       "\n"
-      "adit <command> --help shows the options of a command.\n",
+      "adit <command> --help shows the options and exit codes of a command. Everywhere:\n"
+      "0 done, 2 bad options or input (one line on stderr naming the file, line or field);\n"
+      "1 a run that completed but failed its own check.\n",
       out);
 }
 
