@@ -137,9 +137,7 @@ Json pct_json(const SamplePercentiles& p) {
 
 Json member_or_null(const JsonValue& root, const char* key) {
   const JsonValue* v = root.find(key);
-  if (v == nullptr) return nullptr;
-  Expected<Json> j = parse_json_strict(to_json_text(*v), key);
-  return j ? *j : Json(nullptr);
+  return v != nullptr ? as_json(*v) : Json(nullptr);
 }
 
 constexpr const char* kStages[4] = {"threshold", "esdt", "endpoint", "astar"};

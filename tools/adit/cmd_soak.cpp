@@ -714,9 +714,7 @@ int soak_main(int argc, char** argv) {
 
   const auto member = [&s](const char* key) -> Json {
     const JsonValue* m = s.find(key);
-    if (m == nullptr) return nullptr;
-    Expected<Json> copy = parse_json_strict(to_json_text(*m), key);
-    return copy ? *copy : Json(nullptr);
+    return m != nullptr ? as_json(*m) : Json(nullptr);
   };
   Json j;
   j["duration_s"] = o.duration_s;

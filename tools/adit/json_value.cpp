@@ -1,5 +1,8 @@
 #include "tools/adit/json_value.h"
 
+#include <cmath>
+#include <cstdint>
+
 #include "platform/file_bytes.h"
 #include "platform/json_io.h"
 
@@ -38,20 +41,25 @@ JsonValue from_json(const Json& j) {
   return v;
 }
 
-Json to_json(const JsonValue& v) {
+Json to_json_doc(const JsonValue& v) {
   switch (v.kind) {
     case JsonValue::Kind::kNull: return nullptr;
     case JsonValue::Kind::kBool: return v.boolean;
-    case JsonValue::Kind::kNumber: return v.number;
+    case JsonValue::Kind::kNumber:
+      // Whole numbers (counts, frames) are written back as integers, as adit wrote them.
+      if (std::isfinite(v.number) && std::fabs(v.number) < 9.0e15 && v.number == std::trunc(v.number)) {
+        return static_cast<int64_t>(v.number);
+      }
+      return v.number;
     case JsonValue::Kind::kString: return v.text;
     case JsonValue::Kind::kArray: {
       Json out = Json::array();
-      for (const JsonValue& item : v.items) out.push_back(to_json(item));
+      for (const JsonValue& item : v.items) out.push_back(to_json_doc(item));
       return out;
     }
     case JsonValue::Kind::kObject: {
       Json out = Json::object();
-      for (const auto& [key, member] : v.members) out[key] = to_json(member);
+      for (const auto& [key, member] : v.members) out[key] = to_json_doc(member);
       return out;
     }
   }
@@ -87,7 +95,9 @@ Expected<JsonValue> parse_json(const std::string& text) {
   return from_json(*j);
 }
 
-std::string to_json_text(const JsonValue& v) { return json_text(to_json(v)); }
+std::string to_json_text(const JsonValue& v) { return json_text(to_json_doc(v)); }
+
+Json as_json(const JsonValue& v) { return to_json_doc(v); }
 
 Expected<JsonValue> read_json_file(const std::string& path) {
   Expected<std::string> text = read_file_bytes(path);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "memory/expected.h"
+#include "platform/json_io.h"
 
 namespace adit::cli {
 
@@ -29,8 +30,10 @@ struct JsonValue {
 
 // Parses one JSON document (trailing whitespace allowed). Errors name the byte offset.
 Expected<JsonValue> parse_json(const std::string& text);
-// Compact JSON text of a value (numbers with %.10g; non-finite as null).
+// Compact JSON text of a value (nlohmann-json's; non-finite numbers as null).
 std::string to_json_text(const JsonValue& v);
+// The value as an nlohmann document, for files built from parts of a read one.
+Json as_json(const JsonValue& v);
 // Reads and parses a file; errors name the file.
 Expected<JsonValue> read_json_file(const std::string& path);
 
