@@ -3,6 +3,14 @@ function(adit_set_warnings target)
   target_compile_options(${target} PRIVATE
     $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -Wpedantic -Wconversion -Wsign-conversion -Wshadow
       -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Wnull-dereference -Wdouble-promotion>)
+  # GCC 12 warns -Wmaybe-uninitialized inside libstdc++'s std::string when a struct holding
+  # an array of strings (PipelineThreads: one rt::ThreadConfig per stage) is constructed in a
+  # function with early returns: a false positive of its inliner on std::string's small
+  # buffer (the same code compiled without it by GCC 12 before, when the strings were not in
+  # an array); clang compiles it without a warning.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12)
+    target_compile_options(${target} PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wno-maybe-uninitialized>)
+  endif()
   if(ADIT_WARNINGS_AS_ERRORS)
     target_compile_options(${target} PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Werror>)
   endif()

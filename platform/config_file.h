@@ -1,16 +1,18 @@
 #pragma once
-// ConfigBinder: the one loader of adit's config file, a TOML subset.
-//
+// ConfigBinder: the one loader of adit's config file, TOML parsed by toml++ (README,
+// "Libraries and why"); what the binder adds is the checking against registered fields:
 //   # comment                      [section] or [section.sub] headers
 //   [threshold]                    key = value, the key's full name is "section.key"
-//   occupied_above = 70            values: integer, float (1.5, 2e-3, inf), bool (true,
-//   unknown_is_occupied = false    false), "quoted string" (escapes \" \\ \n \t)
+//   occupied_above = 70            values: decimal integer, float (1.5, 2e-3, inf), bool,
+//   unknown_is_occupied = false    string (any TOML string form); also TOML's inline tables
+//                                  and dotted keys. toml++'s parse errors are explained in
+//                                  the key's terms (diagnose()).
 //
 // The caller registers typed fields of its config structs by dotted name, with a range;
 // loading starts from the fields' current values (the structs' in-class defaults), so a key
 // missing from the file keeps its value. Rejected, with file:line and the key, value and
 // range: unknown keys, wrong types, out-of-range values, NaN, duplicate keys or sections,
-// malformed lines. A load that fails changes no field. Integer literals are accepted for
+// malformed lines, non-ASCII bytes. A load that fails changes no field. Integer literals are accepted for
 // float fields; float literals are not accepted for integer fields.
 //
 // Start-up only (allocates, not thread-safe). The registered pointers must outlive the binder.
@@ -72,6 +74,10 @@ class ConfigBinder {
                    std::function<void(int64_t)> set, std::function<int64_t()> get);
   void add_field(Field field);
   const Field* find(const std::string& key) const;
+  // A toml++ parse error at `line`, in the config's terms (key, value as written, type).
+  std::string diagnose(const std::string& name, const std::string& text, std::size_t line,
+                       const std::string& description) const;
+  std::string unknown_key_message(const std::string& where, const std::string& full) const;
 
   std::vector<Field> fields_;
   std::string registration_error_;  // a programming error, reported by every load

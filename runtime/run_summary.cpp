@@ -1,44 +1,27 @@
 #include "runtime/run_summary.h"
 
-#include <cmath>
-#include <cstdio>
+#include <iterator>
+#include <tuple>
+
+#include <nlohmann/json.hpp>
 
 #include "runtime/fault_injection.h"
 
 namespace adit {
 namespace {
 
-std::string number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[64];
-  std::snprintf(buf, sizeof(buf), "%.6g", v);
-  return buf;
-}
+using Json = nlohmann::ordered_json;
 
-std::string percentiles(const Percentiles& p) {
-  return "{\"p50\": " + number(p.p50) + ", \"p99\": " + number(p.p99) +
-         ", \"p999\": " + number(p.p999) + ", \"max\": " + number(p.max) +
-         ", \"count\": " + std::to_string(p.count) + "}";
-}
-
-std::string quoted(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) continue;
-    out += c;
-  }
-  return out + "\"";
+Json percentiles(const Percentiles& p) {
+  // nlohmann writes NaN and infinities as null (JSON has neither).
+  return Json{{"p50", p.p50}, {"p99", p.p99}, {"p999", p.p999}, {"max", p.max}, {"count", p.count}};
 }
 
 template <class Array>
-std::string per_stage(const Array& a) {
-  std::string out = "{";
-  for (std::size_t i = 0; i < kFrameStageCount; ++i) {
-    if (i) out += ", ";
-    out += quoted(kFrameStages[i].name) + ": " + std::to_string(a[i]);
-  }
-  return out + "}";
+Json per_stage(const Array& a) {
+  Json out = Json::object();
+  for (std::size_t i = 0; i < kFrameStageCount; ++i) out[kFrameStages[i].name] = a[i];
+  return out;
 }
 
 }  // namespace
@@ -54,58 +37,50 @@ Percentiles summarize(const LatencyHistogram& h, double ns_per_unit) noexcept {
 }
 
 std::string to_json(const RunSummary& s) {
-  std::string j = "{\n";
-  j += "  \"frames\": " + std::to_string(s.frames) + ",\n";
-  j += "  \"completed\": " + std::to_string(s.completed) + ",\n";
-  j += "  \"misses\": " + std::to_string(s.misses) + ",\n";
-  j += "  \"drops\": " + std::to_string(s.drops) + ",\n";
-  j += "  \"bad\": " + std::to_string(s.bad) + ",\n";
-  j += "  \"misses_by_stage\": " + per_stage(s.misses_by_stage) + ",\n";
-  j += "  \"overruns\": " + per_stage(s.overruns) + ",\n";
-  j += "  \"plan_status\": {";
+  Json j;
+  j["frames"] = s.frames;
+  j["completed"] = s.completed;
+  j["misses"] = s.misses;
+  j["drops"] = s.drops;
+  j["bad"] = s.bad;
+  j["misses_by_stage"] = per_stage(s.misses_by_stage);
+  j["overruns"] = per_stage(s.overruns);
   static constexpr const char* kPlan[] = {"found", "goal_moved", "partial", "start_blocked",
                                           "goal_blocked", "no_path", "path_too_long", "bad_input"};
-  for (std::size_t i = 0; i < s.plan_status.size(); ++i) {
-    j += (i ? ", " : "") + quoted(kPlan[i]) + ": " + std::to_string(s.plan_status[i]);
-  }
-  j += "},\n  \"endpoint_status\": {";
+  static_assert(std::size(kPlan) == std::tuple_size<decltype(s.plan_status)>::value);
+  Json plan = Json::object();
+  for (std::size_t i = 0; i < s.plan_status.size(); ++i) plan[kPlan[i]] = s.plan_status[i];
+  j["plan_status"] = plan;
   static constexpr const char* kEnd[] = {"ok", "no_candidate", "bad_scan", "bad_pose"};
-  for (std::size_t i = 0; i < s.endpoint_status.size(); ++i) {
-    j += (i ? ", " : "") + quoted(kEnd[i]) + ": " + std::to_string(s.endpoint_status[i]);
+  static_assert(std::size(kEnd) == std::tuple_size<decltype(s.endpoint_status)>::value);
+  Json end = Json::object();
+  for (std::size_t i = 0; i < s.endpoint_status.size(); ++i) end[kEnd[i]] = s.endpoint_status[i];
+  j["endpoint_status"] = end;
+  j["explore_steps"] = s.explore_steps;
+  j["explore_overruns"] = s.explore_overruns;
+  j["map"] = Json{{"blocks_used", s.map_blocks_used}, {"blocks_capacity", s.map_blocks_capacity},
+                  {"cells_dropped", s.map_cells_dropped}, {"full_frames", s.map_full_frames}};
+  j["events_lost"] = s.events_lost;
+  j["heap_allocs_after_start"] = s.heap_allocs_after_start;
+  j["alloc_counting"] = s.alloc_counting;
+  j["realtime"] = s.realtime;
+  j["memory_locked"] = s.memory_locked;
+  j["period_ms"] = s.period_ms;
+  j["deadline_ms"] = s.deadline_ms;
+  j["resolution_m"] = s.resolution_m;
+  Json threads = Json::array();
+  for (const rt::AppliedThread& t : s.threads) {
+    threads.push_back(Json{{"name", t.name}, {"cpu", t.cpu}, {"policy", rt::to_string(t.policy)},
+                           {"priority", t.priority}});
   }
-  j += "},\n";
-  j += "  \"explore_steps\": " + std::to_string(s.explore_steps) + ",\n";
-  j += "  \"explore_overruns\": " + std::to_string(s.explore_overruns) + ",\n";
-  j += "  \"map\": {\"blocks_used\": " + std::to_string(s.map_blocks_used) +
-       ", \"blocks_capacity\": " + std::to_string(s.map_blocks_capacity) +
-       ", \"cells_dropped\": " + std::to_string(s.map_cells_dropped) +
-       ", \"full_frames\": " + std::to_string(s.map_full_frames) + "},\n";
-  j += "  \"events_lost\": " + std::to_string(s.events_lost) + ",\n";
-  j += "  \"heap_allocs_after_start\": " + std::to_string(s.heap_allocs_after_start) + ",\n";
-  j += std::string("  \"alloc_counting\": ") + (s.alloc_counting ? "true" : "false") + ",\n";
-  j += std::string("  \"realtime\": ") + (s.realtime ? "true" : "false") + ",\n";
-  j += std::string("  \"memory_locked\": ") + (s.memory_locked ? "true" : "false") + ",\n";
-  j += "  \"period_ms\": " + number(s.period_ms) + ",\n";
-  j += "  \"deadline_ms\": " + number(s.deadline_ms) + ",\n";
-  j += "  \"resolution_m\": " + number(s.resolution_m) + ",\n";
-  j += "  \"threads\": [";
-  for (std::size_t i = 0; i < s.threads.size(); ++i) {
-    const rt::AppliedThread& t = s.threads[i];
-    j += i ? ",\n    " : "\n    ";
-    j += "{\"name\": " + quoted(t.name) + ", \"cpu\": " + std::to_string(t.cpu) +
-         ", \"policy\": " + quoted(rt::to_string(t.policy)) +
-         ", \"priority\": " + std::to_string(t.priority) + "}";
-  }
-  j += "\n  ],\n";
-  j += "  \"latency_ms\": {\n";
-  for (std::size_t i = 0; i < kFrameStageCount; ++i) {
-    j += "    " + quoted(kFrameStages[i].name) + ": " + percentiles(s.stage_latency_ms[i]) + ",\n";
-  }
-  j += "    " + quoted(kExploreStage.name) + ": " + percentiles(s.explore_latency_ms) + ",\n";
-  j += "    \"frame\": " + percentiles(s.frame_latency_ms) + "\n  },\n";
-  j += "  \"jitter_us\": " + percentiles(s.jitter_us) + "\n";
-  j += "}\n";
-  return j;
+  j["threads"] = threads;
+  Json latency = Json::object();
+  for (std::size_t i = 0; i < kFrameStageCount; ++i) latency[kFrameStages[i].name] = percentiles(s.stage_latency_ms[i]);
+  latency[kExploreStage.name] = percentiles(s.explore_latency_ms);
+  latency["frame"] = percentiles(s.frame_latency_ms);
+  j["latency_ms"] = latency;
+  j["jitter_us"] = percentiles(s.jitter_us);
+  return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }
 
 }  // namespace adit

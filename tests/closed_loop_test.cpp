@@ -30,7 +30,7 @@ ClosedLoopResult fly(const std::string& world, uint64_t seed, double max_time_s)
 }
 
 void expect_explored_without_collision(const ClosedLoopResult& r, double min_explored) {
-  std::printf("%s\n", r.to_json_fields().c_str());
+  std::printf("%s\n", json_text(r.to_json()).c_str());
   EXPECT_EQ(r.collisions, 0U);
   EXPECT_GT(r.min_clearance_m, 0.175);
   if (min_explored > 0.0) {

@@ -12,32 +12,26 @@
 namespace adit::cli {
 namespace {
 
-std::string number(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.3f", v);
-  return buf;
-}
+// Three decimals, as the summaries have always shown them.
+double rounded(double v) { return std::round(v * 1000.0) / 1000.0; }
 
 }  // namespace
 
-std::string ClosedLoopResult::to_json_fields() const {
-  std::string s;
-  s += "\"world\": \"" + world + "\"";
-  s += ", \"seed\": " + std::to_string(seed);
-  s += ", \"exploration_time_s\": " + number(exploration_time_s);
-  s += ", \"distance_m\": " + number(distance_m);
-  s += ", \"avg_speed_mps\": " + number(avg_speed_mps);
-  s += ", \"collisions\": " + std::to_string(collisions);
-  s += ", \"min_clearance_m\": " + number(min_clearance_m);
-  s += ", \"explored_fraction\": " + number(explored_fraction);
-  s += std::string(", \"returned_home\": ") + (returned_home ? "true" : "false");
-  s += std::string(", \"finished\": ") + (finished ? "true" : "false");
-  s += ", \"dead_ends\": " + std::to_string(dead_ends);
-  s += ", \"oscillations\": " + std::to_string(oscillations);
-  s += ", \"frames\": " + std::to_string(frames);
-  s += ", \"map_blocks_used\": " + std::to_string(map_blocks_used);
-  return s;
-}
+Json ClosedLoopResult::to_json() const {
+  return Json{{"world", world},
+              {"seed", seed},
+              {"exploration_time_s", rounded(exploration_time_s)},
+              {"distance_m", rounded(distance_m)},
+              {"avg_speed_mps", rounded(avg_speed_mps)},
+              {"collisions", collisions},
+              {"min_clearance_m", rounded(min_clearance_m)},
+              {"explored_fraction", rounded(explored_fraction)},
+              {"returned_home", returned_home},
+              {"finished", finished},
+              {"dead_ends", dead_ends},
+              {"oscillations", oscillations},
+              {"frames", frames},
+              {"map_blocks_used", map_blocks_used}};}
 
 PipelineConfig closed_loop_pipeline_config() {
   PipelineConfig c;
@@ -235,7 +229,8 @@ Expected<ClosedLoopResult> run_fast(const FastRunOptions& o) {
   const double period_s = pc.period_ms * 1e-3;
   const auto period_ns = static_cast<int64_t>(std::llround(pc.period_ms * 1e6));
   auto wall_last = std::chrono::steady_clock::now();
-  for (uint64_t n = 0; !driver.finished(); ++n) {
+  const auto stopped = [&o] { return o.stop != nullptr && o.stop->load() != 0; };
+  for (uint64_t n = 0; !driver.finished() && !stopped(); ++n) {
     const double t = static_cast<double>(n) * period_s;
     const auto stamp = static_cast<int64_t>(n) * period_ns;
     driver.advance_to(t);
@@ -267,6 +262,7 @@ Expected<ClosedLoopResult> run_fast(const FastRunOptions& o) {
   ClosedLoopResult r = driver.result(stages->map.map());
   r.world = o.world;
   r.seed = o.seed;
+  r.interrupted = stopped();
   if (!o.picture.empty()) {
     if (Status s = driver.write_picture(o.picture, stages->map.map()); !s) return s.error();
   }

@@ -20,6 +20,7 @@
 #include "memory/expected.h"
 #include "memory/latest_value.h"
 #include "runtime/explore_step.h"
+#include "platform/json_io.h"
 #include "runtime/frame_slot.h"
 #include "runtime/pipeline_config.h"
 #include "runtime/plan_sink.h"
@@ -45,9 +46,10 @@ struct ClosedLoopResult {
   uint32_t oscillations = 0;
   uint64_t frames = 0;              // scans the vehicle gave the pipeline
   uint32_t map_blocks_used = 0;     // of the vehicle's map (map.pool_blocks)
+  bool interrupted = false;         // run_fast stopped by FastRunOptions::stop (not in to_json)
 
-  // `"key": value` pairs joined by ", " (no braces), for a summary JSON.
-  std::string to_json_fields() const;
+  // The result as a JSON object (distances and times rounded to 1 mm / 1 ms), for a summary.
+  Json to_json() const;
 };
 
 // The closed-loop pipeline defaults: A* keeps a margin beyond the vehicle radius and is
@@ -133,6 +135,9 @@ struct FastRunOptions {
   std::string picture;           // PNG path; empty = none
   bool quiet = true;             // false: a progress line to stderr every 10 s of wall time
   PipelineConfig pipeline = closed_loop_pipeline_config();
+  // Non-zero (set by a SIGINT/SIGTERM handler): stop after the current frame, and return
+  // what was flown so far with `interrupted` set.
+  const std::atomic<int>* stop = nullptr;
 };
 
 // Runs the whole closed loop in simulated time: the same frame step and explorer step as

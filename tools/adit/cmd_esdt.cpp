@@ -12,9 +12,12 @@
 #include <vector>
 
 #include "memory/grid.h"
+#include "platform/atomic_file.h"
+#include "platform/json_io.h"
 #include "platform/map_server.h"
 #include "platform/movingai.h"
 #include "platform/npy.h"
+#include "platform/read_limits.h"
 #include "stages/esdt.h"
 #include "stages/threshold.h"
 #include "tools/adit/commands.h"
@@ -57,7 +60,10 @@ void print_help(std::FILE* out) {
       "  --seed S           the --kind frame's seed (default 1)\n"
       "  --list-kinds       print the kind names, one a line, and exit\n"
       "\n"
-      "Bad input: one line 'adit esdt: ...' on stderr and exit code 2.\n",
+      "Bad input: one line 'adit esdt: ...' on stderr and exit code 2.\n"
+      "Exit codes: 0 written; 1 the transform left a voxel unwritten (a bug); 2 bad options,\n"
+      "bad or oversized input (limit: ADIT_MAX_INPUT_MB, default 256), OUT = IN, or OUT cannot\n"
+      "be written (OUT is written to a temporary beside it and renamed when complete).\n",
       out);
 }
 
@@ -232,6 +238,14 @@ int esdt_main(int argc, char** argv) {
   const std::string in_path = synthetic ? "kind " + kind_name : positional[0];
   const std::string& out_path = positional.back();
   if (!ends_with(out_path, ".npy")) return fail(out_path + ": OUT must be a .npy file");
+  // Outputs checked before the input is read: never overwrite the input, never fail late.
+  for (const std::string* out : std::initializer_list<const std::string*>{&out_path, &dump_occupied}) {
+    if (out->empty()) continue;
+    if (*out == in_path || same_file(*out, in_path)) {
+      return fail(*out + ": is the input file; refusing to overwrite it (give another OUT)");
+    }
+    if (Status ok = check_output_path(*out); !ok) return fail(ok.error().message);
+  }
 
   Expected<Input> input = synthetic ? Expected<Input>(Input{}) : load_input(in_path);
   if (!input) return fail(input.error().message);
@@ -246,13 +260,19 @@ int esdt_main(int argc, char** argv) {
   }
   if (have_resolution) input->resolution_m = resolution_m;
   const GridShape shape = input->shape;
+  // The transform's own grids (occupied u8 + distances f32) against the input limit too.
+  if (Status fits = check_input_size(in_path, shape.voxels() * (sizeof(uint8_t) + sizeof(float)),
+                                     ("distance grids for shape " + shape_json(shape)).c_str());
+      !fits) {
+    return fail(fits.error().message);
+  }
 
   Expected<ThresholdStage> threshold = ThresholdStage::create(threshold_config);
   if (!threshold) return fail(threshold.error().message);
   EsdtConfig esdt_config;
   esdt_config.max_shape = shape;
   Expected<EsdtStage> esdt = EsdtStage::create(esdt_config);
-  if (!esdt) return fail(esdt.error().message);
+  if (!esdt) return fail(in_path + ": " + esdt.error().message);
 
   Grid<uint8_t> occupied(shape);
   Grid<float> esdf(shape);
@@ -302,7 +322,12 @@ int esdt_main(int argc, char** argv) {
     std::sort(run_ms.begin(), run_ms.end());
     const std::size_t n = run_ms.size();
     const double median = n % 2 == 1 ? run_ms[n / 2] : 0.5 * (run_ms[n / 2 - 1] + run_ms[n / 2]);
-    std::printf("{\"median_ms\": %.6f, \"runs\": %d, \"shape\": %s}\n", median, runs, shape_json(shape).c_str());
+    Json shape_list = Json::array();
+    if (shape.nz != 1) shape_list.push_back(shape.nz);
+    shape_list.push_back(shape.ny);
+    shape_list.push_back(shape.nx);
+    const Json line{{"median_ms", median}, {"runs", runs}, {"shape", shape_list}};
+    std::printf("%s\n", json_text(line).c_str());
   }
   return 0;
 }

@@ -1,8 +1,11 @@
 // adit: the real-time local planner of Jung et al., "Robust Collision-free Lightweight
 // Aerial Autonomy for Unknown Area Exploration". See README.md for the commands.
+#include <signal.h>
+
 #include <cstdio>
 #include <cstring>
 
+#include "platform/atomic_file.h"
 #include "tools/adit/commands.h"
 
 namespace {
@@ -22,7 +25,9 @@ void print_usage(std::FILE* out) {
       "  table        the paper's exploration table from fast-mode runs (seeds x worlds)\n"
       "  replay       end-points and mapping on a CARMEN laser log: adit replay LOG\n"
       "\n"
-      "adit <command> --help shows the options of a command.\n",
+      "adit <command> --help shows the options and exit codes of a command. Everywhere:\n"
+      "0 done, 2 bad options or input (one line on stderr naming the file, line or field);\n"
+      "1 a run that completed but failed its own check.\n",
       out);
 }
 
@@ -46,6 +51,11 @@ constexpr Command kCommands[] = {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A file-size limit (ulimit -f) makes a write fail with EFBIG, which every writer checks
+  // and reports, instead of killing adit half-way through a file.
+  signal(SIGXFSZ, SIG_IGN);
+  // Killed by a signal mid-write, no temporary of an output is left (atomic_file.h).
+  adit::remove_temporaries_on_signal();
   if (argc < 2) {
     print_usage(stderr);
     return 2;
