@@ -405,17 +405,23 @@ TEST(Explorer, WithAMapADeadEndLeadsToTheNearestFrontierThenHome) {
   EXPECT_NEAR(dec.path_m[0].x(), 1.0, 1e-9);
 }
 
-// Flies to the dead end at the bar's south end of a map with nothing unknown left: the
-// explorer then heads home along a map route.
-ExplorerDecision fly_to_home_route(Driver& d, const TMap& m) {
-  for (double x = 1.0; x <= 20.0; x += 0.2) map_step(d, m, {x, 0.0}, 0.0, EndpointStatus::kOk);
+// Flies the stem and down the bar to its south end, until the dead end there.
+ExplorerDecision fly_to_the_bars_end(Driver& d, const TMap& m, bool with_bounds) {
+  for (double x = 1.0; x <= 20.0; x += 0.2) map_step(d, m, {x, 0.0}, 0.0, EndpointStatus::kOk, with_bounds);
   ExplorerDecision dec;
   for (double y = 0.0; y >= -9.0 && !dec.dead_end; y -= 0.2) {
-    dec = map_step(d, m, {20.0, y}, -90.0 * kDeg, EndpointStatus::kOk);
+    dec = map_step(d, m, {20.0, y}, -90.0 * kDeg, EndpointStatus::kOk, with_bounds);
   }
   for (int steps = 0; !dec.dead_end && steps < 50; ++steps) {
-    dec = map_step(d, m, {20.0, -9.0}, -90.0 * kDeg, EndpointStatus::kNoCandidate);
+    dec = map_step(d, m, {20.0, -9.0}, -90.0 * kDeg, EndpointStatus::kNoCandidate, with_bounds);
   }
+  return dec;
+}
+
+// On a map with nothing unknown left, the dead end at the bar's south end sends the
+// explorer home along a map route.
+ExplorerDecision fly_to_home_route(Driver& d, const TMap& m) {
+  ExplorerDecision dec = fly_to_the_bars_end(d, m, false);
   if (!dec.dead_end || dec.mode != ExplorerMode::kHome) return dec;
   // Home along the trail until the next map search (every route_refresh_every steps)
   // gives the route.
@@ -487,14 +493,7 @@ TEST(Explorer, WithoutAMapExtentTheSearchCoversTheKnownMap) {
   c.frontier_max_cells = 1U << 16;  // 65536 cells of 0.2 m: the 21 m x 20 m known map fits
   Driver d = make_driver(c);
   ASSERT_TRUE(d.explorer.uses_frontier_search());
-  for (double x = 1.0; x <= 20.0; x += 0.2) map_step(d, m, {x, 0.0}, 0.0, EndpointStatus::kOk, true);
-  ExplorerDecision dec;
-  for (double y = 0.0; y >= -9.0 && !dec.dead_end; y -= 0.2) {
-    dec = map_step(d, m, {20.0, y}, -90.0 * kDeg, EndpointStatus::kOk, true);
-  }
-  for (int steps = 0; !dec.dead_end && steps < 50; ++steps) {
-    dec = map_step(d, m, {20.0, -9.0}, -90.0 * kDeg, EndpointStatus::kNoCandidate, true);
-  }
+  const ExplorerDecision dec = fly_to_the_bars_end(d, m, true);
   ASSERT_TRUE(dec.dead_end);
   ASSERT_EQ(dec.mode, ExplorerMode::kReturn);
   ASSERT_GE(dec.path_count, 2U);
