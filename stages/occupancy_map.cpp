@@ -384,6 +384,25 @@ bool OccupancyMap::cut(const Eigen::Vector3d& position_m, GridView<uint8_t> out,
   // The frame's first map cell (the origin is on a cell corner; +0.5 guards rounding).
   const int32_t cx0 = cell_x(frame.origin_m.x() + 0.5 * config_.resolution_m);
   const int32_t cy0 = cell_y(frame.origin_m.y() + 0.5 * config_.resolution_m);
+  // Neighbouring columns read the same block: it is looked up once per block change, not
+  // once per cell (the frame's 10^4 cells cost 10^4 hash probes otherwise).
+  int32_t cached_bx = 0;
+  int32_t cached_by = 0;
+  int32_t cached_block = -2;  // -2: none looked up yet; -1: no block there
+  const auto cell_logodds = [&](int32_t ix, int32_t iy) noexcept {
+    if (!in_range(ix) || !in_range(iy)) return std::numeric_limits<float>::quiet_NaN();
+    const int32_t bx = block_of(ix);
+    const int32_t by = block_of(iy);
+    if (cached_block == -2 || bx != cached_bx || by != cached_by) {
+      cached_bx = bx;
+      cached_by = by;
+      cached_block = find_block(bx, by);
+    }
+    if (cached_block < 0) return std::numeric_limits<float>::quiet_NaN();
+    const auto c = static_cast<std::size_t>(cached_block) * kCellsPerBlock +
+                   static_cast<std::size_t>(local_of(iy) * kBlockCells + local_of(ix));
+    return logodds_[c].load(std::memory_order_relaxed);
+  };
   for (int32_t j = 0; j < n_; ++j) {
     const auto jj = static_cast<std::size_t>(j);
     for (int32_t i = 0; i < n_; ++i) {
@@ -391,7 +410,7 @@ bool OccupancyMap::cut(const Eigen::Vector3d& position_m, GridView<uint8_t> out,
       int32_t best = -1;  // highest known value, -1 = all unknown
       for (int32_t iy = cy0 + footprint_lo_[jj]; iy <= cy0 + footprint_hi_[jj]; ++iy) {
         for (int32_t ix = cx0 + footprint_lo_[ii]; ix <= cx0 + footprint_hi_[ii]; ++ix) {
-          const uint8_t v = value(ix, iy);
+          const uint8_t v = value_of_logodds(cell_logodds(ix, iy));
           if (v != kMapUnknown) best = std::max(best, static_cast<int32_t>(v));
         }
       }
