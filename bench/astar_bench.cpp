@@ -18,12 +18,12 @@
 #include <cstdint>
 #include <vector>
 
-#include "bench/cube_frame.h"
 #include "memory/path.h"
 #include "memory/voxel_frame.h"
 #include "stages/astar.h"
 #include "stages/esdt.h"
 #include "stages/goal_projection.h"
+#include "tools/sim/frame_kinds.h"
 
 namespace {
 
@@ -31,7 +31,7 @@ constexpr double kSideM = 5.0;
 
 std::vector<uint8_t> astar_tunnel_frame(int n, bool pillar) {
   // Frame coordinates relative to the centre (the vehicle).
-  return adit::bench::cube_frame(n, kSideM, [pillar](double x, double y, double z) {
+  return adit::sim::cube_frame(n, kSideM, [pillar](double x, double y, double z) {
     const bool in_height = z > -1.0 && z < 1.0;
     const bool tunnel = y > -1.25 && y < 1.25;
     const bool branch = x > 0.25 && x < 2.75 && y >= 1.25;

@@ -13,7 +13,6 @@
 #include <string>
 #include <vector>
 
-#include "bench/cube_frame.h"
 #include "memory/grid.h"
 #include "runtime/esdt_chunks.h"
 #include "runtime/fork_join.h"
@@ -31,7 +30,7 @@ constexpr double kFrameSizeM = 5.0;
 // Rock everywhere else, so most voxels are occupied, as in the mine world's frames.
 // Voxel centres never fall on a wall at 0.1 m or 0.05 m, so this matches the script exactly.
 std::vector<uint8_t> tunnel_frame(int n) {
-  return adit::bench::cube_frame(n, kFrameSizeM, [](double x, double y, double z) {
+  return adit::sim::cube_frame(n, kFrameSizeM, [](double x, double y, double z) {
     const bool in_height = z > -0.8 && z < 1.2;
     const bool tunnel = y > -1.0 && y < 1.4;
     const bool branch = x > 0.4 && x < 2.4 && y > 0.2;

@@ -32,20 +32,7 @@ std::size_t voxels(int n) {
 // Voxel (ix, iy, iz) free when is_free(x, y, z) at its centre (metres from the cube's centre).
 template <class IsFree>
 std::vector<uint8_t> shape_frame(int n, IsFree is_free) {
-  const double res = kFrameKindSideM / n;
-  std::vector<uint8_t> occ(voxels(n));
-  std::size_t i = 0;
-  for (int iz = 0; iz < n; ++iz) {
-    for (int iy = 0; iy < n; ++iy) {
-      for (int ix = 0; ix < n; ++ix, ++i) {
-        const double x = (ix + 0.5) * res - kFrameKindSideM / 2;
-        const double y = (iy + 0.5) * res - kFrameKindSideM / 2;
-        const double z = (iz + 0.5) * res - kFrameKindSideM / 2;
-        occ[i] = is_free(x, y, z) ? 0 : 1;
-      }
-    }
-  }
-  return occ;
+  return cube_frame(n, kFrameKindSideM, is_free);
 }
 
 // The bench tunnel with its axis along a: 2 m high (b), 2.4 m wide (c), a branch to +c.

@@ -7,6 +7,7 @@
 // in memory/grid.h's layout (x fastest). Seeded: the same (kind, n, seed) gives the same
 // frame on every platform (SplitMix64, no standard-library distributions).
 // Thread-safety: pure functions. Used by adit_bench, the tests and `adit esdt --kind`.
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -33,6 +34,30 @@ enum class FrameKind : uint8_t {
 
 constexpr int kFrameKindCount = 15;
 constexpr double kFrameKindSideM = 5.0;
+
+// An n^3 occupancy frame (1 occupied, 0 free) of a `side_m` cube centred on the vehicle,
+// where voxel (ix, iy, iz) is free when is_free(x, y, z) holds at its centre (metres,
+// relative to the cube's centre). Layout of memory/grid_shape.h. The frame kinds are built
+// with it; benchmarks build frames of their own shapes with it.
+template <class IsFree>
+std::vector<uint8_t> cube_frame(int n, double side_m, IsFree is_free) {
+  const double res = side_m / n;
+  std::vector<uint8_t> occ(static_cast<std::size_t>(n) * static_cast<std::size_t>(n) *
+                           static_cast<std::size_t>(n));
+  std::size_t i = 0;
+  for (int iz = 0; iz < n; ++iz) {
+    for (int iy = 0; iy < n; ++iy) {
+      for (int ix = 0; ix < n; ++ix, ++i) {
+        const double x = (ix + 0.5) * res - side_m / 2;
+        const double y = (iy + 0.5) * res - side_m / 2;
+        const double z = (iz + 0.5) * res - side_m / 2;
+        occ[i] = is_free(x, y, z) ? 0 : 1;
+      }
+    }
+  }
+  return occ;
+}
+
 
 // Every kind, in the order above.
 const FrameKind* all_frame_kinds() noexcept;
