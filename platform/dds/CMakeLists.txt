@@ -3,12 +3,15 @@
 # transport choice, the telemetry publisher thread and the subscriber used by `adit monitor`.
 idlc_generate(TARGET adit_telemetry_types FILES adit_telemetry.idl
   WARNINGS no-implicit-extensibility)
+# The vehicle interface's ROS 2 / PX4 wire types (vehicle_msgs.idl).
+idlc_generate(TARGET adit_vehicle_types FILES vehicle_msgs.idl
+  WARNINGS no-implicit-extensibility)
 
 adit_library(platform_dds
   SOURCES transport.cpp topics.cpp window_stats.cpp sample_check.cpp
-          telemetry_publisher.cpp telemetry_subscriber.cpp
-  DEPS adit::memory adit::platform_rt CycloneDDS::ddsc
-  PRIVATE_DEPS adit_telemetry_types)
+          telemetry_publisher.cpp telemetry_subscriber.cpp vehicle_topics.cpp ros_names.cpp
+  DEPS adit::memory adit::platform_rt adit::platform_vehicle CycloneDDS::ddsc
+  PRIVATE_DEPS adit_telemetry_types adit_vehicle_types)
 # The generated header (adit_telemetry.h) is part of the public interface; the generated
 # .c is compiled once, into this library (the idlc target is INTERFACE with sources).
 target_include_directories(adit_platform_dds PUBLIC ${CMAKE_CURRENT_BINARY_DIR})

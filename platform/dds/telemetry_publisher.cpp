@@ -60,16 +60,16 @@ Expected<std::unique_ptr<TelemetryPublisher>> TelemetryPublisher::create(
   bool all_shm = true;
   for (int i = 0; i < kTopicCount; ++i) {
     const auto topic_id = static_cast<Topic>(i);
-    const dds_entity_t topic = create_topic(pp, topic_id);
+    const dds_entity_t topic = create_topic(pp, topic_id, config.ros_namespace);
     if (topic < 0) {
-      return make_error(std::string("DDS topic ") + topic_spec(topic_id).name +
+      return make_error("DDS topic " + topic_name(topic_id, config.ros_namespace) +
                         ": dds_create_topic failed: " + dds_strretcode(topic));
     }
     dds_qos_t* qos = create_topic_qos(topic_id);
     const dds_entity_t w = dds_create_writer(pp, topic, qos, nullptr);
     dds_delete_qos(qos);
     if (w < 0) {
-      return make_error(std::string("DDS topic ") + topic_spec(topic_id).name +
+      return make_error("DDS topic " + topic_name(topic_id, config.ros_namespace) +
                         ": dds_create_writer failed: " + dds_strretcode(w));
     }
     *writers[i] = w;

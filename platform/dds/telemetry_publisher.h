@@ -15,6 +15,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "memory/expected.h"
@@ -31,6 +32,7 @@ namespace adit::dds {
 
 struct TelemetryConfig {
   DomainConfig domain{};           // domain id (-1: ROS_DOMAIN_ID), SHM mode, logging
+  std::string ros_namespace;       // topics under rt/NS/adit/... (normalised, ros_names.h); "": root
   float period_ms = 100.0f;        // the pipeline's period, copied into DeadlineStats_
   float deadline_ms = 0.0f;        // release-to-plan deadline; 0: period_ms (own counting)
   uint32_t sink_queue_capacity = 4096;  // on_event()/on_plan() hand-over queues, events

@@ -7,7 +7,7 @@
 namespace adit::dds {
 
 Expected<std::unique_ptr<TelemetrySubscriber>> TelemetrySubscriber::create(
-    const DomainConfig& config) {
+    const DomainConfig& config, const std::string& ros_namespace) {
   Expected<DdsParticipant> participant = DdsParticipant::open(config);
   if (!participant) return participant.error();
   std::unique_ptr<TelemetrySubscriber> s(new TelemetrySubscriber(std::move(participant.value())));
@@ -19,24 +19,24 @@ Expected<std::unique_ptr<TelemetrySubscriber>> TelemetrySubscriber::create(
   bool all_shm = true;
   for (int i = 0; i < kTopicCount; ++i) {
     const auto topic_id = static_cast<Topic>(i);
-    const char* name = topic_spec(topic_id).name;
-    const dds_entity_t topic = create_topic(pp, topic_id);
+    const std::string name = topic_name(topic_id, ros_namespace);
+    const dds_entity_t topic = create_topic(pp, topic_id, ros_namespace);
     if (topic < 0) {
-      return make_error(std::string("DDS topic ") + name + ": dds_create_topic failed: " +
+      return make_error("DDS topic " + name + ": dds_create_topic failed: " +
                         dds_strretcode(topic));
     }
     dds_qos_t* qos = create_topic_qos(topic_id);
     const dds_entity_t r = dds_create_reader(pp, topic, qos, nullptr);
     dds_delete_qos(qos);
     if (r < 0) {
-      return make_error(std::string("DDS topic ") + name + ": dds_create_reader failed: " +
+      return make_error("DDS topic " + name + ": dds_create_reader failed: " +
                         dds_strretcode(r));
     }
     s->readers_[i] = r;
     all_shm = all_shm && dds_is_shared_memory_available(r);
     const dds_entity_t cond = dds_create_readcondition(r, DDS_ANY_STATE);
     if (cond < 0 || dds_waitset_attach(s->waitset_, cond, r) != DDS_RETCODE_OK) {
-      return make_error(std::string("DDS topic ") + name + ": cannot attach a read condition");
+      return make_error("DDS topic " + name + ": cannot attach a read condition");
     }
   }
   s->shm_ = all_shm;

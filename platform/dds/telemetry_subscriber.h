@@ -6,6 +6,7 @@
 // Thread-safety: one thread.
 #include <cstdint>
 #include <memory>
+#include <string>
 
 #include "memory/expected.h"
 #include "platform/dds/topics.h"
@@ -31,7 +32,9 @@ struct SubscriberCounts {
 
 class TelemetrySubscriber {
  public:
-  static Expected<std::unique_ptr<TelemetrySubscriber>> create(const DomainConfig& config);
+  // ros_namespace: the planner's (adit run --namespace), normalised; "" for the root.
+  static Expected<std::unique_ptr<TelemetrySubscriber>> create(const DomainConfig& config,
+                                                               const std::string& ros_namespace = "");
   ~TelemetrySubscriber();
   TelemetrySubscriber(const TelemetrySubscriber&) = delete;
   TelemetrySubscriber& operator=(const TelemetrySubscriber&) = delete;

@@ -1,12 +1,14 @@
 #include "platform/dds/topics.h"
 
+#include "platform/dds/ros_names.h"
+
 namespace adit::dds {
 namespace {
 const TopicSpec kSpecs[kTopicCount] = {
-    {"rt/adit/deadline_stats", &adit_msg_dds__DeadlineStats__desc, true, 8},
-    {"rt/adit/deadline_miss", &adit_msg_dds__DeadlineMiss__desc, true, 64},
-    {"rt/adit/plan", &adit_msg_dds__Plan__desc, false, 1},
-    {"rt/adit/stage_stats", &adit_msg_dds__StageStats__desc, true, 8},
+    {"adit/deadline_stats", &adit_msg_dds__DeadlineStats__desc, true, 8},
+    {"adit/deadline_miss", &adit_msg_dds__DeadlineMiss__desc, true, 64},
+    {"adit/plan", &adit_msg_dds__Plan__desc, false, 1},
+    {"adit/stage_stats", &adit_msg_dds__StageStats__desc, true, 8},
 };
 }  // namespace
 
@@ -27,9 +29,10 @@ dds_qos_t* create_topic_qos(Topic topic) {
   return q;
 }
 
-dds_entity_t create_topic(dds_entity_t participant, Topic topic) {
-  const TopicSpec& spec = topic_spec(topic);
-  return dds_create_topic(participant, spec.type, spec.name, nullptr, nullptr);
+std::string topic_name(Topic topic, const std::string& ns) { return namespaced_topic(ns, topic_spec(topic).leaf); }
+
+dds_entity_t create_topic(dds_entity_t participant, Topic topic, const std::string& ns) {
+  return dds_create_topic(participant, topic_spec(topic).type, topic_name(topic, ns).c_str(), nullptr, nullptr);
 }
 
 }  // namespace adit::dds
