@@ -51,6 +51,23 @@ class SpscQueue {
     return true;
   }
 
+  // Consumer: the oldest element, left in the queue (nullptr when empty); valid until the
+  // consumer's next pop()/try_pop(). For a consumer that takes only what it can use now.
+  const T* front() noexcept {
+    const std::size_t tail = tail_.load(std::memory_order_relaxed);
+    if (tail == head_cached_) {
+      head_cached_ = head_.load(std::memory_order_acquire);
+      if (tail == head_cached_) return nullptr;
+    }
+    return &buffer_[tail];
+  }
+  // Consumer: drops the oldest element (after front() returned it).
+  void pop() noexcept {
+    const std::size_t tail = tail_.load(std::memory_order_relaxed);
+    if (front() == nullptr) return;
+    tail_.store(tail + 1 == slots_ ? 0 : tail + 1, std::memory_order_release);
+  }
+
   // Consumer (or a monitor): elements queued, exact only when the producer is idle.
   std::size_t size_approx() const noexcept {
     const std::size_t head = head_.load(std::memory_order_acquire);

@@ -93,6 +93,7 @@ struct Executor::Impl {
   EsdtChunks esdt_chunks;  // refers to stages.esdt (a member above: same lifetime)
   ForkJoin esdt_split;     // the ESDT helper thread, when threads.esdt_helper_enabled
   FrameStepState step_state;  // each field used by its own stage's thread
+  MapSample map_sample{};     // the map thread's copy of a backlog scan (FrameSource::take_unmapped)
   FrameRing<FrameSlot> ring;
   std::array<std::unique_ptr<SpscQueue<TelemetryEvent>>, kQueues> events;
   SpscQueue<PlanEvent> plans;
@@ -397,6 +398,8 @@ Expected<std::unique_ptr<Executor>> Executor::create(const PipelineConfig& confi
     impl->step_state.esdt_split = &impl->esdt_split;
     impl->step_state.esdt_chunks = &impl->esdt_chunks;
   }
+  impl->step_state.map_backlog = &impl->source;
+  impl->step_state.map_sample = &impl->map_sample;
   return std::unique_ptr<Executor>(new Executor(std::move(impl)));
 }
 
@@ -502,6 +505,7 @@ RunSummary Executor::summary() const {
   s.map_blocks_capacity = map.config().pool_blocks;
   s.map_cells_dropped = m.joined ? m.stages.map.cells_dropped() : 0;
   s.map_full_frames = m.map_full_frames.get();
+  s.map_backlog_scans = m.step_state.backlog_scans_mapped;
   s.events_lost = PipelineCounters::get(m.counters.events_lost);
   for (std::size_t i = 0; i < s.plan_status.size(); ++i) s.plan_status[i] = m.plan_status[i].get();
   for (std::size_t i = 0; i < s.endpoint_status.size(); ++i) {

@@ -10,6 +10,13 @@
 
 namespace adit {
 
+// A scan and the pose it was taken at, for the map alone (MapBacklog).
+struct MapSample {
+  int64_t stamp_ns = 0;
+  Pose pose{};
+  LaserScan scan{};
+};
+
 class FrameSource {
  public:
   virtual ~FrameSource() = default;
@@ -23,6 +30,14 @@ class FrameSource {
   // highest-priority thread.
   virtual bool take_latest(int64_t release_ns, int64_t& stamp_ns, Pose& pose,
                            LaserScan& scan) noexcept = 0;
+
+  // Every scan goes into the map, not only the newest: a scanner faster than the frame rate
+  // (40 Hz against 10 Hz) gives scans that no frame takes. Called on the map stage's thread
+  // before it integrates its frame's own scan (stamp frame_stamp_ns): copies into `out` the
+  // oldest queued scan stamped before frame_stamp_ns and returns true, or returns false when
+  // there is none (the frame's own scan is dropped from the queue then, and later ones
+  // stay for the next frame). Same rules as take_latest(). The default has no backlog.
+  virtual bool take_unmapped(int64_t /*frame_stamp_ns*/, MapSample& /*out*/) noexcept { return false; }
 };
 
 }  // namespace adit

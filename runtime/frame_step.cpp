@@ -1,17 +1,27 @@
 #include "runtime/frame_step.h"
 
 #include "runtime/esdt_chunks.h"
+#include "runtime/frame_source.h"
 #include "runtime/fork_join.h"
 #include "runtime/plan_frame.h"
 
 namespace adit {
 namespace {
 
-void map_step(PipelineStages& stages, FrameSlot& slot) noexcept {
+void map_step(PipelineStages& stages, FrameSlot& slot, FrameStepState& state) noexcept {
+  if (state.map_backlog != nullptr && state.map_sample != nullptr) {
+    while (state.map_backlog->take_unmapped(slot.sample_stamp_ns, *state.map_sample)) {
+      if (stages.map.integrate(state.map_sample->scan, state.map_sample->pose)) ++state.backlog_scans_mapped;
+    }
+  }
   if (!slot.set_shape(stages.map.frame_shape())) {
     slot.mapping.status = MappingStatus::kShapeMismatch;
   } else {
-    slot.mapping = stages.map.step(slot.scan, slot.pose, slot.occupancy.view(), slot.frame);
+    const bool repeated = state.map_has_previous && slot.sample_stamp_ns == state.map_previous_stamp_ns;
+    if (repeated) ++state.repeated_scans;
+    slot.mapping = stages.map.step(slot.scan, slot.pose, slot.occupancy.view(), slot.frame, !repeated);
+    state.map_has_previous = true;
+    state.map_previous_stamp_ns = slot.sample_stamp_ns;
   }
   slot.stage_status[stage_position(StageId::kMap)] = static_cast<uint8_t>(slot.mapping.status);
   if (slot.mapping.status != MappingStatus::kOk) slot.mark_bad(BadReason::kMap);
@@ -71,7 +81,7 @@ void run_frame_stage(std::size_t position, PipelineStages& stages, FrameSlot& sl
                      FrameStepState& state) noexcept {
   if (slot.bad() || position >= kFrameStageCount) return;
   switch (kFrameStages[position].id) {
-    case StageId::kMap: map_step(stages, slot); break;
+    case StageId::kMap: map_step(stages, slot, state); break;
     case StageId::kThreshold: threshold_step(stages, slot); break;
     case StageId::kEsdt: esdt_step(stages, slot, state); break;
     case StageId::kEndpoint: endpoint_step(stages, slot, state); break;

@@ -17,10 +17,22 @@ namespace adit {
 
 class ForkJoin;
 class EsdtChunks;
+class FrameSource;
+struct MapSample;
 
 // What the frame step keeps between frames, per pipeline. Each field belongs to the
 // thread of the stage that uses it.
 struct FrameStepState {
+  // Map: when both are set, the scans the source queued for the map alone
+  // (FrameSource::take_unmapped) are integrated before the frame's own, through `map_sample`.
+  FrameSource* map_backlog = nullptr;
+  MapSample* map_sample = nullptr;
+  uint64_t backlog_scans_mapped = 0;  // statistic (the map thread's)
+  // A frame whose sample is the previous frame's (a source with no newer scan yet) cuts
+  // its frame without integrating the scan a second time (log-odds would count it twice).
+  bool map_has_previous = false;
+  int64_t map_previous_stamp_ns = 0;
+  uint64_t repeated_scans = 0;  // statistic: frames that reused the previous frame's scan
   // ESDT: when both are set, the EDT is shared with the helper thread (runtime/fork_join.h);
   // else the ESDT stage runs it alone.
   ForkJoin* esdt_split = nullptr;

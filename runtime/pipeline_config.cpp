@@ -41,6 +41,7 @@ uint32_t PipelineConfig::path_capacity() const noexcept {
 }
 
 Status PipelineConfig::validate() const {
+  if (Status v = vehicle.validate(); !v) return v;
   if (Status s = positive("period_ms", period_ms); !s) return s;
   if (Status s = positive("deadline_ms", deadline_ms); !s) return s;
   if (slots < 1 || slots > 64) {

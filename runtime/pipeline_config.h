@@ -12,6 +12,7 @@
 #include "memory/grid_shape.h"
 #include "memory/stage_table.h"
 #include "platform/rt/rt_thread.h"
+#include "platform/vehicle/vehicle_interface_config.h"
 #include "runtime/fault_injection.h"
 #include "stages/astar.h"
 #include "stages/endpoint.h"
@@ -116,6 +117,8 @@ struct PipelineConfig {
   // from `endpoint`; its frontier search reads the mapping stage's map.
   bool explore_enabled = true;
   ExplorerConfig explorer{};
+  // A real vehicle's inputs and setpoints (adit run --source dds; [vehicle], [setpoint]).
+  vehicle::VehicleInterfaceConfig vehicle{};
 
   // Voxels per edge: round(local_map_size_m / resolution_m).
   int32_t voxels_per_edge() const noexcept;

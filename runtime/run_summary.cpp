@@ -59,7 +59,8 @@ std::string to_json(const RunSummary& s) {
   j["explore_steps"] = s.explore_steps;
   j["explore_overruns"] = s.explore_overruns;
   j["map"] = Json{{"blocks_used", s.map_blocks_used}, {"blocks_capacity", s.map_blocks_capacity},
-                  {"cells_dropped", s.map_cells_dropped}, {"full_frames", s.map_full_frames}};
+                  {"cells_dropped", s.map_cells_dropped}, {"full_frames", s.map_full_frames},
+                  {"backlog_scans", s.map_backlog_scans}};
   j["events_lost"] = s.events_lost;
   j["heap_allocs_after_start"] = s.heap_allocs_after_start;
   j["alloc_counting"] = s.alloc_counting;

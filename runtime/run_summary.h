@@ -53,6 +53,7 @@ struct RunSummary {
   uint32_t map_blocks_capacity = 0;  // map.pool_blocks
   uint64_t map_cells_dropped = 0;    // updates lost to an exhausted pool
   uint64_t map_full_frames = 0;      // frames marked bad for a lost update near the vehicle
+  uint64_t map_backlog_scans = 0;    // scans no frame took, integrated into the map alone
   Percentiles frame_latency_ms{};  // scheduled release to end of A*
   Percentiles jitter_us{};         // actual minus scheduled wake-up of the release thread
 };

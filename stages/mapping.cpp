@@ -22,13 +22,18 @@ Expected<MappingStage> MappingStage::create(const OccupancyMapConfig& config) {
 }
 
 MappingResult MappingStage::step(const LaserScan& scan, const Pose& pose,
-                                 GridView<uint8_t> occupancy, VoxelFrame& frame) noexcept {
+                                 GridView<uint8_t> occupancy, VoxelFrame& frame,
+                                 bool integrate_scan) noexcept {
   MappingResult r;
   if (occupancy.shape != map_.frame_shape() || occupancy.data == nullptr) {
     r.status = MappingStatus::kShapeMismatch;
     return r;
   }
-  r.integrated = map_.integrate(scan, pose);
+  if (integrate_scan) {
+    r.integrated = map_.integrate(scan, pose);
+  } else {
+    r.integrated.bad_pose = !pose.position_m.allFinite() || !std::isfinite(pose.yaw_rad);
+  }
   if (r.integrated.bad_pose || !map_.cut(pose.position_m, occupancy, frame)) {
     r.status = MappingStatus::kBadInput;
     return r;
@@ -41,6 +46,12 @@ MappingResult MappingStage::step(const LaserScan& scan, const Pose& pose,
     r.status = MappingStatus::kMapFull;
   }
   return r;
+}
+
+bool MappingStage::integrate(const LaserScan& scan, const Pose& pose) noexcept {
+  const IntegrateResult r = map_.integrate(scan, pose);
+  cells_dropped_ += r.cells_dropped;
+  return !r.bad_pose;
 }
 
 uint8_t occupancy_map_value(const void* map, double x_m, double y_m) noexcept {

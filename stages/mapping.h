@@ -33,10 +33,15 @@ class MappingStage {
   // Errors: the map's (naming the field and value).
   static Expected<MappingStage> create(const OccupancyMapConfig& config);
 
-  // Integrates `scan` at `pose`, then cuts the frame around pose.position_m into
-  // `occupancy` (0-100, 255 unknown; outside the height band 100) and sets `frame`.
+  // Integrates `scan` at `pose` (unless integrate_scan is false: a scan already in the
+  // map), then cuts the frame around pose.position_m into `occupancy` (0-100, 255 unknown;
+  // outside the height band 100) and sets `frame`.
   MappingResult step(const LaserScan& scan, const Pose& pose, GridView<uint8_t> occupancy,
-                     VoxelFrame& frame) noexcept;
+                     VoxelFrame& frame, bool integrate_scan = true) noexcept;
+
+  // Integrates a scan into the map without cutting a frame (a scan no frame takes: see
+  // FrameSource::take_unmapped). False when the pose or scan is not usable.
+  bool integrate(const LaserScan& scan, const Pose& pose) noexcept;
 
   const OccupancyMap& map() const noexcept { return map_; }
   GridShape frame_shape() const noexcept { return map_.frame_shape(); }

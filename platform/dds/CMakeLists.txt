@@ -9,7 +9,7 @@ idlc_generate(TARGET adit_vehicle_types FILES vehicle_msgs.idl
 
 adit_library(platform_dds
   SOURCES transport.cpp topics.cpp window_stats.cpp sample_check.cpp
-          telemetry_publisher.cpp telemetry_subscriber.cpp vehicle_topics.cpp ros_names.cpp
+          telemetry_publisher.cpp telemetry_subscriber.cpp vehicle_topics.cpp ros_names.cpp vehicle_link.cpp
   DEPS adit::memory adit::platform_rt adit::platform_vehicle CycloneDDS::ddsc
   PRIVATE_DEPS adit_telemetry_types adit_vehicle_types)
 # The generated header (adit_telemetry.h) is part of the public interface; the generated

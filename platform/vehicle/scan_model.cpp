@@ -1,5 +1,6 @@
 #include "platform/vehicle/scan_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -35,14 +36,14 @@ void resample_to_model(const ScanGeometry& g, const float* ranges, double laser_
   out.angle_increment_rad = kModelIncrementRad;
   out.count = kModelBeams;
   const double span = g.angle_increment_rad * static_cast<double>(g.count - 1);
-  const double half = 0.5 * g.angle_increment_rad;
+  const double half = 0.5 * g.angle_increment_rad + 1e-9;  // a boundary beam counts as covered
   for (uint32_t j = 0; j < kModelBeams; ++j) {
     // The model beam's angle in the laser's frame, measured from angle_min, in [0, 2 pi).
     const double model = kModelAngleMinRad + static_cast<double>(j) * kModelIncrementRad;
     const double from_min = wrap_positive(model - laser_yaw_rad - g.angle_min_rad);
     double index = -1.0;
     if (from_min <= span + half) {
-      index = std::floor(from_min / g.angle_increment_rad + 0.5);
+      index = std::min(std::floor(from_min / g.angle_increment_rad + 0.5), static_cast<double>(g.count - 1));
     } else if (kTwoPi - from_min <= half) {
       index = 0.0;  // just before angle_min, within half an increment
     }

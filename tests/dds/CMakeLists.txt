@@ -12,3 +12,7 @@ adit_test(dds_telemetry_test SOURCES dds_telemetry_test.cpp
 target_compile_definitions(dds_telemetry_test PRIVATE
   ADIT_DDS_TEST_PEER="$<TARGET_FILE:adit_dds_test_peer>")
 add_dependencies(dds_telemetry_test adit adit_dds_test_peer)
+
+# The vehicle interface's planner side against a test publisher (domains 140..149).
+adit_test(vehicle_link_test SOURCES vehicle_link_test.cpp
+  DEPS adit::platform_dds adit::platform_rt LABELS dds)

@@ -9,6 +9,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -27,6 +28,7 @@
 #include "platform/json_io.h"
 #include "platform/proc_stats.h"
 #include "platform/rt/alloc_counter.h"
+#include "platform/rt/core_claim.h"
 #include "runtime/executor.h"
 #include "runtime/fault_injection.h"
 #include "tools/adit/cli_args.h"
@@ -42,7 +44,10 @@
 
 #ifdef ADIT_WITH_DDS
 #include "platform/dds/dds_telemetry_sink.h"
+#include "platform/dds/ros_names.h"
 #include "platform/dds/telemetry_publisher.h"
+#include "platform/dds/vehicle_link.h"
+#include "tools/adit/dds_vehicle_source.h"
 #endif
 
 namespace adit::cli {
@@ -53,8 +58,14 @@ constexpr const char* kUsage =
     "  A simulated drone explores an unknown world with the real-time planner in the loop.\n"
     "  --world small|subt|office|forest|FILE   the world (default small; FILE: map_server\n"
     "                           .yaml or Moving AI .map)\n"
-    "  --source sim             poses and scans from the built-in simulator's vehicle, which\n"
-    "                           flies the plans on its own thread (default; the only source)\n"
+    "  --source sim|dds         sim (default): poses and scans from the built-in simulator's\n"
+    "                           vehicle, which flies the plans on its own thread; dds: a real\n"
+    "                           vehicle (or `adit vehicle`) on DDS: scans from rt/NS/scan,\n"
+    "                           odometry from rt/NS/odom; path, setpoint, status and map out\n"
+    "                           (README \"Fly it on a vehicle\"). Exits 2 s after DONE\n"
+    "  --namespace NS           --source dds: every topic under rt/NS/ (telemetry too)\n"
+    "  --px4                    --source dds: odometry from PX4 (rt/NS/fmu/out/vehicle_odometry)\n"
+    "                           and offboard_control_mode + trajectory_setpoint to PX4\n"
     "  --fast                   simulated time as fast as the CPU goes (serial stages)\n"
     "  --scripted               fly the tunnel centreline instead of the plans (small|subt)\n"
     "  --picture PATH.png       draw the map, trajectory, end-points and dead ends\n"
@@ -90,6 +101,9 @@ struct RunOptions {
   uint64_t seed = 1;
   std::string world = "small";
   std::string source = "sim";  // where poses and scans come from (runtime/frame_source.h)
+  std::string ros_namespace;   // --source dds (normalised)
+  bool px4 = false;
+  bool world_given = false;
   bool fast = false;
   bool scripted = false;
   std::string picture_path;
@@ -188,13 +202,32 @@ Expected<RunOptions> parse_options(int argc, char** argv) {
       auto v = args.string_value();
       if (!v) return v.error();
       o.world = *v;
+      o.world_given = true;
     } else if (args.is("--source")) {
       auto v = args.string_value();
       if (!v) return v.error();
-      if (*v != "sim") {
-        return make_error("adit run: --source '" + *v + "': not a source of this build (sources: sim)");
+#ifdef ADIT_WITH_DDS
+      if (*v != "sim" && *v != "dds") {
+        return make_error("adit run: --source '" + *v + "': expected sim or dds");
       }
+#else
+      if (*v != "sim") {
+        return make_error("adit run: --source '" + *v + "': not a source of this build (built without DDS; sources: sim)");
+      }
+#endif
       o.source = *v;
+    } else if (args.is("--namespace")) {
+      auto v = args.string_value();
+      if (!v) return v.error();
+#ifdef ADIT_WITH_DDS
+      auto ns = dds::normalize_namespace(*v);
+      if (!ns) return make_error("adit run: --namespace: " + ns.error().message);
+      o.ros_namespace = *ns;
+#else
+      return make_error("adit run: --namespace needs DDS (this build has none)");
+#endif
+    } else if (args.is("--px4")) {
+      o.px4 = true;
     } else if (args.is("--fast")) {
       o.fast = true;
     } else if (args.is("--scripted")) {
@@ -236,6 +269,15 @@ Expected<RunOptions> parse_options(int argc, char** argv) {
   }
   if (Status world = check_world(o.world); !world) return make_error("adit run: " + world.error().message);
   if (o.fast && o.scripted) return make_error("adit run: --fast and --scripted exclude each other");
+  if (o.source == "dds") {
+    if (o.fast || o.scripted || o.world_given || !o.picture_path.empty() || o.corruption.any()) {
+      return make_error("adit run: --source dds flies the vehicle on DDS: --fast, --scripted, --world, "
+                        "--picture and --inject-bad-* need the simulator (adit vehicle has --world and --picture)");
+    }
+    if (o.no_dds) return make_error("adit run: --source dds and --no-dds exclude each other");
+  } else if (o.px4 || !o.ros_namespace.empty()) {
+    return make_error("adit run: --px4 and --namespace need --source dds");
+  }
   if (o.scripted && o.world != "small" && o.world != "subt") {
     return make_error("adit run: --scripted flies a mine centreline: --world must be small or subt, not '" +
                       o.world + "'");
@@ -319,6 +361,83 @@ void print_closed_loop(const ClosedLoopResult& r) {
               static_cast<unsigned long long>(r.collisions), r.min_clearance_m, r.dead_ends,
               r.returned_home ? "yes" : "no");
 }
+
+// The CPUs the real-time (SCHED_FIFO) threads of this config are pinned to.
+std::vector<int> realtime_cpus(const PipelineConfig& c) {
+  std::vector<int> cpus;
+  auto add = [&](const rt::ThreadConfig& t) {
+    if (t.policy == rt::SchedPolicy::kFifo && t.cpu >= 0 &&
+        std::find(cpus.begin(), cpus.end(), t.cpu) == cpus.end()) {
+      cpus.push_back(t.cpu);
+    }
+  };
+  add(c.threads.release);
+  for (const rt::ThreadConfig& t : c.threads.stages) add(t);
+  return cpus;
+}
+
+#ifdef ADIT_WITH_DDS
+Json percentiles_json(const dds::LinkPercentiles& p) {
+  auto r = [](double v) { return std::round(v * 1000.0) / 1000.0; };
+  return Json{{"count", p.count}, {"p50", r(p.p50)}, {"p99", r(p.p99)}, {"p999", r(p.p999)}, {"max", r(p.max)}};
+}
+
+// The vehicle interface's part of the summary: what came in, what was refused and why,
+// what went out, and the latency from a release to the setpoint that answers it.
+Json vehicle_link_json(const dds::VehicleLink& link, const RunOptions& o) {
+  const dds::VehicleLinkCounters& c = link.counters();
+  auto get = [](const std::atomic<uint64_t>& a) { return a.load(std::memory_order_relaxed); };
+  Json rejected = Json::object();
+  for (std::size_t i = 0; i < vehicle::kRejectReasonCount; ++i) {
+    const auto reason = static_cast<vehicle::RejectReason>(i);
+    rejected[vehicle::reject_reason_name(reason)] = link.rejects().get(reason);
+  }
+  return Json{{"namespace", o.ros_namespace},
+              {"px4", o.px4},
+              {"transport", dds::transport_name(link.shm())},
+              {"odometry_accepted", get(c.odometry_accepted)},
+              {"scans_accepted", get(c.scans_accepted)},
+              {"scans_backlog_lost", get(c.scans_backlog_lost)},
+              {"rejected_total", link.rejects().total()},
+              {"rejected", rejected},
+              {"stale_frames", get(c.stale_frames)},
+              {"hold_setpoints", get(c.hold_setpoints)},
+              {"setpoints_written", get(c.setpoints_written)},
+              {"paths_written", get(c.paths_written)},
+              {"statuses_written", get(c.statuses_written)},
+              {"maps_written", get(c.maps_written)},
+              {"px4_offboard_written", get(c.px4_offboard_written)},
+              {"px4_setpoints_written", get(c.px4_setpoints_written)},
+              {"write_failures", get(c.write_failures)},
+              {"last_state", dds::planner_state_name(link.published_state())},
+              {"setpoint_latency_ms", percentiles_json(link.setpoint_latency_ms())},
+              {"scan_age_at_release_ms", percentiles_json(link.scan_age_ms())}};
+}
+
+void print_vehicle_link(const dds::VehicleLink& link) {
+  const dds::VehicleLinkCounters& c = link.counters();
+  const dds::LinkPercentiles l = link.setpoint_latency_ms();
+  const dds::LinkPercentiles a = link.scan_age_ms();
+  std::printf("\nvehicle: %llu odometry and %llu scans accepted, %llu samples rejected, %llu stale frames, "
+              "%llu setpoints (%llu hold)\n",
+              static_cast<unsigned long long>(c.odometry_accepted.load()),
+              static_cast<unsigned long long>(c.scans_accepted.load()),
+              static_cast<unsigned long long>(link.rejects().total()),
+              static_cast<unsigned long long>(c.stale_frames.load()),
+              static_cast<unsigned long long>(c.setpoints_written.load()),
+              static_cast<unsigned long long>(c.hold_setpoints.load()));
+  std::printf("release to setpoint: p50 %.2f  p99 %.2f  p99.9 %.2f  max %.2f ms (%llu plans); "
+              "scan age at release p50 %.1f  p99 %.1f  max %.1f ms\n",
+              l.p50, l.p99, l.p999, l.max, static_cast<unsigned long long>(l.count), a.p50, a.p99, a.max);
+  for (std::size_t i = 0; i < vehicle::kRejectReasonCount; ++i) {
+    const auto reason = static_cast<vehicle::RejectReason>(i);
+    if (link.rejects().get(reason) > 0) {
+      std::printf("  rejected %-22s %llu\n", vehicle::reject_reason_name(reason),
+                  static_cast<unsigned long long>(link.rejects().get(reason)));
+    }
+  }
+}
+#endif
 
 int write_summary(const std::string& path, const Json& summary) {
   if (path.empty()) return 0;
@@ -408,6 +527,53 @@ int run_main(int argc, char** argv) {
   std::unique_ptr<ScriptedVehicle> scripted_vehicle;
   std::unique_ptr<ClosedLoopDriver> driver;
   SimVehicle* vehicle = nullptr;
+#ifdef ADIT_WITH_DDS
+  // --source dds: the vehicle's samples and setpoints on DDS (platform/dds/vehicle_link.h).
+  std::unique_ptr<dds::VehicleLink> link;
+  std::unique_ptr<DdsVehicleSource> dds_source;
+  MapGridFiller map_grid;  // rt/NS/adit/map from the executor's map, once it exists
+  if (o.source == "dds") {
+    dds::VehicleLinkConfig lc;
+    lc.ros_namespace = o.ros_namespace;
+    lc.px4 = o.px4;
+    lc.vehicle = config.vehicle;
+    lc.max_path_points = std::max<uint32_t>(config.path_capacity(), config.explorer.max_path_points);
+    lc.cpu_core = config.threads.telemetry.cpu;  // the non-real-time core
+    auto created = dds::VehicleLink::create(lc, &map_grid);
+    if (!created) {
+      std::fprintf(stderr, "adit run: vehicle: %s\n", created.error().message.c_str());
+      return 2;
+    }
+    link = std::move(*created);
+    dds_source = std::make_unique<DdsVehicleSource>(*link, lc.max_path_points);
+    if (Status started = link->start(); !started) {
+      std::fprintf(stderr, "adit run: vehicle: %s\n", started.error().message.c_str());
+      return 2;
+    }
+    // The map's height band is set around the vehicle's height at its first odometry.
+    install_signal_handlers();
+    const char* odom_topic = o.px4 ? "fmu/out/vehicle_odometry" : "odom";
+    Pose first;
+    for (int waited = 0; !link->wait_for_odometry(1.0, first); ++waited) {
+      if (g_stop_signal.load() != 0) {
+        std::fprintf(stderr, "adit run: stopped while waiting for odometry\n");
+        return 0;
+      }
+      if (!o.quiet && waited % 5 == 0) {
+        std::fprintf(stderr, "adit run: waiting for odometry on %s (frame '%s', child '%s'); rejected %llu samples so far\n",
+                     dds::namespaced_topic(o.ros_namespace, odom_topic).c_str(), config.vehicle.odom_frame.c_str(),
+                     config.vehicle.base_frame.c_str(), static_cast<unsigned long long>(link->rejects().total()));
+      }
+    }
+    config.map.band_floor_m = first.position_m.z() - config.vehicle.band_half_height_m;
+    config.map.band_ceiling_m = first.position_m.z() + config.vehicle.band_half_height_m;
+    if (!o.quiet) {
+      std::fprintf(stderr, "adit run: first odometry at (%.2f, %.2f, %.2f) m; map band [%.2f, %.2f] m\n",
+                   first.position_m.x(), first.position_m.y(), first.position_m.z(), config.map.band_floor_m,
+                   config.map.band_ceiling_m);
+    }
+  } else
+#endif
   if (o.scripted) {
     sim::ScriptedSourceConfig world_config;
     world_config.resolution_m = config.resolution_m;
@@ -439,10 +605,28 @@ int run_main(int argc, char** argv) {
     driver->configure_pipeline(config);
     vehicle = driver.get();
   }
-  SimThreadSource sim_source(*vehicle, SimThreadConfig{});
-  FrameSource* source = &sim_source;
+  std::unique_ptr<SimThreadSource> sim_source;
+  FrameSource* source = nullptr;
+  PlanSink* plan_sink = driver.get();
+  if (vehicle != nullptr) {
+    sim_source = std::make_unique<SimThreadSource>(*vehicle, SimThreadConfig{});
+    source = sim_source.get();
+  }
+#ifdef ADIT_WITH_DDS
+  if (dds_source) {
+    source = dds_source.get();
+    plan_sink = dds_source.get();
+  }
+#endif
   CorruptingSource corrupting(*source, o.corruption);
   if (o.corruption.any()) source = &corrupting;
+  // A second planner on the same machine shares the real-time cores and their deadlines.
+  for (int cpu : rt::cores_claimed_by_others(realtime_cpus(config))) {
+    std::fprintf(stderr,
+                 "adit run: warning: another adit planner runs real-time threads on cpu %d: the two share "
+                 "its time and deadlines; give this one other [threads.*] cpu (README, \"Several vehicles\")\n",
+                 cpu);
+  }
 
   // Sinks on the executor's telemetry thread: the CSV trace and the DDS publisher.
   FanoutSink sinks;
@@ -465,6 +649,7 @@ int run_main(int argc, char** argv) {
     tc.period_ms = static_cast<float>(config.period_ms);
     tc.deadline_ms = static_cast<float>(config.deadline_ms);
     tc.cpu_core = config.threads.telemetry.cpu;
+    tc.ros_namespace = o.ros_namespace;
     tc.poll_ms = 10.0f;  // as the executor's telemetry thread: 100 wake-ups a second
     for (std::size_t i = 0; i < kFrameStageCount; ++i) {
       tc.stage_budget_ms[i] = static_cast<float>(config.budgets_ms.stage_ms[i]);
@@ -485,7 +670,7 @@ int run_main(int argc, char** argv) {
   if (!o.no_dds) std::fprintf(stderr, "adit run: built without DDS; running without telemetry\n");
 #endif
 
-  auto executor = Executor::create(config, *source, driver.get(), sinks.empty() ? nullptr : &sinks);
+  auto executor = Executor::create(config, *source, plan_sink, sinks.empty() ? nullptr : &sinks);
   if (!executor) {
     std::fprintf(stderr, "adit run: %s\n", executor.error().message.c_str());
     return 2;
@@ -500,7 +685,16 @@ int run_main(int argc, char** argv) {
     }
   }
 #endif
-  if (!o.quiet) {
+#ifdef ADIT_WITH_DDS
+  map_grid.set_map(&(*executor)->map());
+#endif
+  if (!o.quiet && o.source == "dds") {
+    std::fprintf(stderr, "adit run: planning for the vehicle on DDS%s%s%s, %.3g m voxels (%d^3), %s at %.0f ms, telemetry %s\n",
+                 o.ros_namespace.empty() ? "" : " (namespace ", o.ros_namespace.c_str(),
+                 o.ros_namespace.empty() ? "" : ")", config.resolution_m, config.voxels_per_edge(),
+                 target_frames > 0 ? (std::to_string(target_frames) + " frames").c_str() : "until done",
+                 config.period_ms, transport.c_str());
+  } else if (!o.quiet) {
     std::fprintf(stderr, "adit run: %s world '%s' seed %llu, %.3g m voxels (%d^3), %s at %.0f ms, telemetry %s\n",
                  o.scripted ? "scripted flight through" : "exploring", o.world.c_str(),
                  static_cast<unsigned long long>(o.seed), config.resolution_m,
@@ -508,9 +702,11 @@ int run_main(int argc, char** argv) {
                  target_frames > 0 ? (std::to_string(target_frames) + " frames").c_str() : "until done",
                  config.period_ms, transport.c_str());
   }
-  if (Status started = sim_source.start(); !started) {
-    std::fprintf(stderr, "adit run: %s\n", started.error().message.c_str());
-    return 2;
+  if (sim_source) {
+    if (Status started = sim_source->start(); !started) {
+      std::fprintf(stderr, "adit run: %s\n", started.error().message.c_str());
+      return 2;
+    }
   }
   if (Status started = (*executor)->start(target_frames); !started) {
     std::fprintf(stderr, "adit run: %s\n", started.error().message.c_str());
@@ -525,6 +721,7 @@ int run_main(int argc, char** argv) {
   auto last_print = t0;
   const auto print_every = tty ? std::chrono::milliseconds(500) : std::chrono::seconds(10);
   bool stopped_when_done = false;
+  std::chrono::steady_clock::time_point done_at{};  // --source dds: when the status said DONE
   // The end snapshot is the last one taken while the real-time threads still ran (after
   // join() their per-thread figures are gone), refreshed once a second.
   ProcessSnapshot process_end = take_snapshot();
@@ -537,10 +734,20 @@ int run_main(int argc, char** argv) {
       if ((*executor)->running()) process_end = std::move(snapshot);
     }
     // Without --frames/--duration the closed loop ends when the exploration is done.
-    if (driver && target_frames == 0 && !stopped_when_done && sim_source.finished()) {
+    if (driver && target_frames == 0 && !stopped_when_done && sim_source->finished()) {
       stopped_when_done = true;
       (*executor)->request_stop();
     }
+#ifdef ADIT_WITH_DDS
+    // A real vehicle: 2 s after DONE (the last statuses reach the vehicle), adit stops.
+    if (dds_source && target_frames == 0 && !stopped_when_done && dds_source->done()) {
+      if (done_at == std::chrono::steady_clock::time_point{}) done_at = std::chrono::steady_clock::now();
+      if (std::chrono::steady_clock::now() - done_at >= std::chrono::seconds(2)) {
+        stopped_when_done = true;
+        (*executor)->request_stop();
+      }
+    }
+#endif
     const auto now = std::chrono::steady_clock::now();
     if (!o.quiet && now - last_print >= print_every) {
       last_print = now;
@@ -549,7 +756,10 @@ int run_main(int argc, char** argv) {
     }
   }
   (*executor)->join();
-  sim_source.stop();
+  if (sim_source) sim_source->stop();
+#ifdef ADIT_WITH_DDS
+  if (link) link->stop();
+#endif
   g_executor.store(nullptr);
   if (!o.quiet) {
     print_progress((*executor)->counters(), target_frames,
@@ -566,7 +776,8 @@ int run_main(int argc, char** argv) {
   bool output_failed = false;  // a --picture or --trace that could not be written: exit 2
   Json extra{{"world", o.world},
              {"seed", o.seed},
-             {"mode", o.scripted ? "scripted" : "closed_loop"},
+             {"mode", o.source == "dds" ? "dds" : o.scripted ? "scripted" : "closed_loop"},
+             {"source", o.source},
              {"stop_signal", g_stop_signal.load()},
              {"interrupted", g_stop_signal.load() != 0},
              {"expected_bad", o.corruption.expected_bad(summary.frames)}};
@@ -589,6 +800,12 @@ int run_main(int argc, char** argv) {
     }
   }
 #ifdef ADIT_WITH_DDS
+  if (link) {
+    extra.erase("world");
+    extra.erase("seed");
+    extra["vehicle"] = vehicle_link_json(*link, o);
+    print_vehicle_link(*link);
+  }
   if (publisher) {
     publisher->stop();
     const dds::TelemetryStatus ts = publisher->status();

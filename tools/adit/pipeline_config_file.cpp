@@ -63,6 +63,23 @@ void bind_pipeline_config(ConfigBinder& b, PipelineConfig& c, PolicyNames& polic
   b.add_bool("explore.enabled", &c.explore_enabled);
   b.add("explore.frontier_max_cells", &c.explorer.frontier_max_cells, uint32_t{0}, uint32_t{1} << 26);
 
+  b.add_string("vehicle.odom_frame", &c.vehicle.odom_frame, {});
+  b.add_string("vehicle.base_frame", &c.vehicle.base_frame, {});
+  b.add_string("vehicle.laser_frame", &c.vehicle.laser_frame, {});
+  b.add("vehicle.laser_offset_x_m", &c.vehicle.laser_offset_m[0], -10.0, 10.0);
+  b.add("vehicle.laser_offset_y_m", &c.vehicle.laser_offset_m[1], -10.0, 10.0);
+  b.add("vehicle.laser_offset_z_m", &c.vehicle.laser_offset_m[2], -10.0, 10.0);
+  b.add("vehicle.laser_yaw_rad", &c.vehicle.laser_yaw_rad, -7.0, 7.0);
+  b.add("vehicle.odom_timeout_s", &c.vehicle.odom_timeout_s, 0.001, 60.0);
+  b.add("vehicle.scan_timeout_s", &c.vehicle.scan_timeout_s, 0.001, 60.0);
+  b.add("vehicle.max_future_s", &c.vehicle.max_future_s, 0.0, 3600.0);
+  b.add("vehicle.band_half_height_m", &c.vehicle.band_half_height_m, 0.01, 100.0);
+  b.add("vehicle.map_rate_hz", &c.vehicle.map_rate_hz, 0.01, 10.0);
+  b.add("vehicle.map_max_cells", &c.vehicle.map_max_cells, uint32_t{1024}, uint32_t{1} << 26);
+  b.add("setpoint.lookahead_m", &c.vehicle.lookahead_m, 0.01, 10.0);
+  b.add("setpoint.rate_hz", &c.vehicle.setpoint_rate_hz, 2.0, 1000.0);
+  b.add("setpoint.max_speed_mps", &c.vehicle.max_speed_mps, 0.01, 50.0);
+
   b.add("threshold.occupied_above", &c.threshold.occupied_above, 0, 100);
   b.add_bool("threshold.unknown_is_occupied", &c.threshold.unknown_is_occupied);
 
