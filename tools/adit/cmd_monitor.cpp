@@ -18,6 +18,9 @@
 #include <cstdint>
 #include <string>
 
+#include <set>
+
+#include "platform/dds/ros_names.h"
 #include "platform/dds/telemetry_publisher.h"
 #include "platform/dds/telemetry_subscriber.h"
 #include "platform/dds/transport.h"
@@ -44,10 +47,13 @@ int64_t mono_ns() {
 
 void print_usage(std::FILE* out) {
   std::fputs(
-      "usage: adit monitor [--duration S] [--json] [--domain N]\n"
+      "usage: adit monitor [--duration S] [--json] [--domain N] [--namespace NS | --list]\n"
       "  --duration S  stop after S seconds (default: until SIGINT/SIGTERM)\n"
       "  --json        one JSON line per sample received, and a final summary line\n"
       "  --domain N    DDS domain 0..232 (default: ROS_DOMAIN_ID, or 0)\n"
+      "  --namespace NS  the planner of `adit run --namespace NS` (default: the root one);\n"
+      "                each planner's telemetry is under its namespace, never mixed\n"
+      "  --list        list the planners on the domain by namespace (for 2 s, or --duration)\n"
       "Transport: CYCLONEDDS_URI if set, else adit's loopback configuration, with iceoryx\n"
       "shared memory when a RouDi is running (ADIT_DDS_SHM=off disables it). When a\n"
       "planner's writers match but nothing comes over shared memory in 3 s (the planner\n"
@@ -62,6 +68,8 @@ struct Options {
   double duration_s = -1.0;  // < 0: until a signal
   bool json = false;
   int domain = -1;
+  std::string ros_namespace;  // normalised
+  bool list = false;
 };
 
 // Returns 0 to run, 1 for --help, 2 for a usage error (already reported).
@@ -73,9 +81,14 @@ int parse(int argc, char** argv, Options& o) {
       o.json = true;
       continue;
     }
+    if (std::strcmp(a, "--list") == 0) {
+      o.list = true;
+      continue;
+    }
     const bool is_duration = std::strcmp(a, "--duration") == 0;
     const bool is_domain = std::strcmp(a, "--domain") == 0;
-    if (!is_duration && !is_domain) {
+    const bool is_namespace = std::strcmp(a, "--namespace") == 0;
+    if (!is_duration && !is_domain && !is_namespace) {
       std::fprintf(stderr, "adit monitor: unknown option '%s' (see adit monitor --help)\n", a);
       return 2;
     }
@@ -84,7 +97,14 @@ int parse(int argc, char** argv, Options& o) {
       return 2;
     }
     const char* v = argv[++i];
-    if (is_duration) {
+    if (is_namespace) {
+      Expected<std::string> ns = dds::normalize_namespace(v);
+      if (!ns) {
+        std::fprintf(stderr, "adit monitor: --namespace: %s\n", ns.error().message.c_str());
+        return 2;
+      }
+      o.ros_namespace = *ns;
+    } else if (is_duration) {
       char* end = nullptr;
       const double d = std::strtod(v, &end);
       if (end == v || *end != '\0' || !(d > 0.0 && d <= 1e7)) {
@@ -328,6 +348,63 @@ class MonitorView : public dds::TelemetryHandler {
   uint64_t recent_next_ = 0;
 };
 
+
+// --list: the namespaces of the planners whose deadline_stats writers are discovered on
+// the domain (DDS builtin topic DCPSPublication), as they appear for `seconds`.
+int list_planners(const dds::DomainConfig& dc, double seconds, bool json) {
+  auto participant = dds::DdsParticipant::open(dc);
+  if (!participant) {
+    std::fprintf(stderr, "adit monitor: %s\n", participant.error().message.c_str());
+    return 2;
+  }
+  const dds_entity_t reader = dds_create_reader(participant->handle(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr);
+  if (reader < 0) {
+    std::fprintf(stderr, "adit monitor: DCPSPublication reader: %s\n", dds_strretcode(reader));
+    return 2;
+  }
+  const std::string leaf = std::string("/") + dds::topic_spec(dds::Topic::kDeadlineStats).leaf;
+  std::set<std::string> found;
+  const int64_t end = mono_ns() + static_cast<int64_t>(seconds * 1e9);
+  while (g_stop == 0 && mono_ns() < end) {
+    void* samples[16] = {};
+    dds_sample_info_t infos[16];
+    const dds_return_t got = dds_take(reader, samples, infos, 16, 16);
+    for (dds_return_t i = 0; i < got; ++i) {
+      if (!infos[i].valid_data) continue;
+      const auto* ep = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
+      if (ep->topic_name == nullptr) continue;
+      const std::string name = ep->topic_name;
+      // rt/adit/deadline_stats (root) or rt/NS/adit/deadline_stats.
+      if (name.rfind("rt", 0) != 0 || name.size() < leaf.size() + 2 || (name.size() > leaf.size() + 2 && name[2] != '/') ||
+          name.compare(name.size() - leaf.size(), leaf.size(), leaf) != 0) {
+        continue;
+      }
+      const std::size_t head = name.size() - leaf.size();  // "rt" (root) or "rt/NS"
+      found.insert(head <= 3 ? std::string() : name.substr(3, head - 3));
+    }
+    if (got > 0) dds_return_loan(reader, samples, got);
+    struct timespec ts{0, 50000000};
+    nanosleep(&ts, nullptr);
+  }
+  if (json) {
+    std::string line = "{\"type\":\"planners\",\"domain\":" + std::to_string(participant->domain_id()) + ",\"namespaces\":[";
+    bool first = true;
+    for (const std::string& ns : found) {
+      line += (first ? "\"" : ",\"") + ns + "\"";
+      first = false;
+    }
+    std::printf("%s]}\n", line.c_str());
+  } else {
+    std::printf("adit monitor: %zu planner(s) on domain %d%s\n", found.size(), participant->domain_id(),
+                found.empty() ? "" : ":");
+    for (const std::string& ns : found) {
+      std::printf("  %s   (adit monitor --namespace %s)\n", ns.empty() ? "(root)" : ns.c_str(),
+                  ns.empty() ? "/" : ns.c_str());
+    }
+  }
+  return 0;
+}
+
 }  // namespace
 
 int monitor_main(int argc, char** argv) {
@@ -341,7 +418,15 @@ int monitor_main(int argc, char** argv) {
 
   dds::DomainConfig dc;
   dc.domain_id = o.domain;
-  auto sub = dds::TelemetrySubscriber::create(dc);
+  if (o.list) {
+    struct sigaction sl {};
+    sl.sa_handler = on_signal;
+    sigemptyset(&sl.sa_mask);
+    sigaction(SIGINT, &sl, nullptr);
+    sigaction(SIGTERM, &sl, nullptr);
+    return list_planners(dc, o.duration_s > 0 ? o.duration_s : 2.0, o.json);
+  }
+  auto sub = dds::TelemetrySubscriber::create(dc, o.ros_namespace);
   if (!sub) {
     std::fprintf(stderr, "adit monitor: %s\n", sub.error().message.c_str());
     return 2;
@@ -388,7 +473,7 @@ int monitor_main(int argc, char** argv) {
       sub->reset();  // it received nothing: no count is lost with it
       dc.shm = dds::ShmMode::kOff;
       dc.log = false;  // the line above says why
-      auto udp = dds::TelemetrySubscriber::create(dc);
+      auto udp = dds::TelemetrySubscriber::create(dc, o.ros_namespace);
       if (!udp) {
         std::fprintf(stderr, "adit monitor: %s\n", udp.error().message.c_str());
         return 1;
@@ -402,10 +487,10 @@ int monitor_main(int argc, char** argv) {
   }
   const dds::SubscriberCounts& c = (*sub)->counts();
   if (o.json) {
-    std::printf("{\"type\":\"summary\",\"domain\":%d,\"transport\":\"%s\",\"shm_fallback\":%s,"
+    std::printf("{\"type\":\"summary\",\"domain\":%d,\"namespace\":\"%s\",\"transport\":\"%s\",\"shm_fallback\":%s,"
                 "\"stats\":%" PRIu64 ",\"misses\":%" PRIu64 ",\"plans\":%" PRIu64 ",\"malformed\":%" PRIu64
                 ",\"invalid\":%" PRIu64 ",\"errors\":%" PRIu64 "}\n",
-                (*sub)->participant().domain_id(), transport, fell_back ? "true" : "false", c.stats, c.misses,
+                (*sub)->participant().domain_id(), o.ros_namespace.c_str(), transport, fell_back ? "true" : "false", c.stats, c.misses,
                 c.plans, c.malformed, c.invalid, c.errors);
   } else {
     std::printf("adit monitor: %" PRIu64 " stats, %" PRIu64 " misses, %" PRIu64

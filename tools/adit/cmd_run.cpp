@@ -373,6 +373,11 @@ std::vector<int> realtime_cpus(const PipelineConfig& c) {
   };
   add(c.threads.release);
   for (const rt::ThreadConfig& t : c.threads.stages) add(t);
+  if (c.threads.esdt_helper_enabled) {
+    rt::ThreadConfig helper = c.threads.stage(StageId::kEsdt);
+    helper.cpu = c.threads.esdt_helper_cpu;
+    add(helper);
+  }
   return cpus;
 }
 
