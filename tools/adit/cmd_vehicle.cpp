@@ -33,6 +33,7 @@
 #ifdef ADIT_WITH_DDS
 #include "platform/dds/ros_names.h"
 #include "stages/mapping.h"
+#include "tools/adit/sim_dds_malformed.h"
 #include "tools/adit/sim_dds_vehicle.h"
 #endif
 
@@ -53,7 +54,11 @@ constexpr const char* kUsage =
     "                           rt/NS/fmu/in/offboard_control_mode has streamed >= 1 s\n"
     "  --scan-hz H              scans a second, 1..100 (default 10)\n"
     "  --max-time S             give up after S seconds of wall time (default 900)\n"
-      "  --picture PATH.png       draw the trajectory over the vehicle's own map\n"
+    "  --malformed RATE         also send RATE malformed samples a second (0..1000) on the\n"
+    "                           scan and odometry topics, from a second participant, cycling\n"
+    "                           through the planner's rejection reasons (from the first\n"
+    "                           planner status on); counted by reason in the summary\n"
+    "  --picture PATH.png       draw the trajectory over the vehicle's own map\n"
     "  --summary PATH           write the summary as JSON\n"
     "  --quiet                  no progress line\n"
     "  SIGINT/SIGTERM stop the vehicle: the summary of what was flown is written, with\n"
@@ -69,6 +74,7 @@ struct VehicleOptions {
   bool px4 = false;
   double scan_hz = 10.0;
   double max_time_s = 900.0;
+  double malformed_rate = 0.0;
   std::string picture_path;
   std::string summary_path;
   bool quiet = false;
@@ -116,6 +122,10 @@ Expected<VehicleOptions> parse_options(int argc, char** argv) {
       auto v = args.double_value(1.0, 1e6);
       if (!v) return v.error();
       o.max_time_s = *v;
+    } else if (args.is("--malformed")) {
+      auto v = args.double_value(0.0, 1000.0);
+      if (!v) return v.error();
+      o.malformed_rate = *v;
     } else if (args.is("--picture")) {
       auto v = args.string_value();
       if (!v) return v.error();
@@ -233,6 +243,18 @@ int run_vehicle(const VehicleOptions& o) {
   auto link = SimDdsVehicle::open(dc);
   if (!link) return fail("DDS: " + link.error().message);
   SimDdsVehicle& dds_link = **link;
+  std::unique_ptr<SimDdsMalformed> malformed;
+  if (o.malformed_rate > 0.0) {
+    SimDdsMalformedConfig mc;
+    mc.ns = *ns;
+    mc.px4 = o.px4;
+    mc.rate_hz = o.malformed_rate;
+    mc.range_min_m = dc.range_min_m;
+    mc.range_max_m = dc.range_max_m;
+    auto m = SimDdsMalformed::open(mc);
+    if (!m) return fail("DDS (--malformed): " + m.error().message);
+    malformed = std::move(*m);
+  }
 
   // Everything the loop records, preallocated: the trajectory (one point a scan) and the
   // places where a contact began, for the picture.
@@ -288,6 +310,7 @@ int run_vehicle(const VehicleOptions& o) {
       sim.set_path(&here, 1);  // offboard stream lost: PX4 would leave offboard; hover
     }
     offboard_was_active = c.offboard_active;
+    if (malformed != nullptr && c.statuses_received > 0) malformed->run_until(t, real_ns());
 
     // Physics on the absolute 10 ms schedule (catching up steps missed on a loaded box).
     while (static_cast<double>(ticks + 1) * kPhysicsDtS <= t + 1e-9) {
@@ -309,7 +332,9 @@ int run_vehicle(const VehicleOptions& o) {
       od.velocity_mps = s.velocity_mps;
       od.yaw_rad = s.yaw_rad;
       od.yaw_rate_radps = yaw_rate;
-      dds_link.publish_odometry(od, real_ns());
+      const int64_t stamp = real_ns();
+      dds_link.publish_odometry(od, stamp);
+      if (malformed != nullptr) malformed->note_good_odometry(od, stamp);
       next_odometry_s += kOdometryPeriodS;
       if (next_odometry_s < t) next_odometry_s = t + kOdometryPeriodS;  // fell behind: no burst
     }
@@ -317,6 +342,7 @@ int run_vehicle(const VehicleOptions& o) {
       sim.sense(scan, pose);
       const int64_t stamp = real_ns();
       dds_link.publish_scan(scan, stamp);
+      if (malformed != nullptr) malformed->note_good_scan(scan, stamp);
       mapping->step(scan, pose, occupancy.view(), frame);
       if (trajectory_count < trajectory.size()) trajectory[trajectory_count++] = pose.position_m.head<2>();
       next_scan_s += scan_period_s;
@@ -377,6 +403,12 @@ int run_vehicle(const VehicleOptions& o) {
                           {"trajectory_setpoints", c.trajectory_setpoints},
                           {"offboard_before_first_setpoint", c.offboard_before_first_setpoint},
                           {"setpoint_z_negative", c.trajectory_setpoints > 0 && c.setpoint_z_negative}};
+  }
+  if (malformed != nullptr) {
+    Json sent = Json::object();
+    for (const auto& [reason, count] : malformed->sent_by_reason()) sent[reason] = count;
+    summary["malformed_sent"] = sent;
+    summary["malformed_sent_total"] = malformed->sent_total();
   }
 
   int code = interrupted ? 0 : finished ? 0 : 1;
