@@ -12,3 +12,12 @@ adit_test(dds_telemetry_test SOURCES dds_telemetry_test.cpp
 target_compile_definitions(dds_telemetry_test PRIVATE
   ADIT_DDS_TEST_PEER="$<TARGET_FILE:adit_dds_test_peer>")
 add_dependencies(dds_telemetry_test adit adit_dds_test_peer)
+
+# The vehicle interface's wire format (bytes read back raw with dds_takecdr) and QoS.
+adit_test(vehicle_wire_test SOURCES vehicle_wire_test.cpp
+  DEPS adit::platform_dds LABELS dds TIMEOUT 60)
+
+# `adit vehicle` as a process against a throwaway planner played by the test.
+adit_test(vehicle_process_test SOURCES vehicle_process_test.cpp
+  DEPS adit::platform_dds adit::platform_vehicle LABELS dds TIMEOUT 120)
+add_dependencies(vehicle_process_test adit)
