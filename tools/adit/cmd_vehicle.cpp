@@ -412,7 +412,9 @@ int run_vehicle(const VehicleOptions& o) {
   }
 
   int code = interrupted ? 0 : finished ? 0 : 1;
-  if (!o.picture_path.empty()) {
+  if (!o.picture_path.empty() && c.scans_published == 0) {
+    std::fprintf(stderr, "adit vehicle: --picture: no scan was taken (stopped at start-up): no picture\n");
+  } else if (!o.picture_path.empty()) {
     sim::PictureMarks marks;
     marks.trajectory_m.assign(trajectory.begin(), trajectory.begin() + static_cast<std::ptrdiff_t>(trajectory_count));
     marks.collisions_m.assign(contacts.begin(), contacts.begin() + static_cast<std::ptrdiff_t>(contacts_count));
