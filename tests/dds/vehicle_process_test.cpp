@@ -2,8 +2,9 @@
 // publishes (LaserScan, Odometry or PX4 VehicleOdometry: frames, stamps, geometry), that
 // it flies the setpoints it is sent and exits 0 once the status says done and it hovers,
 // its summary, PX4's offboard rule, the malformed samples of --malformed (each classified
-// here with the product's input checks), and bad options (exit 2). Each test has its own
-// DDS domain (152..155) and namespace; waits are generous bounds, never asserted.
+// here with the product's input checks), untrusted setpoints and statuses, two namespaces
+// on one domain, and bad options (exit 2). Each test has its own DDS domain (152..157) and
+// namespace; waits are generous bounds, never asserted.
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -381,6 +382,118 @@ TEST_F(VehicleProcess, Px4FliesTrajectorySetpointsAfterOffboard) {
   EXPECT_EQ(s["px4"]["setpoint_z_negative"], true);
   EXPECT_EQ(s["finished"], true);
   EXPECT_EQ(s["collisions"], 0);
+}
+
+// Waits (bounded) until the writer has matched a reader: then reliable samples arrive.
+bool matched(dds_entity_t writer) {
+  const auto until = Clock::now() + std::chrono::seconds(10);
+  dds_publication_matched_status_t pm{};
+  while (Clock::now() < until) {
+    dds_get_publication_matched_status(writer, &pm);
+    if (pm.current_count > 0) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+// Untrusted input: setpoints and statuses that are wrong in one way each are counted and
+// ignored; the vehicle never moves on them.
+TEST_F(VehicleProcess, RefusesBadSetpointsAndStatuses) {
+  set_env(156);
+  Peer peer;
+  ASSERT_NO_FATAL_FAILURE(peer.open("vt_untrusted"));
+  const std::string summary = dir_ + "/s.json";
+  Child child = spawn({bin_, "vehicle", "--namespace", "vt_untrusted", "--max-time", "25", "--summary", summary,
+                       "--quiet"},
+                      dir_ + "/log.txt");
+  ASSERT_TRUE(matched(peer.setpoint) && matched(peer.status)) << read_file(dir_ + "/log.txt");
+  Seen seen;
+  const auto until = Clock::now() + std::chrono::seconds(10);
+  while (seen.odometry == 0 && Clock::now() < until) {
+    take_odometry(peer, seen);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_GT(seen.odometry, 0u);
+  const Eigen::Vector3d ahead = seen.position + Eigen::Vector3d(std::cos(seen.yaw), std::sin(seen.yaw), 0.0);
+  char odom_frame[] = "odom";
+  char map_frame[] = "map";
+  const int64_t now = real_ns();
+  const auto stamped = [&](const Eigen::Vector3d& p, char* frame, int32_t sec) {
+    geometry_msgs_msg_dds__PoseStamped_ sp{};
+    sp.header.stamp = {sec, static_cast<uint32_t>(now % 1000000000)};
+    sp.header.frame_id = frame;
+    sp.pose.position = {p.x(), p.y(), p.z()};
+    sp.pose.orientation = {0.0, 0.0, 0.0, 1.0};
+    return sp;
+  };
+  const auto sec = static_cast<int32_t>(now / 1000000000);
+  const geometry_msgs_msg_dds__PoseStamped_ bad[] = {
+      stamped(Eigen::Vector3d(NAN, ahead.y(), ahead.z()), odom_frame, sec),
+      stamped(Eigen::Vector3d(ahead.x(), INFINITY, ahead.z()), odom_frame, sec),
+      stamped(ahead, map_frame, sec),
+      stamped(Eigen::Vector3d(1e9, 0.0, 1.0), odom_frame, sec),
+      stamped(ahead, odom_frame, -5),
+  };
+  for (const auto& sp : bad) EXPECT_EQ(dds_write(peer.setpoint, &sp), DDS_RETCODE_OK);
+  for (const char* state : {"bogus", "", "DONE", "done "}) peer.send_status(state);
+  peer.send_status("done");  // the one good sample: ends the run, the vehicle never moved
+  const int code = wait_child(child, std::chrono::seconds(20));
+  ASSERT_EQ(code, 0) << read_file(dir_ + "/log.txt");
+  const Json s = Json::parse(read_file(summary));
+  EXPECT_EQ(s["setpoints_received"], 0);
+  EXPECT_EQ(s["setpoints_rejected"], 5);
+  EXPECT_EQ(s["statuses_rejected"], 4);
+  EXPECT_EQ(s["statuses_received"], 1);
+  EXPECT_LT(s["distance_m"].get<double>(), 0.01);
+  EXPECT_EQ(s["finished"], true);
+}
+
+// Two vehicles on one domain under different namespaces: each hears its own planner only.
+TEST_F(VehicleProcess, TwoNamespacesWithoutCrosstalk) {
+  set_env(157);
+  Peer a, b;
+  ASSERT_NO_FATAL_FAILURE(a.open("vt_a"));
+  ASSERT_NO_FATAL_FAILURE(b.open("fleet/vt_b"));
+  Child va = spawn({bin_, "vehicle", "--namespace", "vt_a", "--max-time", "25", "--summary", dir_ + "/a.json",
+                    "--quiet"},
+                   dir_ + "/a.txt");
+  Child vb = spawn({bin_, "vehicle", "--namespace", "/fleet/vt_b", "--max-time", "25", "--summary",
+                    dir_ + "/b.json", "--quiet"},
+                   dir_ + "/b.txt");
+  Seen seen_a, seen_b;
+  Eigen::Vector3d start = Eigen::Vector3d::Constant(NAN), goal = start;
+  bool done_sent = false;
+  const auto until = Clock::now() + std::chrono::seconds(20);
+  while (Clock::now() < until && child_running(va)) {
+    take_odometry(a, seen_a);
+    take_odometry(b, seen_b);
+    if (seen_a.odometry > 0 && !start.allFinite()) {
+      start = seen_a.position;
+      goal = start + 0.5 * Eigen::Vector3d(std::cos(seen_a.yaw), std::sin(seen_a.yaw), 0.0);
+    }
+    if (start.allFinite()) {
+      const bool arrived = (seen_a.position - start).norm() > 0.3;
+      a.send_setpoint(arrived || done_sent ? seen_a.position : goal);
+      if (arrived) done_sent = true;
+      a.send_status(done_sent ? "done" : "explore");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  ASSERT_EQ(wait_child(va, std::chrono::seconds(5)), 0) << read_file(dir_ + "/a.txt");
+  EXPECT_TRUE(child_running(vb)) << "vehicle B stopped on A's status";
+  ASSERT_TRUE(matched(b.status));
+  b.send_status("done");
+  ASSERT_EQ(wait_child(vb, std::chrono::seconds(15)), 0) << read_file(dir_ + "/b.txt");
+  const Json sa = Json::parse(read_file(dir_ + "/a.json"));
+  const Json sb = Json::parse(read_file(dir_ + "/b.json"));
+  EXPECT_EQ(sa["namespace"], "vt_a");
+  EXPECT_EQ(sb["namespace"], "fleet/vt_b");
+  EXPECT_GT(sa["distance_m"].get<double>(), 0.25);
+  EXPECT_GT(sa["setpoints_received"].get<uint64_t>(), 0u);
+  EXPECT_EQ(sb["setpoints_received"], 0);
+  EXPECT_EQ(sb["statuses_received"], 1);
+  EXPECT_LT(sb["distance_m"].get<double>(), 0.01);
+  EXPECT_GT(seen_b.odometry, 0u);
 }
 
 // The throwaway planner's checks (the product's input_check.h), per topic, keeping the last

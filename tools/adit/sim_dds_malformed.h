@@ -15,7 +15,8 @@
 // stamps of accepted samples only, so a rejected one moves nothing); a "backwards" sample
 // is 0.5 s older than the last good one; a "future" one an hour ahead. Nothing is sent on
 // a topic before its first good sample.
-// Thread-safety: one thread (the vehicle's loop); noexcept, allocation-free after open().
+// Thread-safety: one thread (the vehicle's loop); noexcept after open(), and nothing
+// allocated of its own (Cyclone's serializer allocates inside dds_write).
 #include <cstdint>
 #include <memory>
 #include <string>

@@ -13,7 +13,9 @@
 // state is not NUL-terminated or not one of the five states is counted and ignored.
 // The header names no DDS type, so the command's code builds without Cyclone.
 // Thread-safety: one thread (the vehicle's loop). publish_*() and poll() are noexcept and
-// allocation-free after open(); open() allocates everything (sample buffers included).
+// allocate nothing of their own after open(), which allocates the sample buffers (Cyclone's
+// serializer and deserializer allocate inside dds_write / dds_take: this is a simulator
+// process, not a real-time thread).
 #include <cstdint>
 #include <memory>
 #include <string>
