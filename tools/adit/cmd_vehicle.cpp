@@ -14,6 +14,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -80,19 +81,6 @@ struct VehicleOptions {
   bool quiet = false;
 };
 
-std::atomic<int> g_stop_signal{0};
-
-void on_stop_signal(int signo) { g_stop_signal.store(signo); }
-
-void install_signal_handlers() {
-  struct sigaction action {};
-  action.sa_handler = on_stop_signal;
-  action.sa_flags = SA_RESTART;
-  sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
-}
-
 Expected<VehicleOptions> parse_options(int argc, char** argv) {
   VehicleOptions o;
   ArgReader args("adit vehicle", argc, argv);
@@ -144,9 +132,23 @@ Expected<VehicleOptions> parse_options(int argc, char** argv) {
   return o;
 }
 
+#ifdef ADIT_WITH_DDS
+
 double rounded(double v) { return std::round(v * 1000.0) / 1000.0; }
 
-#ifdef ADIT_WITH_DDS
+std::atomic<int> g_stop_signal{0};
+
+void on_stop_signal(int signo) { g_stop_signal.store(signo); }
+
+void install_signal_handlers() {
+  struct sigaction action {};
+  action.sa_handler = on_stop_signal;
+  action.sa_flags = SA_RESTART;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
 
 double mono_s() noexcept {
   timespec ts{};
