@@ -16,3 +16,12 @@ add_dependencies(dds_telemetry_test adit adit_dds_test_peer)
 # The vehicle interface's planner side against a test publisher (domains 140..149).
 adit_test(vehicle_link_test SOURCES vehicle_link_test.cpp
   DEPS adit::platform_dds adit::platform_rt LABELS dds)
+
+# The vehicle interface's wire format (bytes read back raw with dds_takecdr) and QoS.
+adit_test(vehicle_wire_test SOURCES vehicle_wire_test.cpp
+  DEPS adit::platform_dds LABELS dds TIMEOUT 60)
+
+# `adit vehicle` as a process against a throwaway planner played by the test.
+adit_test(vehicle_process_test SOURCES vehicle_process_test.cpp
+  DEPS adit::platform_dds adit::platform_vehicle LABELS dds TIMEOUT 120)
+add_dependencies(vehicle_process_test adit)
