@@ -47,15 +47,15 @@ find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME malformed_inputs
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/malformed_inputs.py --adit $<TARGET_FILE:adit>)
 set_tests_properties(malformed_inputs PROPERTIES LABELS unit_host_only TIMEOUT 300)
-# Issue 14's two-process loop (adit vehicle + adit run --source dds) on DDS domains 150-151:
+# Issue 14's two-process loop (adit vehicle + adit run --source dds) on DDS domains 160-161:
 # the small mine explored across two processes, and two namespaces at once.
 if(ADIT_WITH_DDS)
   add_test(NAME vehicle_loop_single
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/vehicle_loop.py
-            --adit $<TARGET_FILE:adit> --case single --domain 150 --max-time 300)
+            --adit $<TARGET_FILE:adit> --case single --domain 160 --max-time 300)
   add_test(NAME vehicle_loop_two_namespaces
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/vehicle_loop.py
-            --adit $<TARGET_FILE:adit> --case two-namespaces --domain 151 --max-time 40)
+            --adit $<TARGET_FILE:adit> --case two-namespaces --domain 161 --max-time 40)
   set_tests_properties(vehicle_loop_single vehicle_loop_two_namespaces PROPERTIES
     LABELS dds_host_only TIMEOUT 600)
 endif()

@@ -476,7 +476,8 @@ void VehicleLink::Impl::publish_setpoint(int64_t /*now_mono*/) noexcept {
 }
 
 void VehicleLink::Impl::publish_status() noexcept {
-  const PlannerState shown = holding ? PlannerState::kHold : state;
+  // DONE stays DONE (the vehicle may well go quiet after it); before, stale inputs hold.
+  const PlannerState shown = holding && state != PlannerState::kDone ? PlannerState::kHold : state;
   link->published_state_.store(static_cast<uint8_t>(shown), std::memory_order_relaxed);
   adit_msg_dds__PlannerStatus_ m{};
   m.header.stamp = ros_time(real_ns());

@@ -176,7 +176,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--adit", required=True)
     ap.add_argument("--case", required=True, choices=["single", "two-namespaces", "soak"])
-    ap.add_argument("--domain", type=int, default=150)
+    ap.add_argument("--domain", type=int, default=160)
     ap.add_argument("--world", default="small")
     ap.add_argument("--max-time", type=float, default=300.0)
     ap.add_argument("--malformed", type=int, default=20)
