@@ -47,8 +47,9 @@ find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME malformed_inputs
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/malformed_inputs.py --adit $<TARGET_FILE:adit>)
 set_tests_properties(malformed_inputs PROPERTIES LABELS unit_host_only TIMEOUT 300)
-# Issue 14's two-process loop (adit vehicle + adit run --source dds) on DDS domains 160-161:
-# the small mine explored across two processes, and two namespaces at once.
+# Issue 14's two-process loop (adit vehicle + adit run --source dds) on DDS domains 160-162:
+# the small mine explored across two processes (ROS topics at 10 Hz; PX4 with a 40 Hz
+# scanner), and two namespaces at once.
 if(ADIT_WITH_DDS)
   add_test(NAME vehicle_loop_single
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/vehicle_loop.py
@@ -56,6 +57,9 @@ if(ADIT_WITH_DDS)
   add_test(NAME vehicle_loop_two_namespaces
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/vehicle_loop.py
             --adit $<TARGET_FILE:adit> --case two-namespaces --domain 161 --max-time 40)
-  set_tests_properties(vehicle_loop_single vehicle_loop_two_namespaces PROPERTIES
+  add_test(NAME vehicle_loop_px4_40hz
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/vehicle_loop.py
+            --adit $<TARGET_FILE:adit> --case single --px4 --scan-hz 40 --domain 162 --max-time 300)
+  set_tests_properties(vehicle_loop_single vehicle_loop_two_namespaces vehicle_loop_px4_40hz PROPERTIES
     LABELS dds_host_only TIMEOUT 600)
 endif()

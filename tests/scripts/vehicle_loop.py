@@ -14,7 +14,7 @@ Cases:
                   is counted by the planner under its reason.
 
 Usage: vehicle_loop.py --adit PATH --case CASE [--domain N] [--world W] [--max-time S]
-                       [--malformed RATE] [--keep] [--px4]
+                       [--malformed RATE] [--keep] [--px4] [--scan-hz H]
 Exit status: 0 when every check passes, 1 otherwise (each failure printed), 2 bad usage.
 Assertions are on behaviour (exit codes, counts, scores), never on timing.
 """
@@ -96,6 +96,8 @@ def pair(args, work, ns, world, seed, max_time, malformed=0, domain=None):
     if args.px4:
         planner_cmd.append("--px4")
         vehicle_cmd.append("--px4")
+    if args.scan_hz:
+        vehicle_cmd += ["--scan-hz", str(args.scan_hz)]
     if malformed:
         vehicle_cmd += ["--malformed", str(malformed)]
     planner, plog = start(planner_cmd, env, os.path.join(work, f"planner-{ns}.log"))
@@ -128,6 +130,11 @@ def case_single(args, work):
     veh = r.get("vehicle", {})
     check(veh.get("rejected_total") == 0, f"planner rejected nothing from a good vehicle, got {veh.get('rejected')}")
     check(veh.get("last_state") == "done", f"planner's last state done, got {veh.get('last_state')}")
+    # Every scan the vehicle sent went into the map (none lost at 40 Hz).
+    check(veh.get("scans_accepted") == v.get("scans_published") and veh.get("scans_backlog_lost") == 0,
+          f"every scan accepted and mapped: vehicle sent {v.get('scans_published')}, planner accepted "
+          f"{veh.get('scans_accepted')}, backlog lost {veh.get('scans_backlog_lost')}, "
+          f"mapped alone {r.get('map', {}).get('backlog_scans')}")
     check(r.get("heap_allocs_after_start") == 0,
           f"no heap allocation on the real-time threads after start, got {r.get('heap_allocs_after_start')}")
     print(f"figures: vehicle {json.dumps({k: v.get(k) for k in ('exploration_time_s', 'distance_m', 'explored_fraction', 'min_clearance_m')})}; "
@@ -181,6 +188,7 @@ def main():
     ap.add_argument("--max-time", type=float, default=300.0)
     ap.add_argument("--malformed", type=int, default=20)
     ap.add_argument("--px4", action="store_true")
+    ap.add_argument("--scan-hz", type=int, default=0, help="the vehicle's scan rate (default its own, 10)")
     ap.add_argument("--keep", action="store_true", help="keep the work directory")
     args = ap.parse_args()
     if not os.access(args.adit, os.X_OK):
