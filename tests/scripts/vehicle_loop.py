@@ -38,11 +38,17 @@ def check(ok, what):
         failures.append(what)
 
 
+SHM = False  # --shm: iceoryx shared memory when a RouDi runs (else UDP, forced)
+
+
 def env_for(domain):
     env = dict(os.environ)
     env.pop("CYCLONEDDS_URI", None)
     env["ROS_DOMAIN_ID"] = str(domain)
-    env["ADIT_DDS_SHM"] = "off"
+    if SHM:
+        env.pop("ADIT_DDS_SHM", None)
+    else:
+        env["ADIT_DDS_SHM"] = "off"
     return env
 
 
@@ -138,7 +144,7 @@ def case_single(args, work):
     check(r.get("heap_allocs_after_start") == 0,
           f"no heap allocation on the real-time threads after start, got {r.get('heap_allocs_after_start')}")
     print(f"figures: vehicle {json.dumps({k: v.get(k) for k in ('exploration_time_s', 'distance_m', 'explored_fraction', 'min_clearance_m')})}; "
-          f"planner misses {r.get('misses')}, setpoint latency {veh.get('setpoint_latency_ms')}, "
+          f"planner transport {veh.get('transport')}, misses {r.get('misses')}, setpoint latency {veh.get('setpoint_latency_ms')}, "
           f"scan age {veh.get('scan_age_at_release_ms')}", flush=True)
 
 
@@ -190,7 +196,10 @@ def main():
     ap.add_argument("--px4", action="store_true")
     ap.add_argument("--scan-hz", type=int, default=0, help="the vehicle's scan rate (default its own, 10)")
     ap.add_argument("--keep", action="store_true", help="keep the work directory")
+    ap.add_argument("--shm", action="store_true", help="let adit use shared memory (start iox-roudi first)")
     args = ap.parse_args()
+    global SHM
+    SHM = args.shm
     if not os.access(args.adit, os.X_OK):
         print(f"vehicle_loop.py: --adit {args.adit}: not an executable", file=sys.stderr)
         return 2
