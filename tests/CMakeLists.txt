@@ -47,6 +47,12 @@ find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME malformed_inputs
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/malformed_inputs.py --adit $<TARGET_FILE:adit>)
 set_tests_properties(malformed_inputs PROPERTIES LABELS unit_host_only TIMEOUT 300)
+# The ROS 2 type hashes in adit's QoS tables: the algorithm reproduces the standard types'
+# published hashes, and every adit and PX4 type's hash is in platform/dds.
+add_test(NAME ros_type_hashes
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/../tools/scripts/ros_type_hash.py
+          --check-sources ${CMAKE_CURRENT_SOURCE_DIR}/../platform/dds)
+set_tests_properties(ros_type_hashes PROPERTIES LABELS unit TIMEOUT 60)
 # Issue 14's two-process loop (adit vehicle + adit run --source dds) on DDS domains 160-162:
 # the small mine explored across two processes (ROS topics at 10 Hz; PX4 with a 40 Hz
 # scanner), and two namespaces at once.

@@ -21,6 +21,7 @@ struct TopicSpec {
   const dds_topic_descriptor_t* type;  // generated descriptor
   bool reliable;
   int32_t depth;                       // KEEP_LAST depth
+  const char* type_hash;               // ROS 2 type hash for USER_DATA (tools/scripts/ros_type_hash.py)
 };
 
 const TopicSpec& topic_spec(Topic topic) noexcept;

@@ -10,17 +10,23 @@ constexpr const char* kOdometryHash = "RIHS01_3cc97dc7fb7502f8714462c526d369e35b
 constexpr const char* kPathHash = "RIHS01_1957a5bb3cee5da65c4e52e52b65a93df227efce4c20f8458b36e73066ca334b";
 constexpr const char* kPoseStampedHash = "RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8";
 constexpr const char* kOccupancyGridHash = "RIHS01_8d348150c12913a31ee0ec170fbf25089e4745d17035792a1ba94d6f0bc0cfc7";
+// adit's own and PX4's (release/1.15 .. main) types, computed by tools/scripts/ros_type_hash.py
+// (which first reproduces the notes' hashes of the standard types above).
+constexpr const char* kPlannerStatusHash = "RIHS01_dd63353b20d6ee71f36f7c8a2f6271d76f683481e72dc8b1cbf555008d6d3af7";
+constexpr const char* kVehicleOdometryHash = "RIHS01_4295b96ad312084aa35c84bdcec65ba2f57eb4f6a293d57d52d95acbe99ff817";
+constexpr const char* kOffboardControlModeHash = "RIHS01_e87463f252f320d2f197d1feadd643b8645e5ef53a2b158dccfdf11372e00f9f";
+constexpr const char* kTrajectorySetpointHash = "RIHS01_9a7deb0cb7db5e52b441169a284b90188c4efdf06b302d55cb1db33ca0358c1a";
 
 const VehicleTopicSpec kSpecs[kVehicleTopicCount] = {
     {"scan", &sensor_msgs_msg_dds__LaserScan__desc, "sensor_msgs/msg/LaserScan", kLaserScanHash, false, false, 16},
     {"odom", &nav_msgs_msg_dds__Odometry__desc, "nav_msgs/msg/Odometry", kOdometryHash, false, false, 16},
-    {"fmu/out/vehicle_odometry", &px4_msgs_msg_dds__VehicleOdometry__desc, "px4_msgs/msg/VehicleOdometry", nullptr, false, false, 16},
+    {"fmu/out/vehicle_odometry", &px4_msgs_msg_dds__VehicleOdometry__desc, "px4_msgs/msg/VehicleOdometry", kVehicleOdometryHash, false, false, 16},
     {"adit/path", &nav_msgs_msg_dds__Path__desc, "nav_msgs/msg/Path", kPathHash, true, false, 1},
     {"adit/setpoint", &geometry_msgs_msg_dds__PoseStamped__desc, "geometry_msgs/msg/PoseStamped", kPoseStampedHash, true, false, 10},
-    {"adit/status", &adit_msg_dds__PlannerStatus__desc, "adit/msg/PlannerStatus", nullptr, true, false, 10},
+    {"adit/status", &adit_msg_dds__PlannerStatus__desc, "adit/msg/PlannerStatus", kPlannerStatusHash, true, false, 10},
     {"adit/map", &nav_msgs_msg_dds__OccupancyGrid__desc, "nav_msgs/msg/OccupancyGrid", kOccupancyGridHash, true, true, 1},
-    {"fmu/in/offboard_control_mode", &px4_msgs_msg_dds__OffboardControlMode__desc, "px4_msgs/msg/OffboardControlMode", nullptr, false, false, 10},
-    {"fmu/in/trajectory_setpoint", &px4_msgs_msg_dds__TrajectorySetpoint__desc, "px4_msgs/msg/TrajectorySetpoint", nullptr, false, false, 10},
+    {"fmu/in/offboard_control_mode", &px4_msgs_msg_dds__OffboardControlMode__desc, "px4_msgs/msg/OffboardControlMode", kOffboardControlModeHash, false, false, 10},
+    {"fmu/in/trajectory_setpoint", &px4_msgs_msg_dds__TrajectorySetpoint__desc, "px4_msgs/msg/TrajectorySetpoint", kTrajectorySetpointHash, false, false, 10},
 };
 
 }  // namespace

@@ -10,8 +10,8 @@
 //    joining);
 //  - PX4 inputs (fmu/in/*): best effort, volatile, as the agent's readers.
 // Every reader and writer asks for XCDR1 only (rmw_cyclonedds and PX4 accept nothing else)
-// and carries USER_DATA "typehash=RIHS01_...;" for the standard ROS types, so Iron/Jazzy
-// graph tools do not warn about it.
+// and carries USER_DATA "typehash=RIHS01_...;" (standard, PX4 and adit types alike), so
+// Iron/Jazzy graph tools do not warn about it.
 #include <dds/dds.h>
 
 #include <string>
@@ -40,7 +40,7 @@ struct VehicleTopicSpec {
   const char* leaf;                    // the ROS topic below the namespace ("scan", "adit/path")
   const dds_topic_descriptor_t* type;  // generated descriptor
   const char* ros_type;                // "sensor_msgs/msg/LaserScan" (README, tools/ros2)
-  const char* type_hash;               // RIHS01_... for USER_DATA, or nullptr (PX4, adit)
+  const char* type_hash;               // RIHS01_... for USER_DATA (tools/scripts/ros_type_hash.py)
   bool reliable;
   bool transient_local;
   int32_t depth;                       // KEEP_LAST depth
