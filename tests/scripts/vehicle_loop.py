@@ -153,6 +153,13 @@ def case_two_namespaces(args, work):
     pairs = [pair(args, work, base + "a", args.world, 1, args.max_time),
              pair(args, work, base + "b", args.world, 2, args.max_time)]
     results = [wait_pair(p, planner_exits_itself=False) for p in pairs]
+    # Both planners pin their real-time threads to the same cores by default: one of them
+    # (the one that claimed them second) must say so.
+    warned = 0
+    for p in pairs:
+        with open(os.path.join(work, f"planner-{p['ns']}.log")) as f:
+            warned += "another adit planner runs real-time threads" in f.read()
+    check(warned >= 1, f"a second planner on the same cores warns ({warned} of 2 logs say so)")
     for p, (vrc, prc) in zip(pairs, results):
         v = load(p["vehicle_json"], "vehicle " + p["ns"])
         r = load(p["planner_json"], "planner " + p["ns"])
