@@ -33,9 +33,17 @@ target_link_libraries(adit_fuzz_loaders PUBLIC adit::memory nlohmann_json::nlohm
 target_compile_options(adit_fuzz_loaders PRIVATE -fsanitize=fuzzer-no-link ${ADIT_FUZZ_SANITIZERS})
 adit_set_warnings(adit_fuzz_loaders)
 
+# The vehicle interface's checks and conversions of DDS samples (platform/vehicle/).
+target_sources(adit_fuzz_loaders PRIVATE
+  ${PROJECT_SOURCE_DIR}/platform/vehicle/input_check.cpp
+  ${PROJECT_SOURCE_DIR}/platform/vehicle/scan_model.cpp
+  ${PROJECT_SOURCE_DIR}/platform/vehicle/pose_history.cpp
+  ${PROJECT_SOURCE_DIR}/platform/vehicle/setpoint.cpp)
+target_link_libraries(adit_fuzz_loaders PUBLIC Eigen3::Eigen)
+
 set(ADIT_FUZZ_TARGETS
   fuzz_npy fuzz_map_server_yaml fuzz_pgm fuzz_png fuzz_movingai_map fuzz_movingai_3dmap
-  fuzz_movingai_scen fuzz_scan_file fuzz_config fuzz_carmen)
+  fuzz_movingai_scen fuzz_scan_file fuzz_config fuzz_carmen fuzz_vehicle_sample)
 foreach(target IN LISTS ADIT_FUZZ_TARGETS)
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE adit_fuzz_loaders)

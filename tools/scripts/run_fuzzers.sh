@@ -28,7 +28,8 @@ do_build=1
 corpus_out=""
 targets=()
 all_targets=(fuzz_npy fuzz_map_server_yaml fuzz_pgm fuzz_png fuzz_movingai_map
-             fuzz_movingai_3dmap fuzz_movingai_scen fuzz_scan_file fuzz_config fuzz_carmen)
+             fuzz_movingai_3dmap fuzz_movingai_scen fuzz_scan_file fuzz_config fuzz_carmen
+             fuzz_vehicle_sample)
 
 while [[ $# -gt 0 ]]; do
   case "$1" in
