@@ -18,15 +18,19 @@ const TopicSpec kSpecs[kTopicCount] = {
 
 const TopicSpec& topic_spec(Topic topic) noexcept { return kSpecs[static_cast<int>(topic)]; }
 
-dds_qos_t* create_topic_qos(Topic topic) {
-  const TopicSpec& spec = topic_spec(topic);
-  dds_qos_t* q = dds_create_qos();
-  if (spec.reliable) {
+void set_keep_last(dds_qos_t* q, bool reliable, int32_t depth) {
+  if (reliable) {
     dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(10));
   } else {
     dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
   }
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, spec.depth);
+  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, depth);
+}
+
+dds_qos_t* create_topic_qos(Topic topic) {
+  const TopicSpec& spec = topic_spec(topic);
+  dds_qos_t* q = dds_create_qos();
+  set_keep_last(q, spec.reliable, spec.depth);
   dds_qset_durability(q, DDS_DURABILITY_VOLATILE);
   dds_qset_liveliness(q, DDS_LIVELINESS_AUTOMATIC, DDS_INFINITY);
   dds_qset_deadline(q, DDS_INFINITY);

@@ -26,6 +26,10 @@ struct TopicSpec {
 
 const TopicSpec& topic_spec(Topic topic) noexcept;
 
+// Reliability (reliable writers block at most 10 ms on a full history; best effort) and
+// KEEP_LAST history of `depth`: the part every adit topic's QoS shares (vehicle_topics.h too).
+void set_keep_last(dds_qos_t* q, bool reliable, int32_t depth);
+
 // A new QoS for the topic's writers and readers (caller frees it with dds_delete_qos).
 // Reliable writers block at most 10 ms when their history is full of unacknowledged data
 // (a stalled reader); then dds_write fails with a timeout and the caller counts it.

@@ -22,12 +22,6 @@ namespace {
 
 using vehicle::RejectReason;
 
-int64_t real_ns() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
-
 builtin_interfaces_msg_dds__Time_ ros_time(int64_t ns) noexcept {
   builtin_interfaces_msg_dds__Time_ t{};
   if (ns < 0) ns = 0;
@@ -45,8 +39,9 @@ LinkPercentiles percentiles_of(std::vector<float> v) {
   if (v.empty()) return p;
   std::sort(v.begin(), v.end());
   auto at = [&](double q) {
-    const auto i = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size()))) ;
-    return static_cast<double>(v[std::min(v.size() - 1, i == 0 ? 0 : i - 1)]);
+    // Nearest rank: the smallest value with at least q of the values at or below it.
+    const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
+    return static_cast<double>(v[std::min(v.size() - 1, rank == 0 ? 0 : rank - 1)]);
   };
   p.p50 = at(0.5);
   p.p99 = at(0.99);
@@ -178,7 +173,7 @@ struct VehicleLink::Impl {
   void out_loop() noexcept;
   void apply_inputs(int64_t now_mono) noexcept;
   void publish_path() noexcept;
-  void publish_setpoint(int64_t now_mono) noexcept;
+  void publish_setpoint() noexcept;
   void publish_status() noexcept;
   void publish_offboard_mode() noexcept;
   void publish_map() noexcept;
@@ -242,7 +237,7 @@ void VehicleLink::Impl::on_odometry(const nav_msgs_msg_dds__Odometry_& m) noexce
   const Eigen::Vector3d position(p.position.x, p.position.y, p.position.z);
   const Eigen::Vector4d q(p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w);
   if (RejectReason r = vehicle::check_pose(position, q); r != RejectReason::kCount) return reject(r);
-  if (RejectReason r = vehicle::check_stamp(stamp, last_odom_stamp_ns, real_ns(), config.vehicle.max_future_s);
+  if (RejectReason r = vehicle::check_stamp(stamp, last_odom_stamp_ns, rt::real_now_ns(), config.vehicle.max_future_s);
       r != RejectReason::kCount) {
     return reject(r);
   }
@@ -265,7 +260,7 @@ void VehicleLink::Impl::on_px4_odometry(const px4_msgs_msg_dds__VehicleOdometry_
   const Eigen::Vector4d xyzw(wxyz[1], wxyz[2], wxyz[3], wxyz[0]);
   // PX4 floats: a unit quaternion holds to ~1e-7, well inside the tolerance.
   if (RejectReason r = vehicle::check_pose(ned, xyzw); r != RejectReason::kCount) return reject(r);
-  if (RejectReason r = vehicle::check_stamp(stamp, last_odom_stamp_ns, real_ns(), config.vehicle.max_future_s);
+  if (RejectReason r = vehicle::check_stamp(stamp, last_odom_stamp_ns, rt::real_now_ns(), config.vehicle.max_future_s);
       r != RejectReason::kCount) {
     return reject(r);
   }
@@ -303,7 +298,7 @@ void VehicleLink::Impl::on_scan(const sensor_msgs_msg_dds__LaserScan_& m) noexce
       r != RejectReason::kCount) {
     return reject(r);
   }
-  if (RejectReason r = vehicle::check_stamp(stamp, last_scan_stamp_ns, real_ns(), config.vehicle.max_future_s);
+  if (RejectReason r = vehicle::check_stamp(stamp, last_scan_stamp_ns, rt::real_now_ns(), config.vehicle.max_future_s);
       r != RejectReason::kCount) {
     return reject(r);
   }
@@ -385,7 +380,7 @@ void VehicleLink::Impl::out_loop() noexcept {
     }
     if (new_plan) {
       publish_path();
-      publish_setpoint(now);
+      publish_setpoint();
       const PlanRecord& p = plans.front();
       if (setpoint_latency_ms.size() < setpoint_latency_ms.capacity()) {
         setpoint_latency_ms.push_back(static_cast<float>(static_cast<double>(rt::now_ns() - p.release_ns) * 1e-6));
@@ -394,7 +389,7 @@ void VehicleLink::Impl::out_loop() noexcept {
     if (now >= next_stream) {
       next_stream += period_ns;
       if (next_stream < now) next_stream = now + period_ns;
-      if (!new_plan) publish_setpoint(now);
+      if (!new_plan) publish_setpoint();
       publish_status();
       if (config.px4) publish_offboard_mode();
     }
@@ -425,7 +420,7 @@ void VehicleLink::Impl::publish_path() noexcept {
   write(path_writer, &m, link->counters_.paths_written);
 }
 
-void VehicleLink::Impl::publish_setpoint(int64_t /*now_mono*/) noexcept {
+void VehicleLink::Impl::publish_setpoint() noexcept {
   if (!has_vehicle_pose) return;  // no good odometry yet: nothing to hold or fly
   Pose sp;
   if (holding) {
@@ -437,7 +432,7 @@ void VehicleLink::Impl::publish_setpoint(int64_t /*now_mono*/) noexcept {
     sp = vehicle::setpoint_on_path(fly.data(), fly_count, vehicle_pose, config.vehicle.lookahead_m);
   }
   geometry_msgs_msg_dds__PoseStamped_ m{};
-  m.header.stamp = ros_time(holding || answered_stamp_ns == 0 ? real_ns() : answered_stamp_ns);
+  m.header.stamp = ros_time(holding || answered_stamp_ns == 0 ? rt::real_now_ns() : answered_stamp_ns);
   m.header.frame_id = const_cast<char*>(config.vehicle.odom_frame.c_str());
   m.pose.position.x = sp.position_m.x();
   m.pose.position.y = sp.position_m.y();
@@ -448,7 +443,7 @@ void VehicleLink::Impl::publish_setpoint(int64_t /*now_mono*/) noexcept {
   if (config.px4) {
     constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
     px4_msgs_msg_dds__TrajectorySetpoint_ t{};
-    t.timestamp = static_cast<uint64_t>(real_ns() / 1000);
+    t.timestamp = static_cast<uint64_t>(rt::real_now_ns() / 1000);
     const Eigen::Vector3d ned = vehicle::enu_to_ned(sp.position_m);
     // Velocity feed-forward towards the setpoint, capped at setpoint.max_speed_mps (zero
     // while holding); acceleration, jerk and yaw rate are not controlled (NaN).
@@ -480,7 +475,7 @@ void VehicleLink::Impl::publish_status() noexcept {
   const PlannerState shown = holding && state != PlannerState::kDone ? PlannerState::kHold : state;
   link->published_state_.store(static_cast<uint8_t>(shown), std::memory_order_relaxed);
   adit_msg_dds__PlannerStatus_ m{};
-  m.header.stamp = ros_time(real_ns());
+  m.header.stamp = ros_time(rt::real_now_ns());
   m.header.frame_id = const_cast<char*>(config.vehicle.odom_frame.c_str());
   std::snprintf(m.state, sizeof m.state, "%s", planner_state_name(shown));
   m.frame = link->frames_.load(std::memory_order_relaxed);
@@ -494,7 +489,7 @@ void VehicleLink::Impl::publish_status() noexcept {
 
 void VehicleLink::Impl::publish_offboard_mode() noexcept {
   px4_msgs_msg_dds__OffboardControlMode_ m{};
-  m.timestamp = static_cast<uint64_t>(real_ns() / 1000);
+  m.timestamp = static_cast<uint64_t>(rt::real_now_ns() / 1000);
   m.position = true;  // position setpoints (velocity is feed-forward)
   write(offboard_writer, &m, link->counters_.px4_offboard_written);
 }
@@ -502,7 +497,7 @@ void VehicleLink::Impl::publish_offboard_mode() noexcept {
 void VehicleLink::Impl::publish_map() noexcept {
   if (!map_source->fill(grid) || grid.width == 0 || grid.height == 0) return;
   nav_msgs_msg_dds__OccupancyGrid_ m{};
-  const int64_t now = real_ns();
+  const int64_t now = rt::real_now_ns();
   m.header.stamp = ros_time(now);
   m.header.frame_id = const_cast<char*>(config.vehicle.odom_frame.c_str());
   m.info.map_load_time = ros_time(now);
@@ -581,7 +576,7 @@ VehicleLink::~VehicleLink() {
 
 Status VehicleLink::start() {
   if (impl_->running.exchange(true)) return {};
-  impl_->mono_to_real_ns = real_ns() - rt::now_ns();
+  impl_->mono_to_real_ns = rt::real_now_ns() - rt::now_ns();
   const int cpu = impl_->config.cpu_core;
   Status in = impl_->in_thread.start(rt::ThreadConfig{"adit-dds-in", cpu, rt::SchedPolicy::kOther, 0},
                                      [this] { impl_->in_loop(); });
@@ -676,6 +671,15 @@ void VehicleLink::set_decision(PlannerState state, bool trail, const Eigen::Vect
   r.count = std::min<uint32_t>(count, static_cast<uint32_t>(r.points.size()));
   std::copy(points, points + r.count, r.points.begin());
   impl_->decisions.publish();
+}
+
+uint64_t VehicleLink::samples_lost() const noexcept {
+  uint64_t lost = 0;
+  for (dds_entity_t r : {impl_->scan_reader, impl_->odom_reader}) {
+    dds_sample_lost_status_t st{};
+    if (dds_get_sample_lost_status(r, &st) == DDS_RETCODE_OK) lost += st.total_count;
+  }
+  return lost;
 }
 
 LinkPercentiles VehicleLink::setpoint_latency_ms() const { return percentiles_of(impl_->setpoint_latency_ms); }

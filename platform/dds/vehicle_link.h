@@ -129,6 +129,9 @@ class VehicleLink {
   // The state last published on rt/NS/adit/status (hold while inputs are stale).
   PlannerState published_state() const noexcept { return static_cast<PlannerState>(published_state_.load()); }
   const VehicleLinkCounters& counters() const noexcept { return counters_; }
+  // Samples DDS reports lost before adit saw them (SAMPLE_LOST on the scan and odometry
+  // readers: gaps in a best-effort stream), since start. Any thread.
+  uint64_t samples_lost() const noexcept;
   const vehicle::RejectCounters& rejects() const noexcept { return rejects_; }
   // After stop(): plan-to-setpoint latency from the release (the figure of issue 14) and
   // the scan's age at its release (CLOCK_REALTIME at release minus the scan's stamp).

@@ -1,5 +1,7 @@
 #include "platform/dds/vehicle_topics.h"
 
+#include "platform/dds/topics.h"
+
 
 namespace adit::dds {
 namespace {
@@ -18,9 +20,9 @@ constexpr const char* kOffboardControlModeHash = "RIHS01_e87463f252f320d2f197d1f
 constexpr const char* kTrajectorySetpointHash = "RIHS01_9a7deb0cb7db5e52b441169a284b90188c4efdf06b302d55cb1db33ca0358c1a";
 
 const VehicleTopicSpec kSpecs[kVehicleTopicCount] = {
-    {"scan", &sensor_msgs_msg_dds__LaserScan__desc, "sensor_msgs/msg/LaserScan", kLaserScanHash, false, false, 16},
-    {"odom", &nav_msgs_msg_dds__Odometry__desc, "nav_msgs/msg/Odometry", kOdometryHash, false, false, 16},
-    {"fmu/out/vehicle_odometry", &px4_msgs_msg_dds__VehicleOdometry__desc, "px4_msgs/msg/VehicleOdometry", kVehicleOdometryHash, false, false, 16},
+    {"scan", &sensor_msgs_msg_dds__LaserScan__desc, "sensor_msgs/msg/LaserScan", kLaserScanHash, false, false, 256},
+    {"odom", &nav_msgs_msg_dds__Odometry__desc, "nav_msgs/msg/Odometry", kOdometryHash, false, false, 256},
+    {"fmu/out/vehicle_odometry", &px4_msgs_msg_dds__VehicleOdometry__desc, "px4_msgs/msg/VehicleOdometry", kVehicleOdometryHash, false, false, 256},
     {"adit/path", &nav_msgs_msg_dds__Path__desc, "nav_msgs/msg/Path", kPathHash, true, false, 1},
     {"adit/setpoint", &geometry_msgs_msg_dds__PoseStamped__desc, "geometry_msgs/msg/PoseStamped", kPoseStampedHash, true, false, 10},
     {"adit/status", &adit_msg_dds__PlannerStatus__desc, "adit/msg/PlannerStatus", kPlannerStatusHash, true, false, 10},
@@ -40,12 +42,7 @@ std::string vehicle_topic_name(VehicleTopic topic, const std::string& ns) {
 dds_qos_t* create_vehicle_qos(VehicleTopic topic) {
   const VehicleTopicSpec& spec = vehicle_topic_spec(topic);
   dds_qos_t* q = dds_create_qos();
-  if (spec.reliable) {
-    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_MSECS(10));
-  } else {
-    dds_qset_reliability(q, DDS_RELIABILITY_BEST_EFFORT, 0);
-  }
-  dds_qset_history(q, DDS_HISTORY_KEEP_LAST, spec.depth);
+  set_keep_last(q, spec.reliable, spec.depth);
   dds_qset_durability(q, spec.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
   if (spec.transient_local) {
     dds_qset_durability_service(q, 0, DDS_HISTORY_KEEP_LAST, spec.depth, DDS_LENGTH_UNLIMITED,

@@ -1,6 +1,7 @@
 #pragma once
 // Monotonic time for the real-time threads: CLOCK_MONOTONIC in int64 nanoseconds (about
-// 292 years of range), read through the vDSO (no syscall), and an absolute-time sleep.
+// 292 years of range), read through the vDSO (no syscall), and an absolute-time sleep;
+// CLOCK_REALTIME for time stamps other programs read.
 // Thread-safety: all functions are reentrant. No allocation.
 #include <cerrno>
 #include <cstdint>
@@ -15,6 +16,14 @@ inline constexpr int64_t kNsPerS = 1'000'000'000;
 inline int64_t now_ns() noexcept {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * kNsPerS + static_cast<int64_t>(ts.tv_nsec);
+}
+
+// CLOCK_REALTIME now, nanoseconds since the Unix epoch: the clock of ROS 2 time stamps
+// (builtin_interfaces/Time), for stamps that another machine or process compares.
+inline int64_t real_now_ns() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
   return static_cast<int64_t>(ts.tv_sec) * kNsPerS + static_cast<int64_t>(ts.tv_nsec);
 }
 

@@ -184,8 +184,12 @@ def case_soak(args, work):
     check(vrc in (0, 1), f"vehicle exit 0 or 1 (time limit), got {vrc}")
     sent = v.get("malformed_sent", {})
     counted = veh.get("rejected", {})
+    lost = veh.get("samples_lost", 0)
+    # A best-effort sample DDS lost on the way is reported lost, not counted by reason.
+    short = sum(max(0, n - counted.get(reason, 0)) for reason, n in sent.items())
     for reason, n in sorted(sent.items()):
-        check(counted.get(reason, 0) >= n, f"malformed {reason}: sent {n}, planner counted {counted.get(reason)}")
+        check(counted.get(reason, 0) >= n or short <= lost,
+              f"malformed {reason}: sent {n}, planner counted {counted.get(reason)} (DDS reported {lost} lost)")
     check(v.get("collisions") == 0, f"0 collisions, got {v.get('collisions')}")
     print(f"figures: sent {sum(sent.values())} malformed, planner rejected {veh.get('rejected_total')}; "
           f"misses {r.get('misses')}, heap allocs {r.get('heap_allocs_after_start')}, "

@@ -404,6 +404,7 @@ Json vehicle_link_json(const dds::VehicleLink& link, const RunOptions& o) {
               {"scans_accepted", get(c.scans_accepted)},
               {"scans_backlog_lost", get(c.scans_backlog_lost)},
               {"rejected_total", link.rejects().total()},
+              {"samples_lost", link.samples_lost()},
               {"rejected", rejected},
               {"stale_frames", get(c.stale_frames)},
               {"hold_setpoints", get(c.hold_setpoints)},

@@ -33,6 +33,7 @@
 
 #ifdef ADIT_WITH_DDS
 #include "platform/dds/ros_names.h"
+#include "platform/rt/clock.h"
 #include "stages/mapping.h"
 #include "tools/adit/sim_dds_malformed.h"
 #include "tools/adit/sim_dds_vehicle.h"
@@ -156,12 +157,6 @@ double mono_s() noexcept {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-int64_t real_ns() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
-
 void sleep_until_mono(double t_s) noexcept {
   timespec ts{};
   ts.tv_sec = static_cast<time_t>(std::floor(t_s));
@@ -280,6 +275,25 @@ int run_vehicle(const VehicleOptions& o) {
                o.world.c_str(), static_cast<unsigned long long>(o.seed), ns->c_str(),
                o.px4 ? ", PX4" : "", o.scan_hz, dds_link.transport_description().c_str());
 
+  // The vehicle waits on the ground for a planner: its clock starts once a planner's readers
+  // are matched (and half a second more, for the planner to match back), so no scan is lost
+  // to discovery and exploration_time_s is the planner's time. --max-time bounds the wait.
+  {
+    const double wait_start = mono_s();
+    double next_note = wait_start + 5.0;
+    while (!dds_link.planner_matched() && g_stop_signal.load() == 0) {
+      const double now = mono_s();
+      if (now - wait_start >= o.max_time_s) break;
+      if (now >= next_note && !o.quiet) {
+        std::fprintf(stderr, "adit vehicle: waiting for a planner (adit run --source dds%s%s) ...\n",
+                     ns->empty() ? "" : " --namespace ", ns->c_str());
+        next_note = now + 5.0;
+      }
+      sleep_until_mono(now + 0.01);
+    }
+    sleep_until_mono(mono_s() + 0.5);
+  }
+
   constexpr double kPhysicsDtS = 0.01;
   constexpr double kOdometryPeriodS = 0.02;
   const double scan_period_s = 1.0 / o.scan_hz;
@@ -312,7 +326,7 @@ int run_vehicle(const VehicleOptions& o) {
       sim.set_path(&here, 1);  // offboard stream lost: PX4 would leave offboard; hover
     }
     offboard_was_active = c.offboard_active;
-    if (malformed != nullptr && c.statuses_received > 0) malformed->run_until(t, real_ns());
+    if (malformed != nullptr && c.statuses_received > 0) malformed->run_until(t, rt::real_now_ns());
 
     // Physics on the absolute 10 ms schedule (catching up steps missed on a loaded box).
     while (static_cast<double>(ticks + 1) * kPhysicsDtS <= t + 1e-9) {
@@ -334,7 +348,7 @@ int run_vehicle(const VehicleOptions& o) {
       od.velocity_mps = s.velocity_mps;
       od.yaw_rad = s.yaw_rad;
       od.yaw_rate_radps = yaw_rate;
-      const int64_t stamp = real_ns();
+      const int64_t stamp = rt::real_now_ns();
       dds_link.publish_odometry(od, stamp);
       if (malformed != nullptr) malformed->note_good_odometry(od, stamp);
       next_odometry_s += kOdometryPeriodS;
@@ -342,7 +356,7 @@ int run_vehicle(const VehicleOptions& o) {
     }
     if (t >= next_scan_s) {
       sim.sense(scan, pose);
-      const int64_t stamp = real_ns();
+      const int64_t stamp = rt::real_now_ns();
       dds_link.publish_scan(scan, stamp);
       if (malformed != nullptr) malformed->note_good_scan(scan, stamp);
       mapping->step(scan, pose, occupancy.view(), frame);

@@ -133,6 +133,14 @@ std::string SimDdsVehicle::transport_description() const {
          " config" + (p.shm_configured() ? ", shared memory" : ", UDP");
 }
 
+bool SimDdsVehicle::planner_matched() const noexcept {
+  for (dds_entity_t w : {impl_->scan_writer, impl_->odom_writer}) {
+    dds_publication_matched_status_t st{};
+    if (dds_get_publication_matched_status(w, &st) != DDS_RETCODE_OK || st.current_count == 0) return false;
+  }
+  return true;
+}
+
 void SimDdsVehicle::publish_scan(const LaserScan& in, int64_t stamp_real_ns) noexcept {
   Impl& m = *impl_;
   auto& s = m.scan;

@@ -86,6 +86,9 @@ class SimDdsVehicle {
   void poll(double now_mono_s, VehicleInputs& in) noexcept;
 
   const SimDdsVehicleCounters& counters() const noexcept { return counters_; }
+  // True when a planner's readers of both the scans and the odometry are matched (so that
+  // nothing published from now on is lost to discovery).
+  bool planner_matched() const noexcept;
   // The DDS transport in use ("builtin"/"user" config, SHM or not), for the start-up line.
   std::string transport_description() const;
 
