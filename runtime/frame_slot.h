@@ -80,6 +80,7 @@ struct FrameSlot {
     frame_number = release_count;
     scheduled_release_ns = scheduled_ns;
     actual_release_ns = actual_ns;
+    sample_stamp_ns = 0;  // set by the source; 0 when it gave no sample
     flags = 0;
     bad_reason = BadReason::kNone;
     goal_override = false;

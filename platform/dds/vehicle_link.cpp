@@ -382,7 +382,8 @@ void VehicleLink::Impl::out_loop() noexcept {
       publish_path();
       publish_setpoint();
       const PlanRecord& p = plans.front();
-      if (setpoint_latency_ms.size() < setpoint_latency_ms.capacity()) {
+      // A frame without a scan (stale inputs: stamp 0) answers nothing: not a latency.
+      if (p.stamp_ns != 0 && setpoint_latency_ms.size() < setpoint_latency_ms.capacity()) {
         setpoint_latency_ms.push_back(static_cast<float>(static_cast<double>(rt::now_ns() - p.release_ns) * 1e-6));
       }
     }
