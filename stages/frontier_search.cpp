@@ -227,6 +227,28 @@ FrontierResult FrontierSearch::search_goal(const void* map, FrontierMapValue val
   return run(map, value_at, from_m, &goal_m);
 }
 
+bool FrontierSearch::is_frontier_near(const void* map, FrontierMapValue value_at,
+                                      const Eigen::Vector2d& point_m) noexcept {
+  if (value_at == nullptr || !point_m.allFinite()) return false;
+  const Eigen::Vector2d rel = (point_m - config_.map_origin_m) / config_.cell_m;
+  if (!(rel.x() >= 0.0 && rel.y() >= 0.0 && rel.x() < nx_ && rel.y() < ny_)) return false;
+  map_ = map;
+  value_at_ = value_at;
+  if (++search_stamp_ == 0) {  // wrapped: no stale stamp may match
+    std::fill(stamp_.begin(), stamp_.end(), 0U);
+    search_stamp_ = 1;
+  }
+  const auto px = static_cast<int32_t>(rel.x());
+  const auto py = static_cast<int32_t>(rel.y());
+  Eigen::Vector2d dir = Eigen::Vector2d::UnitX();
+  for (int32_t dy = -1; dy <= 1; ++dy) {
+    for (int32_t dx = -1; dx <= 1; ++dx) {
+      if (contains(px + dx, py + dy) && frontier(px + dx, py + dy, dir)) return true;
+    }
+  }
+  return false;
+}
+
 bool FrontierSearch::give_up(const Eigen::Vector2d& point_m) noexcept {
   if (given_up_count_ >= config_.max_given_up || !point_m.allFinite()) return false;
   given_up_[given_up_count_++] = point_m;

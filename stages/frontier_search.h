@@ -80,6 +80,12 @@ class FrontierSearch {
   FrontierResult search_goal(const void* map, FrontierMapValue value_at,
                              const Eigen::Vector2d& from_m, const Eigen::Vector2d& goal_m) noexcept;
 
+  // Whether a coarse cell within one cell (Chebyshev) of `point_m` is still a frontier
+  // cell by the search's own test (the map read afresh; a given-up point is no frontier).
+  // False outside the searched area. For a target chosen earlier: once the scans have
+  // seen it, it is none.
+  bool is_frontier_near(const void* map, FrontierMapValue value_at, const Eigen::Vector2d& point_m) noexcept;
+
   // Makes [lo_m, hi_m] the searched area (its corner snapped on the map lattice), e.g. the
   // known part of a map with no extent known in advance. At most capacity_cells() coarse
   // cells: a larger area is cut to a window of that many around keep_m (false then).

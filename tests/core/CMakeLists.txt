@@ -3,7 +3,7 @@
 # also runs the adit program, so it stays in the full build).
 set(adit_core_tests
   esdt_test goal_projection_test threshold_test astar_test exploration_test
-  frontier_search_test latest_value_test latest_value_stress_test frame_ring_stress_test
+  frontier_search_test nearest_frontier_test latest_value_test latest_value_stress_test frame_ring_stress_test
   spsc_queue_stress_test occupancy_map_stress_test)
 foreach(name ${adit_core_tests})
   add_executable(core_${name} ${PROJECT_SOURCE_DIR}/tests/${name}.cpp)
