@@ -42,6 +42,32 @@ Expected<ExploreStep> ExploreStep::create(const PipelineConfig& config) {
   ec.max_range_m = config.endpoint.max_range_m;
   ec.frontier.map_resolution_m = config.map.resolution_m;
   ec.frontier.map_lattice_m = config.map.origin_m;
+  if (config.explorer_kind == ExplorerKind::kNearestFrontier) {
+    NearestFrontierConfig nc;
+    nc.frontier = ec.frontier;
+    nc.frontier_max_cells = ec.frontier_max_cells;
+    nc.frontier_margin_m = ec.frontier_margin_m;
+    nc.arrive_m = ec.arrive_m;
+    nc.no_progress_time_s = ec.no_progress_time_s;
+    nc.no_progress_m = ec.no_progress_m;
+    nc.check_every = ec.route_refresh_every;
+    nc.route_ahead_m = ec.route_ahead_m;
+    nc.max_path_points = ec.max_path_points;
+    if (nc.frontier_max_cells == 0 && !(nc.frontier.map_size_x_m > 0.0)) {
+      return make_error("--explorer frontier needs the explorer's frontier search "
+                        "(explore.frontier_max_cells > 0, as in the closed loop)");
+    }
+    Expected<NearestFrontierExplorer> b = NearestFrontierExplorer::create(nc);
+    if (!b) return b.error();
+    // The Explorer stays (explorer() is part of the interface) but idle and small.
+    ec.frontier_max_cells = 0;
+    ec.frontier.map_size_x_m = 0.0;
+    Expected<Explorer> idle = Explorer::create(ec);
+    if (!idle) return idle.error();
+    ExploreStep step(std::move(*idle));
+    step.baseline_.emplace(std::move(*b));
+    return step;
+  }
   Expected<Explorer> e = Explorer::create(ec);
   if (!e) return e.error();
   return ExploreStep(std::move(*e));
@@ -49,7 +75,8 @@ Expected<ExploreStep> ExploreStep::create(const PipelineConfig& config) {
 
 ExploreOutcome ExploreStep::outcome_prototype() const {
   ExploreOutcome o;
-  o.path_m.assign(explorer_.config().max_path_points, Eigen::Vector3d::Zero());
+  const uint32_t points = baseline_ ? baseline_->config().max_path_points : explorer_.config().max_path_points;
+  o.path_m.assign(points, Eigen::Vector3d::Zero());
   return o;
 }
 
@@ -69,7 +96,7 @@ void ExploreStep::run(const ExploreInputRecord& in, const OccupancyMap& map, Exp
   ei.map.value_at = &occupancy_map_value;
   ei.map.known_bounds = &occupancy_map_bounds;
   ei.map.resolution_m = map.config().resolution_m;
-  const ExplorerDecision d = explorer_.step(ei);
+  const ExplorerDecision d = baseline_ ? baseline_->step(ei) : explorer_.step(ei);
   out.frame = in.frame;
   out.stamp_ns = in.stamp_ns;
   out.mode = d.mode;
@@ -81,8 +108,8 @@ void ExploreStep::run(const ExploreInputRecord& in, const OccupancyMap& map, Exp
   std::copy_n(d.path_m, out.path_count, out.path_m.begin());
   out.dead_end = d.dead_end;
   out.oscillation = d.oscillation;
-  out.dead_ends = explorer_.dead_ends();
-  out.oscillations = explorer_.oscillations_broken();
+  out.dead_ends = dead_ends();
+  out.oscillations = baseline_ ? 0 : explorer_.oscillations_broken();
 }
 
 }  // namespace adit

@@ -5,6 +5,7 @@
 // against the mapping stage's map. The executor's adit-explore thread and the serial loop
 // (`adit run --fast`, tests) run this same step.
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -12,15 +13,16 @@
 #include "memory/expected.h"
 #include "memory/laser_scan.h"
 #include "memory/pose.h"
+#include "runtime/pipeline_config.h"
 #include "stages/astar.h"
 #include "stages/endpoint.h"
 #include "stages/exploration.h"
+#include "stages/nearest_frontier.h"
 #include "stages/occupancy_map.h"
 
 namespace adit {
 
 struct FrameSlot;
-struct PipelineConfig;
 
 // One frame as the explorer needs it (A* thread -> explorer, through a LatestValue).
 struct ExploreInputRecord {
@@ -65,9 +67,12 @@ struct ExplorerGoal {
 
 class ExploreStep {
  public:
-  // The Explorer from config.explorer with the end-point rule's parameters of
-  // config.endpoint; its frontier search reads the mapping stage's map (lattice
-  // config.map.origin_m, resolution config.map.resolution_m). Allocates: start-up only.
+  // The explorer config.explorer_kind names. kAdit: the Explorer from config.explorer with
+  // the end-point rule's parameters of config.endpoint. kNearestFrontier: the baseline,
+  // with config.explorer's frontier search, arrival, progress and route parameters (an
+  // error when config.explorer has no frontier search). Either search reads the mapping
+  // stage's map (lattice config.map.origin_m, resolution config.map.resolution_m).
+  // Allocates: start-up only.
   static Expected<ExploreStep> create(const PipelineConfig& config);
 
   // A buffer for run()'s outcome with room for the longest direct path.
@@ -76,11 +81,16 @@ class ExploreStep {
   // One explorer step. `out` must come from outcome_prototype(). noexcept, no allocation.
   void run(const ExploreInputRecord& in, const OccupancyMap& map, ExploreOutcome& out) noexcept;
 
+  // The paper's Explorer (idle, and without a frontier search, when the baseline runs).
   const Explorer& explorer() const noexcept { return explorer_; }
+  ExplorerKind kind() const noexcept { return baseline_ ? ExplorerKind::kNearestFrontier : ExplorerKind::kAdit; }
+  // Dead ends of the explorer that runs (the baseline's: targets given up as unreachable).
+  uint32_t dead_ends() const noexcept { return baseline_ ? baseline_->dead_ends() : explorer_.dead_ends(); }
 
  private:
   explicit ExploreStep(Explorer e) : explorer_(std::move(e)) {}
   Explorer explorer_;
+  std::optional<NearestFrontierExplorer> baseline_;
   bool has_epoch_ = false;
   int64_t epoch_ns_ = 0;  // the first record's stamp: the explorer's time 0
 };

@@ -24,6 +24,25 @@ Status non_negative(const char* field, double v) {
 
 }  // namespace
 
+const char* explorer_kind_name(ExplorerKind kind) noexcept {
+  switch (kind) {
+    case ExplorerKind::kAdit: return "adit";
+    case ExplorerKind::kNearestFrontier: return "frontier";
+  }
+  return "?";
+}
+
+bool explorer_kind_from_name(const std::string& name, ExplorerKind& kind) noexcept {
+  if (name == "adit") {
+    kind = ExplorerKind::kAdit;
+  } else if (name == "frontier") {
+    kind = ExplorerKind::kNearestFrontier;
+  } else {
+    return false;
+  }
+  return true;
+}
+
 int32_t PipelineConfig::voxels_per_edge() const noexcept {
   if (!(resolution_m > 0.0) || !std::isfinite(local_map_size_m / resolution_m)) return 0;
   const double n = std::round(local_map_size_m / resolution_m);

@@ -5,6 +5,7 @@
 // (2 cores: the release thread and the stages on core 1, telemetry on core 0).
 #include <array>
 #include <cstdint>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -46,6 +47,15 @@ struct StageBudgetsMs {
 // explored after 900 s instead of 100 % in 146 s (40 000 at 0.1 m: unchanged). The key is
 // there to set per deployment; what a stuck search costs is bounded by the frame deadline
 // (the executor's AstarBudget) and, for goals sealed in a pocket, by astar.goal_pocket_voxels.
+
+// Which explorer decides where the frames go (issue 16): the paper's (stages/exploration.h)
+// or the nearest-frontier baseline (stages/nearest_frontier.h), flown with the same
+// vehicle, mapper and A*.
+enum class ExplorerKind : uint8_t { kAdit, kNearestFrontier };
+// "adit", "frontier" (the names of `--explorer`).
+const char* explorer_kind_name(ExplorerKind kind) noexcept;
+// By name; false (kind unchanged) for any other string.
+bool explorer_kind_from_name(const std::string& name, ExplorerKind& kind) noexcept;
 
 struct PipelineThreads {
   rt::ThreadConfig release{"adit-release", 1, rt::SchedPolicy::kFifo, 80};
@@ -116,6 +126,8 @@ struct PipelineConfig {
   // from `endpoint`; its frontier search reads the mapping stage's map.
   bool explore_enabled = true;
   ExplorerConfig explorer{};
+  // The baseline takes its search, arrival and progress parameters from `explorer` too.
+  ExplorerKind explorer_kind = ExplorerKind::kAdit;
 
   // Voxels per edge: round(local_map_size_m / resolution_m).
   int32_t voxels_per_edge() const noexcept;

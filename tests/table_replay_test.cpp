@@ -28,8 +28,8 @@ TEST(TableCommand, ShortRunsPrintTheTableAndWriteMarkdown) {
   EXPECT_NE(r.output.find("table: office seed 1:"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("40.89 s avg"), std::string::npos) << r.output;
   const std::string md = slurp(dir + "/t.md");
-  EXPECT_NE(md.find("| office | 1 |"), std::string::npos) << md;
-  EXPECT_NE(md.find("| world | runs | time avg (s)"), std::string::npos) << md;
+  EXPECT_NE(md.find("| office | adit | 1 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| world | explorer | runs | time avg (s)"), std::string::npos) << md;
   std::system(("rm -rf '" + dir + "'").c_str());
 }
 

@@ -8,6 +8,7 @@
 #include "runtime/frame_step.h"
 #include "runtime/pipeline_stages.h"
 #include "tools/sim/map_picture.h"
+#include "tools/sim/world_metrics.h"
 
 namespace adit::cli {
 namespace {
@@ -20,6 +21,7 @@ double rounded(double v) { return std::round(v * 1000.0) / 1000.0; }
 Json ClosedLoopResult::to_json() const {
   return Json{{"world", world},
               {"seed", seed},
+              {"explorer", explorer},
               {"exploration_time_s", rounded(exploration_time_s)},
               {"distance_m", rounded(distance_m)},
               {"avg_speed_mps", rounded(avg_speed_mps)},
@@ -45,6 +47,25 @@ PipelineConfig closed_loop_pipeline_config() {
   return c;
 }
 
+namespace {
+
+std::string world_label(const sim::SimWorldConfig& w) {
+  return w.kind == sim::WorldKind::kFile ? w.path : sim::world_kind_name(w.kind);
+}
+
+}  // namespace
+
+Status check_world_flyable(const std::string& world, double cell_m, const PipelineConfig& pipeline) {
+  sim::SimWorldConfig wc = sim::world_config_from_name(world, 1);
+  wc.loaded.movingai_resolution_m = cell_m;
+  Expected<sim::World> w = sim::build_world(wc);
+  if (!w) return make_error("world '" + world + "': " + w.error().message);
+  if (Status ok = sim::check_flyable(*w, w->start().position_m.head<2>(), pipeline.astar.robot_radius_m); !ok) {
+    return make_error("world '" + world + "': " + ok.error().message);
+  }
+  return {};
+}
+
 Expected<std::unique_ptr<ClosedLoopDriver>> ClosedLoopDriver::create(
     const sim::ClosedLoopConfig& loop, const PipelineConfig& pipeline, double max_time_s) {
   if (!(std::isfinite(max_time_s) && max_time_s > 0.0 && max_time_s <= 1e6)) {
@@ -54,8 +75,14 @@ Expected<std::unique_ptr<ClosedLoopDriver>> ClosedLoopDriver::create(
   if (Status s = pipeline.validate(); !s) return s.error();
   Expected<sim::ClosedLoopSim> s = sim::ClosedLoopSim::create(loop);
   if (!s) return s.error();
+  if (Status ok = sim::check_flyable(s->world(), s->vehicle().state().position_m.head<2>(),
+                                     pipeline.astar.robot_radius_m);
+      !ok) {
+    return make_error("world '" + world_label(loop.world) + "': " + ok.error().message);
+  }
   std::unique_ptr<ClosedLoopDriver> d(new ClosedLoopDriver(std::move(*s)));
   d->max_time_s_ = max_time_s;
+  d->explorer_kind_ = pipeline.explorer_kind;
   d->plan_capacity_ = std::min(pipeline.path_capacity(), d->sim_.vehicle().config().max_path_points);
   PlanRecord plan;
   plan.points.assign(d->plan_capacity_, Eigen::Vector3d::Zero());
@@ -175,6 +202,7 @@ bool ClosedLoopDriver::finished() const noexcept {
 ClosedLoopResult ClosedLoopDriver::result(const OccupancyMap& map) const {
   ClosedLoopResult r;
   const sim::ClosedLoopScores& s = sim_.scores();
+  r.explorer = explorer_kind_name(explorer_kind_);
   r.finished = finish_time_s_ >= 0.0;
   r.exploration_time_s = r.finished ? finish_time_s_ : t_s_;
   r.distance_m = s.distance_m;
@@ -210,6 +238,7 @@ Expected<ClosedLoopResult> run_fast(const FastRunOptions& o) {
   if (Status s = pc.validate(); !s) return s.error();
   sim::ClosedLoopConfig lc;
   lc.world = sim::world_config_from_name(o.world, o.seed);
+  lc.world.loaded.movingai_resolution_m = o.movingai_cell_m;
   auto created = ClosedLoopDriver::create(lc, pc, o.max_time_s);
   if (!created) return created.error();
   ClosedLoopDriver& driver = **created;
@@ -255,7 +284,7 @@ Expected<ClosedLoopResult> run_fast(const FastRunOptions& o) {
         std::fprintf(stderr, "fast %s seed %llu: t %.0f s, %s, %.0f m flown, %u dead ends\n",
                      o.world.c_str(), static_cast<unsigned long long>(o.seed), driver.time_s(),
                      explorer_mode_name(driver.mode()), driver.sim().scores().distance_m,
-                     explore->explorer().dead_ends());
+                     explore->dead_ends());
       }
     }
   }

@@ -34,6 +34,7 @@ namespace adit::cli {
 struct ClosedLoopResult {
   std::string world;
   uint64_t seed = 0;
+  std::string explorer = "adit";    // the pipeline's explorer_kind (explorer_kind_name)
   double exploration_time_s = 0.0;  // simulated, until DONE at home (or the time limit)
   double distance_m = 0.0;
   double avg_speed_mps = 0.0;       // distance / exploration time
@@ -57,10 +58,17 @@ struct ClosedLoopResult {
 // the explorer's frontier search covers the vehicle's known map (no extent in advance).
 PipelineConfig closed_loop_pipeline_config();
 
+// The world a closed loop would fly (name as --world; cell_m: a Moving AI map's cell edge),
+// checked for a vehicle with the pipeline's A* clearance (sim::check_flyable). Errors name
+// the world and what fails: unreadable, no free disc around the start, smaller than the
+// vehicle. Builds the world (allocates): before a run or a table only.
+Status check_world_flyable(const std::string& world, double cell_m, const PipelineConfig& pipeline);
+
 class ClosedLoopDriver final : public PlanSink, public SimVehicle {
  public:
   // Allocates everything: the sim, the plan buffers sized by pipeline.path_capacity(), the
-  // picture marks for max_time_s.
+  // picture marks for max_time_s. A world the vehicle cannot fly from its start
+  // (sim::check_flyable with pipeline.astar.robot_radius_m) is an error naming it.
   static Expected<std::unique_ptr<ClosedLoopDriver>> create(const sim::ClosedLoopConfig& loop,
                                                             const PipelineConfig& pipeline,
                                                             double max_time_s);
@@ -101,6 +109,7 @@ class ClosedLoopDriver final : public PlanSink, public SimVehicle {
 
   sim::ClosedLoopSim sim_;
   double max_time_s_ = 900.0;
+  ExplorerKind explorer_kind_ = ExplorerKind::kAdit;
   double physics_dt_s_ = 0.01;
   double t_s_ = 0.0;
   uint32_t plan_capacity_ = 0;
@@ -130,6 +139,7 @@ class ClosedLoopDriver final : public PlanSink, public SimVehicle {
 struct FastRunOptions {
   std::string world = "small";   // small|subt|office|forest|FILE
   uint64_t seed = 1;
+  double movingai_cell_m = 0.1;  // a Moving AI .map's cell edge (it has none of its own)
   double resolution_m = 0.1;     // frame voxel edge (overrides pipeline.resolution_m)
   double max_time_s = 900.0;     // simulated
   std::string picture;           // PNG path; empty = none

@@ -25,6 +25,7 @@
 
 #include "platform/atomic_file.h"
 #include "platform/json_io.h"
+#include "platform/printable.h"
 #include "platform/proc_stats.h"
 #include "platform/rt/alloc_counter.h"
 #include "runtime/executor.h"
@@ -55,6 +56,8 @@ constexpr const char* kUsage =
     "                           .yaml or Moving AI .map)\n"
     "  --source sim             poses and scans from the built-in simulator's vehicle, which\n"
     "                           flies the plans on its own thread (default; the only source)\n"
+    "  --explorer adit|frontier where the frames go: adit's explorer (default) or the\n"
+    "                           nearest-frontier baseline (Yamauchi 1997)\n"
     "  --fast                   simulated time as fast as the CPU goes (serial stages)\n"
     "  --scripted               fly the tunnel centreline instead of the plans (small|subt)\n"
     "  --picture PATH.png       draw the map, trajectory, end-points and dead ends\n"
@@ -90,6 +93,7 @@ struct RunOptions {
   uint64_t seed = 1;
   std::string world = "small";
   std::string source = "sim";  // where poses and scans come from (runtime/frame_source.h)
+  ExplorerKind explorer = ExplorerKind::kAdit;
   bool fast = false;
   bool scripted = false;
   std::string picture_path;
@@ -195,6 +199,12 @@ Expected<RunOptions> parse_options(int argc, char** argv) {
         return make_error("adit run: --source '" + *v + "': not a source of this build (sources: sim)");
       }
       o.source = *v;
+    } else if (args.is("--explorer")) {
+      auto v = args.string_value();
+      if (!v) return v.error();
+      if (!explorer_kind_from_name(*v, o.explorer)) {
+        return make_error("adit run: --explorer '" + printable(*v) + "': not an explorer (adit, frontier)");
+      }
     } else if (args.is("--fast")) {
       o.fast = true;
     } else if (args.is("--scripted")) {
@@ -387,6 +397,7 @@ int run_main(int argc, char** argv) {
     }
   }
   if (o.resolution_m > 0.0) config.resolution_m = o.resolution_m;
+  config.explorer_kind = o.explorer;
   for (const FaultInjection& f : o.overruns) config.inject_overruns.push_back(f);
   if (o.print_config) {
     std::fputs(dump_pipeline_config(config).c_str(), stdout);

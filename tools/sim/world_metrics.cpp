@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 namespace adit::sim {
 
@@ -35,6 +37,51 @@ double clearance_m(const World& w, const Eigen::Vector3d& p, double max_m) noexc
     }
   }
   return std::sqrt(best2);
+}
+
+double planar_clearance_m(const World& w, const Eigen::Vector2d& p, double max_m) noexcept {
+  if (!p.allFinite() || !(max_m > 0.0)) return 0.0;
+  const int32_t cx = w.cell_x(p.x());
+  const int32_t cy = w.cell_y(p.y());
+  if (!w.cell_free(cx, cy)) return 0.0;
+  const double res = w.resolution_m();
+  const auto reach = static_cast<int32_t>(std::ceil(max_m / res)) + 1;
+  const Eigen::Vector2d o = w.origin_m();
+  double best2 = max_m * max_m;
+  for (int32_t iy = cy - reach; iy <= cy + reach; ++iy) {
+    const double y0 = o.y() + iy * res;
+    const double dy = std::max({0.0, y0 - p.y(), p.y() - (y0 + res)});
+    if (dy * dy >= best2) continue;
+    for (int32_t ix = cx - reach; ix <= cx + reach; ++ix) {
+      if (w.cell_free(ix, iy)) continue;
+      const double x0 = o.x() + ix * res;
+      const double dx = std::max({0.0, x0 - p.x(), p.x() - (x0 + res)});
+      best2 = std::min(best2, dx * dx + dy * dy);
+    }
+  }
+  return std::sqrt(best2);
+}
+
+Status check_flyable(const World& w, const Eigen::Vector2d& start, double radius_m) {
+  char text[320];
+  const double size_x = w.nx() * w.resolution_m();
+  const double size_y = w.ny() * w.resolution_m();
+  if (size_x < 2.0 * radius_m || size_y < 2.0 * radius_m) {
+    std::snprintf(text, sizeof text,
+                  "the map is %.2f m x %.2f m, smaller than the vehicle's disc of radius "
+                  "astar.robot_radius_m = %.2f m: the vehicle cannot fly in it",
+                  size_x, size_y, radius_m);
+    return make_error(text);
+  }
+  const double clearance = planar_clearance_m(w, start, radius_m + w.resolution_m());
+  if (clearance < radius_m) {
+    std::snprintf(text, sizeof text,
+                  "no free disc of astar.robot_radius_m = %.2f m around the start (%.2f, %.2f): "
+                  "rock is %.2f m from it, so the vehicle cannot fly from there",
+                  radius_m, start.x(), start.y(), clearance);
+    return make_error(text);
+  }
+  return {};
 }
 
 std::vector<uint8_t> reachable_cells(const World& w, const Eigen::Vector2d& from) {
