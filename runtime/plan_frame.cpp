@@ -44,11 +44,23 @@ AstarResult plan_frame(AstarStage& astar, FrameSlot& slot, const AstarBudget& bu
                                                                     : AstarStatus::kBadInput;
     return r;
   }
-  slot.start = clearest_start(slot, slot.frame.voxel_of(slot.pose.position_m),
-                              static_cast<float>(astar.config().robot_radius_m));
+  const Index3 own = slot.frame.voxel_of(slot.pose.position_m);
+  slot.start = clearest_start(slot, own, static_cast<float>(astar.config().robot_radius_m));
   slot.goal = goal.voxel;
-  return astar.plan(slot.esdf_m.view(), slot.frame.resolution_m, slot.start, slot.goal, budget,
-                    slot.path);
+  r = astar.plan(slot.esdf_m.view(), slot.frame.resolution_m, slot.start, slot.goal, budget, slot.path);
+  // A vehicle closer to a wall than A*'s clearance plans from the clearest voxel near it;
+  // its path starts at its own voxel, so that it is flown out to that voxel first. (A path
+  // starting up to 0.3 m away let the vehicle's pursuit cut straight from where it was to
+  // a point further along, through the very margin it had to leave: tb3_sandbox's
+  // collision with the middle pillar.)
+  const bool usable = r.status == AstarStatus::kFound || r.status == AstarStatus::kGoalMoved ||
+                      r.status == AstarStatus::kPartial;
+  if (usable && !(own == slot.start) && slot.path.count > 0 && slot.path.count < slot.path.capacity) {
+    for (uint32_t i = slot.path.count; i > 0; --i) slot.path.voxels[i] = slot.path.voxels[i - 1];
+    slot.path.voxels[0] = own;
+    ++slot.path.count;
+  }
+  return r;
 }
 
 }  // namespace adit
