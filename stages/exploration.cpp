@@ -321,7 +321,10 @@ void Explorer::start_return(const ExplorerInput& in) noexcept {
     } else {
       mode_ = ExplorerMode::kHome;
       target_crumb_ = 0;
-      start_route(in, true);  // else (route_count_ 0) the breadcrumbs lead home
+      // No frontier is the truth only if the search could reach home: one from a pocket
+      // its clearance cuts off (a doorway flown at an angle) saw almost nothing. Then the
+      // breadcrumbs lead on, and the frontier search is tried again on the way.
+      home_verified_ = start_route(in, true);
     }
     route_tick_ = 0;
     return;
@@ -435,8 +438,10 @@ void Explorer::follow_route(const ExplorerInput& in, ExplorerDecision& d) noexce
       target_crumb_ = 0;
     }
     reset_timers(t, p);
-  } else if (mode_ == ExplorerMode::kReturn && (++route_tick_ % config_.route_refresh_every) == 0) {
-    // The scans may have explored the target meanwhile, or shown a nearer frontier.
+  } else if ((mode_ == ExplorerMode::kReturn || !home_verified_) &&
+             (++route_tick_ % config_.route_refresh_every) == 0) {
+    // The scans may have explored the target meanwhile, or shown a nearer frontier; on the
+    // way home, when "nothing left" was never confirmed, there may be one after all.
     start_return(in);  // a route to the nearest frontier again, else home
   }
 }
@@ -536,8 +541,10 @@ ExplorerDecision Explorer::step(const ExplorerInput& in) noexcept {
   if (on_route) {
     follow_route(in, d);
   } else if (mode_ == ExplorerMode::kHome && frontier_ && in.map.valid() &&
-             (++route_tick_ % config_.route_refresh_every) == 0 && start_route(in, true)) {
-    // Home along the trail only until the map search finds the way again.
+             (++route_tick_ % config_.route_refresh_every) == 0 &&
+             (home_verified_ ? start_route(in, true) : (start_return(in), route_count_ > 0))) {
+    // Home along the trail only until the map search finds the way again (or, unconfirmed,
+    // a frontier).
   } else if (mode_ == ExplorerMode::kReturn || mode_ == ExplorerMode::kHome) {
     // The trail is a stack: what is flown back is given up. The oldest crumb within
     // arrive_m cuts everything after it, so a loop in the trail is skipped.
@@ -601,6 +608,9 @@ ExplorerDecision Explorer::step(const ExplorerInput& in) noexcept {
     d.path_m = path_.data();
     d.path_count = 1;
     d.path_is_trail = true;
+    // The last metre home is planned too (A* keeps its clearance), not flown straight.
+    d.goal_override = true;
+    d.goal_m = crumbs_[0].head<2>();
   } else if (route_count_ > 0) {
     // RETURN/HOME on the search's route: plan to the route route_ahead_m on (A* keeps the
     // clearance), the route itself is the fallback path when planning fails.

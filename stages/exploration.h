@@ -24,7 +24,11 @@
 //   Without: a direct path back along the breadcrumbs to the last junction with an
 //   unexplored branch, and there the goal override along that branch.
 // HOME: nothing left to explore: the search's path to the start (else the breadcrumbs).
-// DONE: at home; the direct path is the home point (hover).
+//   A search that found neither a frontier nor home was cut off (a pocket of the coarse
+//   grid's clearance): then frontiers are searched again every route_refresh_every steps
+//   on the way home, and one found means RETURN.
+// DONE: at home; the direct path is the home point (hover), and the goal override home,
+// so that the last metre there is planned too.
 // Oscillation: the end-point jumping by more than flip_distance_m more than max_flips
 // times within flip_window_s is broken by committing to the current end-point (a goal
 // override) for commit_time_s.
@@ -226,6 +230,9 @@ class Explorer {
   uint32_t progress_rebase_steps_ = 0;
   bool progress_new_target_ = false;
   bool frontier_on_known_map_ = false;  // frontier_max_cells: the area follows the map
+  // HOME because the search found no frontier and did reach home from where it ran; false:
+  // the search was cut off (it found neither), so frontiers are looked for on the way home.
+  bool home_verified_ = true;
 };
 
 }  // namespace adit

@@ -183,6 +183,8 @@ ExplorerDecision NearestFrontierExplorer::step(const ExplorerInput& in) noexcept
     d.path_m = out_.data();
     d.path_count = 1;
     d.path_is_trail = true;  // hover at home
+    d.goal_override = true;  // the last metre there planned, as by the Explorer
+    d.goal_m = home_m_.head<2>();
     return d;
   }
   d.goal_override = true;

@@ -15,7 +15,7 @@
 //  - unreachable when the route's remaining length has not shrunk by no_progress_m in
 //    no_progress_time_s (given up, counted as a dead end): choose again.
 // No frontier left: HOME, a search_goal route to the first pose; DONE there (hover at
-// home) once a last search finds no frontier. While no route is known the vehicle holds
+// home, the goal override home) once a last search finds no frontier. While no route is known the vehicle holds
 // where it is (a goal override on itself), so the end-point rule never drives.
 //
 // Thread-safety: one thread. step() is noexcept and allocation-free; create() allocates
