@@ -49,6 +49,73 @@ TEST(SimVehicle, EmptyPathBrakesToAHover) {
   EXPECT_LT(v->state().velocity_mps.norm(), 1e-9);
 }
 
+// An envelope with a wall `wall_m` ahead along +x (and open everywhere else).
+StopEnvelope wall_ahead(double wall_m) {
+  StopEnvelope e;
+  e.valid = true;
+  for (uint32_t k = 0; k < kStopDirections; ++k) {
+    const double a = 2.0 * 3.14159265358979323846 * k / kStopDirections;
+    e.free_m[k] = std::cos(a) > 0.5 ? static_cast<float>(wall_m / std::cos(a)) : 50.0F;
+  }
+  return e;
+}
+
+TEST(SimVehicle, TheStopEnvelopeCapsTheSpeedTowardsAWallSoThatAPlanTurningBackStopsInTime) {
+  // At cruise speed along +x; then the plan ahead turns back (as a new plan to a frontier
+  // behind can) with a wall 1.0 m ahead of where that happens. Without an envelope the
+  // vehicle coasts 1 m on (2 m/s, 2 m/s^2); with it, it has slowed so as to stop within
+  // the free metre, measured from where the envelope was taken.
+  for (bool with_envelope : {false, true}) {
+    VehicleConfig c;
+    auto v = Vehicle::create(c, Pose{});
+    ASSERT_TRUE(v);
+    const std::vector<Eigen::Vector3d> path = {{0, 0, 0}, {50, 0, 0}};
+    v->set_path(path.data(), 2);
+    for (int i = 0; i < 300; ++i) v->step(0.01);
+    ASSERT_GT(v->state().velocity_mps.x(), 1.9);
+    const double x0 = v->state().position_m.x();
+    if (with_envelope) {
+      StopEnvelope e = wall_ahead(1.0);
+      e.origin_m = v->state().position_m.head<2>();
+      v->set_stop_envelope(e);
+    }
+    for (int i = 0; i < 20; ++i) v->step(0.01);  // 0.2 s more towards the wall
+    const std::vector<Eigen::Vector3d> back = {v->state().position_m, {x0 - 20.0, 0, 0}};
+    v->set_path(back.data(), 2);
+    double farthest = 0.0;
+    for (int i = 0; i < 300; ++i) {
+      v->step(0.01);
+      farthest = std::max(farthest, v->state().position_m.x() - x0);
+    }
+    if (with_envelope) {
+      EXPECT_LE(farthest, 1.0 + 0.03);  // within one 10 ms physics step at 2 m/s
+    } else {
+      EXPECT_GT(farthest, 1.0);  // the case the envelope is for
+    }
+  }
+}
+
+TEST(SimVehicle, TheStopEnvelopeLeavesOtherDirectionsFree) {
+  VehicleConfig c;
+  auto v = Vehicle::create(c, Pose{});
+  ASSERT_TRUE(v);
+  StopEnvelope e = wall_ahead(0.3);
+  v->set_stop_envelope(e);
+  EXPECT_NEAR(v->stop_speed_cap({1.0, 0.0}), std::sqrt(2.0 * c.max_accel_mps2 * 0.3), 0.05);
+  EXPECT_DOUBLE_EQ(v->stop_speed_cap({-1.0, 0.0}), std::sqrt(2.0 * c.max_accel_mps2 * 50.0));
+  // Along y, away from the wall: full speed is reached.
+  const std::vector<Eigen::Vector3d> path = {{0, 0, 0}, {0, 20, 0}};
+  v->set_path(path.data(), 2);
+  double max_speed = 0.0;
+  for (int i = 0; i < 300; ++i) {
+    v->step(0.01);
+    max_speed = std::max(max_speed, v->state().velocity_mps.norm());
+  }
+  EXPECT_GT(max_speed, 1.9);
+  v->set_stop_envelope(StopEnvelope{});  // invalid: no cap
+  EXPECT_DOUBLE_EQ(v->stop_speed_cap({1.0, 0.0}), c.max_speed_mps);
+}
+
 TEST(SimVehicle, FliesTheSmallMineRouteWithoutCollision) {
   MineWorldConfig mc;
   mc.seed = 5;

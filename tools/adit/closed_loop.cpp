@@ -16,6 +16,66 @@ namespace {
 // Three decimals, as the summaries have always shown them.
 double rounded(double v) { return std::round(v * 1000.0) / 1000.0; }
 
+// How close to a wall of its own map (ESDF, metres) the vehicle must be able to stop: its
+// radius and 0.125 m for what a 0.1 m voxel ESDF misjudges of the true distance (the wall
+// surface half a voxel nearer than its centre, the vehicle anywhere in its own voxel).
+constexpr double kStopClearanceM = 0.3;
+constexpr double kStopLookM = 2.4;
+constexpr double kOverHomeM = 0.3;  // DONE: within this of home the vehicle hovers there  // within the 5 m frame around the vehicle
+
+// How far the frame's free space reaches from the vehicle in each direction before the
+// ESDF drops below kStopClearanceM (or below the vehicle's own value, if it is already
+// nearer a wall): sphere tracing through the ESDF in the vehicle's layer. noexcept, no
+// allocation (the A* thread, per frame).
+sim::StopEnvelope stop_envelope(const FrameSlot& slot) noexcept {
+  sim::StopEnvelope e;
+  const VoxelFrame& f = slot.frame;
+  const Eigen::Vector3d p0 = slot.pose.position_m;
+  const Index3 v0 = f.voxel_of(p0);
+  if (!p0.allFinite() || !slot.esdf_m.shape().contains(v0)) return e;
+  const double limit = std::min(kStopClearanceM, static_cast<double>(slot.esdf_m.at(v0)) - 0.02);
+  const double min_step = 0.5 * f.resolution_m;
+  for (uint32_t k = 0; k < sim::kStopDirections; ++k) {
+    const double a = 2.0 * 3.14159265358979323846 * k / sim::kStopDirections;
+    const Eigen::Vector3d dir(std::cos(a), std::sin(a), 0.0);
+    double s = 0.0;
+    while (s < kStopLookM) {
+      const Index3 v = f.voxel_of(p0 + s * dir);
+      if (!slot.esdf_m.shape().contains(v)) break;
+      const double d = static_cast<double>(slot.esdf_m.at(v));
+      if (d < limit) break;
+      s += std::max(min_step, d - limit);
+    }
+    e.free_m[k] = static_cast<float>(std::min(s, kStopLookM));
+  }
+  e.origin_m = p0.head<2>();
+  e.valid = true;
+  return e;
+}
+
+// The clearest voxel centre (largest ESDF) of the vehicle's layer within 3 voxels of it, or
+// false when the vehicle's own voxel is already the clearest (or outside the frame).
+bool clearest_hold(const FrameSlot& slot, Eigen::Vector3d& hold_m) noexcept {
+  const Index3 v0 = slot.frame.voxel_of(slot.pose.position_m);
+  const GridShape shape = slot.esdf_m.shape();
+  if (!slot.pose.position_m.allFinite() || !shape.contains(v0)) return false;
+  Index3 best = v0;
+  float best_d = slot.esdf_m.at(v0);
+  for (int32_t dy = -3; dy <= 3; ++dy) {
+    for (int32_t dx = -3; dx <= 3; ++dx) {
+      const Index3 q{v0.x + dx, v0.y + dy, v0.z};
+      if (dx * dx + dy * dy <= 9 && shape.contains(q) && slot.esdf_m.at(q) > best_d) {
+        best = q;
+        best_d = slot.esdf_m.at(q);
+      }
+    }
+  }
+  if (best == v0) return false;
+  hold_m = slot.frame.center_of(best);
+  hold_m.z() = slot.pose.position_m.z();
+  return true;
+}
+
 }  // namespace
 
 Json ClosedLoopResult::to_json() const {
@@ -113,13 +173,21 @@ void ClosedLoopDriver::apply_inputs() noexcept {
     const PlanRecord& r = plans_->front();
     has_plan_ = true;
     plan_status_ = r.status;
+    if (r.envelope.valid) sim_.set_stop_envelope(r.envelope);
     endpoint_ = r.endpoint;
     // A failed plan stops the vehicle: the previous path may run into space that was
     // unknown (free to the planner) when it was planned and is rock now. (Flying back
     // along its own trail, the explorer's path takes over below.)
-    if (mode_ != ExplorerMode::kDone) {
+    // DONE: plans (to home) are flown until the vehicle is over home, then it hovers
+    // there; a straight hop home could clip the wall it came round.
+    const bool over_home = (sim_.vehicle().state().position_m.head<2>() - start_m_.head<2>()).norm() < kOverHomeM;
+    if (mode_ != ExplorerMode::kDone || (!over_home && r.count > 0)) {
       if (r.count > 0) {
         sim_.set_path(r.points.data(), r.count);
+      } else if (r.has_hold) {
+        // Not where it happens to be, which may be within a wall's margin after a turn:
+        // the clearest point next to it.
+        sim_.set_path(&r.hold_m, 1);
       } else {
         const Eigen::Vector3d here = sim_.vehicle().state().position_m;
         sim_.set_path(&here, 1);
@@ -140,7 +208,9 @@ void ClosedLoopDriver::apply_inputs() noexcept {
     const bool plan_usable = has_plan_ && (plan_status_ == AstarStatus::kFound ||
                                            plan_status_ == AstarStatus::kGoalMoved ||
                                            plan_status_ == AstarStatus::kPartial);
-    if (d.path_count > 0 && d.path_is_trail && (d.mode == ExplorerMode::kDone || !plan_usable)) {
+    const bool over_home = (sim_.vehicle().state().position_m.head<2>() - start_m_.head<2>()).norm() < kOverHomeM;
+    const bool hover_home = d.mode == ExplorerMode::kDone && (over_home || !plan_usable);
+    if (d.path_count > 0 && d.path_is_trail && (hover_home || (d.mode != ExplorerMode::kDone && !plan_usable))) {
       sim_.set_path(d.path_m.data(), d.path_count);
     }
     if (d.dead_end && dead_ends_count_ < dead_ends_m_.size()) {
@@ -180,6 +250,8 @@ void ClosedLoopDriver::on_plan(const FrameSlot& slot) noexcept {
   r.status = slot.bad() ? AstarStatus::kBadInput : slot.astar.status;
   r.endpoint = slot.endpoint;
   r.count = 0;
+  r.envelope = slot.bad() ? sim::StopEnvelope{} : stop_envelope(slot);
+  r.has_hold = !slot.bad() && clearest_hold(slot, r.hold_m);
   const bool usable = !slot.bad() && (r.status == AstarStatus::kFound ||
                                       r.status == AstarStatus::kGoalMoved ||
                                       r.status == AstarStatus::kPartial);

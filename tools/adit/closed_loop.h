@@ -103,6 +103,11 @@ class ClosedLoopDriver final : public PlanSink, public SimVehicle {
     EndpointResult endpoint{};
     uint32_t count = 0;
     std::vector<Eigen::Vector3d> points;
+    sim::StopEnvelope envelope{};  // from the plan's frame (invalid for a bad frame)
+    // Where to hover when the plan failed: the clearest point of the frame within 0.3 m of
+    // the vehicle (its own position when none is clearer).
+    bool has_hold = false;
+    Eigen::Vector3d hold_m = Eigen::Vector3d::Zero();
   };
   explicit ClosedLoopDriver(sim::ClosedLoopSim s) : sim_(std::move(s)) {}
   void apply_inputs() noexcept;

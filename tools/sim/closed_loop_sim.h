@@ -55,6 +55,7 @@ class ClosedLoopSim {
   bool set_path(const Eigen::Vector3d* points_m, uint32_t count) noexcept {
     return vehicle_.set_path(points_m, count);
   }
+  void set_stop_envelope(const StopEnvelope& envelope) noexcept { vehicle_.set_stop_envelope(envelope); }
 
   // Fraction of the free cells reachable from the start (ground truth) that `map` (the
   // vehicle's own) knows as free (< 50). One pass over the world: call it at the end.

@@ -153,10 +153,22 @@ void Vehicle::step(double dt) noexcept {
     const Eigen::Vector3d to = target - state_.position_m;
     const double dist = to.norm();
     if (dist > 1e-6) {
-      const double speed = std::min({config_.max_speed_mps, corner_speed,
+      const Eigen::Vector2d dir2 = to.head<2>();
+      const double stop_cap = dir2.norm() > 1e-6 ? stop_speed_cap(dir2.normalized()) : config_.max_speed_mps;
+      const double speed = std::min({config_.max_speed_mps, corner_speed, stop_cap,
                                      std::sqrt(2.0 * config_.max_accel_mps2 * remaining)});
       desired = (speed / dist) * to;
     }
+  }
+  // Whatever the path wants: no faster along the current motion than the vehicle can stop
+  // within the envelope that way (a turn sweeps the velocity through directions nearer
+  // the walls than the path's own).
+  const Eigen::Vector2d v2 = state_.velocity_mps.head<2>();
+  if (envelope_.valid && v2.norm() > 0.05) {
+    const Eigen::Vector2d u = v2.normalized();
+    const double cap_u = stop_speed_cap(u);
+    const double along = desired.head<2>().dot(u);
+    if (along > cap_u) desired.head<2>() -= (along - cap_u) * u;
   }
   // Acceleration-limited velocity change, then integrate.
   Eigen::Vector3d dv = desired - state_.velocity_mps;
@@ -174,6 +186,22 @@ void Vehicle::step(double dt) noexcept {
     const double max_turn = config_.max_yaw_rate_radps * dt;
     state_.yaw_rad = wrap(state_.yaw_rad + std::clamp(err, -max_turn, max_turn));
   }
+}
+
+double Vehicle::stop_speed_cap(const Eigen::Vector2d& dir) const noexcept {
+  if (!envelope_.valid || !dir.allFinite()) return config_.max_speed_mps;
+  // The two sampled directions either side of dir, the smaller free distance (the
+  // envelope is a polygon; its walls may lie between the samples).
+  const double step = 2.0 * kPi / kStopDirections;
+  double a = std::atan2(dir.y(), dir.x());
+  if (a < 0.0) a += 2.0 * kPi;
+  const auto lo = static_cast<uint32_t>(std::floor(a / step)) % kStopDirections;
+  const uint32_t hi = (lo + 1) % kStopDirections;
+  double free = std::min(envelope_.free_m[lo], envelope_.free_m[hi]);
+  // Less what has been flown that way since the envelope was measured.
+  free -= (state_.position_m.head<2>() - envelope_.origin_m).dot(dir);
+  if (!(free > 0.0)) return 0.0;
+  return std::sqrt(2.0 * config_.max_accel_mps2 * free);
 }
 
 Pose Vehicle::pose() const noexcept {

@@ -5,7 +5,10 @@
 // braking so that it can stop at the path's end (v <= sqrt(2 a d)) and slowing for the
 // bends ahead (see corner_deviation_m); yaw turns towards the
 // direction of motion at a limited rate. Collisions are judged against the ground truth:
-// see collides(). Thread-safety: one thread. set_path() and step() are noexcept and
+// see collides(). A stopping envelope (set_stop_envelope: how far the vehicle's own map is
+// free in each direction from a point) caps the speed in the direction it wants to fly so
+// that it can always brake to a stop before the map's walls (v <= sqrt(2 a d)): a plan
+// replaced by one that turns back, or a failed plan, never leaves it coasting into a wall. Thread-safety: one thread. set_path() and step() are noexcept and
 // allocation-free (the path buffer is sized in create()).
 #include <cstdint>
 #include <vector>
@@ -35,6 +38,16 @@ struct VehicleConfig {
   uint32_t max_path_points = 4096;  // path buffer capacity
 };
 
+// Free distance (metres) of the vehicle's own map from `origin_m`, in kStopDirections
+// directions evenly spaced from +x counter-clockwise: how far the vehicle may fly that way
+// before it must have stopped.
+inline constexpr uint32_t kStopDirections = 32;
+struct StopEnvelope {
+  bool valid = false;
+  Eigen::Vector2d origin_m = Eigen::Vector2d::Zero();
+  float free_m[kStopDirections] = {};
+};
+
 struct VehicleState {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();
@@ -52,6 +65,11 @@ class Vehicle {
   // The planner's voxel path, converted with its frame's voxel centres.
   bool set_path(const PathView& path, const VoxelFrame& frame) noexcept;
   void clear_path() noexcept { path_count_ = 0; }
+  // Replaces the stopping envelope (invalid: no cap). noexcept, no allocation.
+  void set_stop_envelope(const StopEnvelope& envelope) noexcept { envelope_ = envelope; }
+  // The speed cap (m/s) for flying along unit direction `dir` from where the vehicle is,
+  // from the envelope (max_speed_mps without one).
+  double stop_speed_cap(const Eigen::Vector2d& dir) const noexcept;
 
   // Advances by dt_s seconds (ignored unless finite and > 0).
   void step(double dt_s) noexcept;
@@ -73,6 +91,7 @@ class Vehicle {
   VehicleState state_;
   std::vector<Eigen::Vector3d> path_;
   uint32_t path_count_ = 0;
+  StopEnvelope envelope_{};
 };
 
 }  // namespace adit::sim
