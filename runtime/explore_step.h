@@ -70,7 +70,8 @@ class ExploreStep {
   // The explorer config.explorer_kind names. kAdit: the Explorer from config.explorer with
   // the end-point rule's parameters of config.endpoint. kNearestFrontier: the baseline,
   // with config.explorer's frontier search, arrival, progress and route parameters (an
-  // error when config.explorer has no frontier search). Either search reads the mapping
+  // error when config.explorer has no frontier search), its search on cells of the
+  // frame's voxel edge kept A*'s robot_radius_m off the walls (reachable as A* means it). Either search reads the mapping
   // stage's map (lattice config.map.origin_m, resolution config.map.resolution_m).
   // Allocates: start-up only.
   static Expected<ExploreStep> create(const PipelineConfig& config);
