@@ -324,6 +324,36 @@ TEST(SimWorldMetrics, ClearanceMatchesDenseSampling) {
   EXPECT_EQ(clearance_m(*w, {-1.0, 1.0, 1.0}, 1.0), 0.0);
 }
 
+TEST(SimWorldMetrics, SeeableCellsAreInSightOfWhereTheDiscCanGo) {
+  // 0.1 m cells. A 4 m x 4 m hall (x 0..4), then along x = 4..4.2 a wall with a 0.3 m gap
+  // (y 1.9..2.2), and behind it a second hall (x 4.2..8). A disc of radius 0.175 m cannot
+  // pass the gap; the second hall is seen through it, in a fan, but not behind the wall.
+  auto w = World::create({0.0, 0.0}, 82, 42, 0.1);
+  ASSERT_TRUE(w);
+  auto free_box = [&](double x0, double y0, double x1, double y1) {
+    for (int32_t y = w->cell_y(y0 + 0.05); y < w->cell_y(y1 + 0.05); ++y)
+      for (int32_t x = w->cell_x(x0 + 0.05); x < w->cell_x(x1 + 0.05); ++x) w->set_free(x, y, 0.0F, 2.0F);
+  };
+  free_box(0.1, 0.1, 4.0, 4.1);
+  free_box(4.0, 1.9, 4.2, 2.2);
+  free_box(4.2, 0.1, 8.1, 4.1);
+  const std::vector<uint8_t> seen = seeable_cells(*w, {2.0, 2.0}, 0.175, 20.0);
+  ASSERT_EQ(seen.size(), static_cast<std::size_t>(82 * 42));
+  auto at = [&](double x, double y) { return seen[static_cast<std::size_t>(w->cell_y(y) * 82 + w->cell_x(x))]; };
+  EXPECT_EQ(at(2.0, 2.0), 1);
+  EXPECT_EQ(at(0.15, 0.15), 1);  // a corner of the hall: in sight of the disc's reach
+  EXPECT_EQ(at(4.1, 2.05), 1);   // in the gap
+  EXPECT_EQ(at(6.0, 2.05), 1);   // through the gap, straight on
+  EXPECT_EQ(at(4.35, 0.25), 0);  // behind the wall, out of sight from the first hall
+  EXPECT_EQ(at(4.35, 3.95), 0);
+  EXPECT_EQ(at(4.1, 1.0), 0);    // rock
+  // Everything reachable by the disc is seeable; the flood alone (reachable_cells) also
+  // takes the hidden corners of the second hall.
+  const std::vector<uint8_t> flood = reachable_cells(*w, {2.0, 2.0});
+  EXPECT_EQ(flood[static_cast<std::size_t>(w->cell_y(0.25) * 82 + w->cell_x(4.35))], 1);
+  EXPECT_TRUE(seeable_cells(*w, {4.1, 1.0}, 0.175, 20.0).empty());  // from rock
+}
+
 TEST(SimLoadedWorld, FromOccupancyThresholdsAndFindsAStart) {
   // 10 x 6 cells: border rock, an unknown cell and one occupied at 60.
   std::vector<uint8_t> occ(60, 0);

@@ -26,7 +26,8 @@ Expected<ClosedLoopSim> ClosedLoopSim::create(const ClosedLoopConfig& c) {
     return make_error("closed loop: the start pose is in rock at the flight height");
   Expected<Vehicle> vehicle = Vehicle::create(c.vehicle, start);
   if (!vehicle) return vehicle.error();
-  std::vector<uint8_t> reachable = reachable_cells(*world, start.position_m.head<2>());
+  std::vector<uint8_t> reachable = seeable_cells(*world, start.position_m.head<2>(), c.vehicle.radius_m,
+                                                 c.scanner.max_range_m);
   ClosedLoopSim sim(std::move(*world), std::move(*scanner), std::move(*vehicle),
                     std::move(reachable), height);
   sim.band_floor_m_ = static_cast<double>(floor_m);

@@ -57,8 +57,10 @@ class ClosedLoopSim {
   }
   void set_stop_envelope(const StopEnvelope& envelope) noexcept { vehicle_.set_stop_envelope(envelope); }
 
-  // Fraction of the free cells reachable from the start (ground truth) that `map` (the
-  // vehicle's own) knows as free (< 50). One pass over the world: call it at the end.
+  // Fraction of the free cells the vehicle could ever see (ground truth, seeable_cells in
+  // world_metrics.h: in sight, within the scanner's range, of where the vehicle's disc can
+  // go from the start) that `map` (the vehicle's own) knows as free (< 50). One pass over
+  // the world: call it at the end.
   double explored_fraction(const OccupancyMap& map) const noexcept;
 
   double flight_height_m() const noexcept { return flight_height_m_; }
@@ -76,7 +78,7 @@ class ClosedLoopSim {
   World world_;
   Scanner scanner_;
   Vehicle vehicle_;
-  std::vector<uint8_t> reachable_;  // ground truth, from the start
+  std::vector<uint8_t> reachable_;  // ground truth: what the vehicle could see (seeable_cells)
   std::size_t reachable_count_ = 0;
   double flight_height_m_ = 0.5;
   double band_floor_m_ = 0.0;

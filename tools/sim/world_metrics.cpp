@@ -107,4 +107,61 @@ std::vector<uint8_t> reachable_cells(const World& w, const Eigen::Vector2d& from
   return seen;
 }
 
+std::vector<uint8_t> seeable_cells(const World& w, const Eigen::Vector2d& from, double disc_radius_m,
+                                   double range_m) {
+  const int32_t sx = w.cell_x(from.x());
+  const int32_t sy = w.cell_y(from.y());
+  if (!w.cell_free(sx, sy)) return {};
+  const auto nx = static_cast<std::size_t>(w.nx());
+  const std::size_t n = nx * static_cast<std::size_t>(w.ny());
+  auto at = [nx](int32_t x, int32_t y) { return static_cast<std::size_t>(y) * nx + static_cast<std::size_t>(x); };
+  // 1: disc-reachable; 2: seen only. The start cell counts as reachable whatever its clearance.
+  std::vector<uint8_t> out(n, 0);
+  const double res = w.resolution_m();
+  const auto block = std::max<int32_t>(1, static_cast<int32_t>(std::lround(1.0 / res)));
+  const int32_t bnx = (w.nx() + block - 1) / block;
+  std::vector<uint8_t> block_sampled(static_cast<std::size_t>(bnx) * static_cast<std::size_t>((w.ny() + block - 1) / block), 0);
+  std::vector<std::pair<int32_t, int32_t>> samples;
+  std::vector<std::pair<int32_t, int32_t>> stack{{sx, sy}};
+  out[at(sx, sy)] = 1;
+  auto disc_free = [&](int32_t x, int32_t y) {
+    return w.cell_free(x, y) && planar_clearance_m(w, w.cell_center(x, y), disc_radius_m + res) >= disc_radius_m;
+  };
+  while (!stack.empty()) {
+    const auto [x, y] = stack.back();
+    stack.pop_back();
+    uint8_t& b = block_sampled[static_cast<std::size_t>(y / block) * static_cast<std::size_t>(bnx) +
+                               static_cast<std::size_t>(x / block)];
+    if (b == 0) {
+      b = 1;
+      samples.emplace_back(x, y);
+    }
+    const int32_t nb[4][2] = {{x + 1, y}, {x - 1, y}, {x, y + 1}, {x, y - 1}};
+    for (const auto& q : nb) {
+      if (!w.contains(q[0], q[1]) || out[at(q[0], q[1])] != 0 || !disc_free(q[0], q[1])) continue;
+      out[at(q[0], q[1])] = 1;
+      stack.emplace_back(q[0], q[1]);
+    }
+  }
+  constexpr int kRays = 720;
+  const double step = 0.7 * res;
+  for (const auto& [x, y] : samples) {
+    const Eigen::Vector2d c = w.cell_center(x, y);
+    for (int k = 0; k < kRays; ++k) {
+      const double a = 2.0 * 3.14159265358979323846 * k / kRays;
+      const Eigen::Vector2d d(std::cos(a), std::sin(a));
+      for (double s = step; s <= range_m; s += step) {
+        const Eigen::Vector2d p = c + s * d;
+        const int32_t px = w.cell_x(p.x());
+        const int32_t py = w.cell_y(p.y());
+        if (!w.cell_free(px, py)) break;
+        uint8_t& o = out[at(px, py)];
+        if (o == 0) o = 2;
+      }
+    }
+  }
+  for (uint8_t& o : out) o = o != 0 ? 1 : 0;
+  return out;
+}
+
 }  // namespace adit::sim

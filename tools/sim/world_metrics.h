@@ -32,4 +32,15 @@ Status check_flyable(const World& world, const Eigen::Vector2d& start, double ra
 // Empty when `from` is in rock or outside. Allocates (start-up / end-of-run use only).
 std::vector<uint8_t> reachable_cells(const World& world, const Eigen::Vector2d& from);
 
+// The denominator of explored_fraction (issue 16): the free space the vehicle could ever
+// see. Cells whose centre keeps disc_radius_m off rock (planar_clearance_m) and are
+// 4-connected through such cells to the cell of `from` are where the vehicle's disc can
+// go; from a sample of them (the first of each 1 m x 1 m block met in that flood) 720 rays
+// out to range_m mark the free cells in sight, stopping at rock. Result: 1 = disc-reachable
+// or seen from such a sample, x fastest, size nx * ny; empty when `from` is in rock.
+// Sampled, so a pocket seen only from between two samples is left out (the fraction errs
+// towards 1, never above it). Allocates (start-up use only).
+std::vector<uint8_t> seeable_cells(const World& world, const Eigen::Vector2d& from, double disc_radius_m,
+                                   double range_m);
+
 }  // namespace adit::sim
