@@ -100,6 +100,14 @@ TEST(SimClosedLoop, FlyingTheRouteMapsTheTunnelWithoutCollisions) {
   ASSERT_TRUE(png) << png.error().message;
   EXPECT_GT(png->width, 1000);  // ~130 m across at 0.05 m / pixel
   EXPECT_GT(png->height, 500);
+  // The legend (top left: a black frame round white) and the scale bar (bottom left, black).
+  auto grey = [&](int32_t x, int32_t y) {
+    return png->value[static_cast<std::size_t>(y) * static_cast<std::size_t>(png->width) + static_cast<std::size_t>(x)];
+  };
+  const int32_t text_scale = std::max(1, std::min(png->width, png->height) / 400);
+  EXPECT_EQ(grey(4, 4), 0);
+  EXPECT_EQ(grey(6, 6), 255);
+  EXPECT_EQ(grey(12, png->height - 6 * text_scale), 0);
   if (std::getenv("ADIT_KEEP_PICTURES") == nullptr) std::system(("rm -rf '" + dir + "'").c_str());
   EXPECT_FALSE(write_map_picture("/nonexistent/dir/map.png", map.map(), marks));
   // The map never calls ground-truth rock free, nor free space occupied, on the route.

@@ -155,6 +155,7 @@ Expected<std::unique_ptr<ClosedLoopDriver>> ClosedLoopDriver::create(
   d->endpoints_m_.resize(frames / 5 + 16);
   d->dead_ends_m_.resize(1024);
   d->collisions_m_.resize(1024);
+  d->choices_m_.resize(1024);
   d->start_m_ = d->sim_.vehicle().state().position_m;
   return d;
 }
@@ -215,6 +216,11 @@ void ClosedLoopDriver::apply_inputs() noexcept {
     }
     if (d.dead_end && dead_ends_count_ < dead_ends_m_.size()) {
       dead_ends_m_[dead_ends_count_++] = sim_.vehicle().state().position_m.head<2>();
+    }
+    // Where the dead end sent it: the end of the explorer's route (a frontier, or home).
+    if (d.dead_end && d.path_count > 0 && !d.path_is_trail && choices_count_ < choices_m_.size()) {
+      choices_m_[choices_count_++] = {sim_.vehicle().state().position_m.head<2>(),
+                                      d.path_m[d.path_count - 1].head<2>()};
     }
   }
 }
@@ -300,6 +306,7 @@ Status ClosedLoopDriver::write_picture(const std::string& path, const OccupancyM
                            dead_ends_m_.begin() + static_cast<std::ptrdiff_t>(dead_ends_count_));
   marks.collisions_m.assign(collisions_m_.begin(),
                             collisions_m_.begin() + static_cast<std::ptrdiff_t>(collisions_count_));
+  marks.choices_m.assign(choices_m_.begin(), choices_m_.begin() + static_cast<std::ptrdiff_t>(choices_count_));
   marks.start_m = start_m_.head<2>();
   return sim::write_map_picture(path, map, marks);
 }

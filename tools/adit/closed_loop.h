@@ -135,10 +135,12 @@ class ClosedLoopDriver final : public PlanSink, public SimVehicle {
   std::vector<Eigen::Vector2d> endpoints_m_;
   std::vector<Eigen::Vector2d> dead_ends_m_;
   std::vector<Eigen::Vector2d> collisions_m_;
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> choices_m_;  // dead end -> target
   std::size_t trajectory_count_ = 0;
   std::size_t endpoints_count_ = 0;
   std::size_t dead_ends_count_ = 0;
   std::size_t collisions_count_ = 0;
+  std::size_t choices_count_ = 0;
 };
 
 struct FastRunOptions {

@@ -1,11 +1,14 @@
 #pragma once
 // Pictures of an exploration (issue 5's --picture and `adit replay`): the scan-built map
 // (free white, occupied black, unknown grey, shaded by probability), cropped to its known
-// part, with the trajectory, the end-points chosen and the dead ends drawn on top, as an
-// RGB PNG through libpng (platform/image_io). Tool use: allocates and writes a file.
+// part, with the trajectory, the end-points chosen, the dead ends and where each one sent
+// the vehicle, the collisions and the start drawn on top, a legend of the marks used (top
+// left) and a scale bar (bottom left), as an RGB PNG through libpng (platform/image_io).
+// Tool use: allocates and writes a file.
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -20,6 +23,9 @@ struct PictureMarks {
   std::vector<Eigen::Vector2d> endpoints_m;   // green dots
   std::vector<Eigen::Vector2d> dead_ends_m;   // red crosses
   std::vector<Eigen::Vector2d> collisions_m;  // magenta rings: where a contact began
+  // Orange lines from a dead end to the target the explorer chose there (a frontier, or
+  // home), with a diamond on the target.
+  std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> choices_m;
   Eigen::Vector2d start_m = Eigen::Vector2d::Constant(std::nan(""));  // orange square if set
 };
 
