@@ -503,3 +503,38 @@ TEST(Explorer, WithoutAMapExtentTheSearchCoversTheKnownMap) {
 
 }  // namespace
 }  // namespace adit
+
+namespace adit {
+namespace {
+
+TEST(Explorer, NoFrontierFromACutOffPocketIsNotTheEndTheSearchRunsAgainOnTheWay) {
+  // A niche 0.3 m wide off the stem, too narrow for the search's clearance: from inside it
+  // the search reaches neither the bar's unknown north end nor home. That is no proof that
+  // nothing is left: HOME, but back on the stem the next search finds the frontier.
+  TMap m;
+  m.set(19.0, 6.0, 21.0, 10.0, 255);  // the bar's north end is still unknown
+  m.set(10.0, -4.0, 10.3, -1.0, 0);   // the niche
+  Driver d = make_driver(map_config());
+  for (double x = 1.0; x <= 10.15; x += 0.2) map_step(d, m, {x, 0.0}, 0.0, EndpointStatus::kOk);
+  for (double y = 0.0; y >= -3.5; y -= 0.2) map_step(d, m, {10.15, y}, -90.0 * kDeg, EndpointStatus::kOk);
+  ExplorerDecision dec;
+  for (int steps = 0; !dec.dead_end && steps < 50; ++steps) {
+    dec = map_step(d, m, {10.15, -3.5}, -90.0 * kDeg, EndpointStatus::kNoCandidate);
+  }
+  ASSERT_TRUE(dec.dead_end);
+  ASSERT_EQ(dec.mode, ExplorerMode::kHome);
+  EXPECT_TRUE(dec.path_is_trail);  // no map route home from the pocket: the breadcrumbs
+  // Back up the niche to the stem, as the trail leads.
+  for (double y = -3.5; y <= 0.0 && dec.mode == ExplorerMode::kHome; y += 0.2) {
+    dec = map_step(d, m, {10.15, y}, 90.0 * kDeg, EndpointStatus::kOk);
+  }
+  for (int steps = 0; steps < 12 && dec.mode == ExplorerMode::kHome; ++steps) {
+    dec = map_step(d, m, {10.15, 0.0}, 180.0 * kDeg, EndpointStatus::kOk);
+  }
+  ASSERT_EQ(dec.mode, ExplorerMode::kReturn);
+  ASSERT_GE(dec.path_count, 2U);
+  EXPECT_NEAR(dec.path_m[dec.path_count - 1].y(), 5.9, 0.4);  // the unknown north end
+}
+
+}  // namespace
+}  // namespace adit
