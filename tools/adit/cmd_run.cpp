@@ -26,6 +26,7 @@
 
 #include "platform/atomic_file.h"
 #include "platform/json_io.h"
+#include "platform/printable.h"
 #include "platform/proc_stats.h"
 #include "platform/rt/alloc_counter.h"
 #include "platform/rt/core_claim.h"
@@ -66,6 +67,8 @@ constexpr const char* kUsage =
     "  --namespace NS           --source dds: every topic under rt/NS/ (telemetry too)\n"
     "  --px4                    --source dds: odometry from PX4 (rt/NS/fmu/out/vehicle_odometry)\n"
     "                           and offboard_control_mode + trajectory_setpoint to PX4\n"
+    "  --explorer adit|frontier where the frames go: adit's explorer (default) or the\n"
+    "                           nearest-frontier baseline (Yamauchi 1997)\n"
     "  --fast                   simulated time as fast as the CPU goes (serial stages)\n"
     "  --scripted               fly the tunnel centreline instead of the plans (small|subt)\n"
     "  --picture PATH.png       draw the map, trajectory, end-points and dead ends\n"
@@ -104,6 +107,7 @@ struct RunOptions {
   std::string ros_namespace;   // --source dds (normalised)
   bool px4 = false;
   bool world_given = false;
+  ExplorerKind explorer = ExplorerKind::kAdit;
   bool fast = false;
   bool scripted = false;
   std::string picture_path;
@@ -228,6 +232,12 @@ Expected<RunOptions> parse_options(int argc, char** argv) {
 #endif
     } else if (args.is("--px4")) {
       o.px4 = true;
+    } else if (args.is("--explorer")) {
+      auto v = args.string_value();
+      if (!v) return v.error();
+      if (!explorer_kind_from_name(*v, o.explorer)) {
+        return make_error("adit run: --explorer '" + printable(*v) + "': not an explorer (adit, frontier)");
+      }
     } else if (args.is("--fast")) {
       o.fast = true;
     } else if (args.is("--scripted")) {
@@ -512,6 +522,7 @@ int run_main(int argc, char** argv) {
     }
   }
   if (o.resolution_m > 0.0) config.resolution_m = o.resolution_m;
+  config.explorer_kind = o.explorer;
   for (const FaultInjection& f : o.overruns) config.inject_overruns.push_back(f);
   if (o.print_config) {
     std::fputs(dump_pipeline_config(config).c_str(), stdout);
