@@ -22,6 +22,8 @@ namespace {
 
 using vehicle::RejectReason;
 
+constexpr double kOverHomeM = 0.3;  // DONE: within this of home (first odometry) it hovers there
+
 builtin_interfaces_msg_dds__Time_ ros_time(int64_t ns) noexcept {
   builtin_interfaces_msg_dds__Time_ t{};
   if (ns < 0) ns = 0;
@@ -82,6 +84,8 @@ struct VehicleLink::Impl {
     bool usable = false;
     uint32_t count = 0;
     std::vector<Eigen::Vector3d> points;
+    bool has_hold = false;            // where to hover if the plan failed
+    Eigen::Vector3d hold = Eigen::Vector3d::Zero();
   };
   struct DecisionRecord {
     PlannerState state = PlannerState::kExplore;
@@ -96,7 +100,8 @@ struct VehicleLink::Impl {
         backlog(c.backlog_capacity),
         newest_scan(ScanRecord{}),
         newest_pose(PoseRecord{}),
-        plans(PlanRecord{0, 0, 0, false, 0, std::vector<Eigen::Vector3d>(c.max_path_points)}),
+        plans(PlanRecord{0, 0, 0, false, 0, std::vector<Eigen::Vector3d>(c.max_path_points), false,
+                         Eigen::Vector3d::Zero()}),
         decisions(DecisionRecord{PlannerState::kExplore, false, 0, std::vector<Eigen::Vector3d>(c.max_path_points)}) {
     fly.assign(c.max_path_points, Eigen::Vector3d::Zero());
     path_poses.assign(c.max_path_points, geometry_msgs_msg_dds__PoseStamped_{});
@@ -343,14 +348,22 @@ void VehicleLink::Impl::out_loop() noexcept {
       vehicle_pose = newest_pose.front().pose;
       has_vehicle_pose = true;
     }
+    // The same choice as the simulator's closed loop (tools/adit/closed_loop.cpp): the
+    // newest usable plan; a failed plan hovers at the frame's clearest point next to the
+    // vehicle; DONE flies its plans home until the vehicle is over home, then hovers there.
+    const bool over_home = has_vehicle_pose && has_first_odometry.load(std::memory_order_acquire) &&
+                           (vehicle_pose.position_m - first_odometry.position_m).head<2>().norm() < kOverHomeM;
     if (new_plan) {
       const PlanRecord& p = plans.front();
       plan_usable = p.usable;
       answered_stamp_ns = p.stamp_ns;
-      if (state != PlannerState::kDone) {
+      if (state != PlannerState::kDone || (!over_home && p.usable && p.count > 0)) {
         if (p.usable && p.count > 0) {
           fly_count = std::min<uint32_t>(p.count, static_cast<uint32_t>(fly.size()));
           std::copy(p.points.begin(), p.points.begin() + fly_count, fly.begin());
+        } else if (p.has_hold) {
+          fly[0] = p.hold;
+          fly_count = 1;
         } else if (has_vehicle_pose) {
           fly[0] = vehicle_pose.position_m;  // a failed plan: hover where the vehicle is
           fly_count = 1;
@@ -360,8 +373,9 @@ void VehicleLink::Impl::out_loop() noexcept {
     if (decisions.take()) {
       const DecisionRecord& d = decisions.front();
       state = d.state;
-      // Its own trail back while the planner has no path (as the simulator's driver).
-      if (d.trail && d.count > 0 && (d.state == PlannerState::kDone || !plan_usable)) {
+      // Its own trail back while the planner has no path, and the hover home when DONE.
+      const bool hover_home = d.state == PlannerState::kDone && (over_home || !plan_usable);
+      if (d.trail && d.count > 0 && (hover_home || (d.state != PlannerState::kDone && !plan_usable))) {
         fly_count = std::min<uint32_t>(d.count, static_cast<uint32_t>(fly.size()));
         std::copy(d.points.begin(), d.points.begin() + fly_count, fly.begin());
       }
@@ -653,8 +667,11 @@ bool VehicleLink::take_unmapped(int64_t frame_stamp_ns, int64_t& stamp_ns, Pose&
 }
 
 void VehicleLink::set_plan(uint64_t frame, int64_t release_ns, int64_t stamp_ns, bool usable,
-                           const Eigen::Vector3d* points, uint32_t count) noexcept {
+                           const Eigen::Vector3d* points, uint32_t count,
+                           const Eigen::Vector3d* hold) noexcept {
   Impl::PlanRecord& r = impl_->plans.back();
+  r.has_hold = hold != nullptr;
+  if (hold != nullptr) r.hold = *hold;
   r.frame = frame;
   r.release_ns = release_ns;
   r.stamp_ns = stamp_ns;

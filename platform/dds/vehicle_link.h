@@ -116,11 +116,13 @@ class VehicleLink {
   bool take_unmapped(int64_t frame_stamp_ns, int64_t& stamp_ns, Pose& pose, LaserScan& scan) noexcept;
 
   // A* thread, once per frame: the frame's plan in world points (odometry frame). usable:
-  // a path to fly (found / goal moved / partial); else the vehicle hovers where it is.
-  // release_ns: the frame's scheduled release (CLOCK_MONOTONIC), for the latency figure;
-  // stamp_ns: its scan's stamp, which the path and setpoint carry.
+  // a path to fly (found / goal moved / partial); else the vehicle hovers at `hold` (the
+  // frame's clearest point next to it) or, when null, where it is. release_ns: the frame's
+  // scheduled release (CLOCK_MONOTONIC), for the latency figure; stamp_ns: its scan's stamp
+  // (0: the frame had none), which the path and setpoint carry.
   void set_plan(uint64_t frame, int64_t release_ns, int64_t stamp_ns, bool usable,
-                const Eigen::Vector3d* points, uint32_t count) noexcept;
+                const Eigen::Vector3d* points, uint32_t count,
+                const Eigen::Vector3d* hold = nullptr) noexcept;
   // Explorer thread: its state, and its direct path (the trail back) when it has one.
   void set_decision(PlannerState state, bool trail, const Eigen::Vector3d* points, uint32_t count) noexcept;
   // Any thread: frames released so far (for the status).

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "runtime/hold_point.h"
 #include "stages/mapping.h"
 
 namespace adit::cli {
@@ -42,8 +43,10 @@ void DdsVehicleSource::on_plan(const FrameSlot& slot) noexcept {
     count = std::min<uint32_t>(slot.path.count, static_cast<uint32_t>(plan_points_.size()));
     for (uint32_t i = 0; i < count; ++i) plan_points_[i] = slot.frame.center_of(slot.path.voxels[i]);
   }
+  Eigen::Vector3d hold = Eigen::Vector3d::Zero();
+  const bool has_hold = !slot.bad() && clearest_hold(slot, hold);
   link_.set_plan(slot.frame_number, slot.scheduled_release_ns, slot.sample_stamp_ns, usable && count > 0,
-                 plan_points_.data(), count);
+                 plan_points_.data(), count, has_hold ? &hold : nullptr);
 }
 
 void DdsVehicleSource::on_explore(const ExploreOutcome& outcome) noexcept {
