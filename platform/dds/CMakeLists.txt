@@ -7,11 +7,19 @@ idlc_generate(TARGET adit_telemetry_types FILES adit_telemetry.idl
 idlc_generate(TARGET adit_vehicle_types FILES vehicle_msgs.idl
   WARNINGS no-implicit-extensibility)
 
+# DDS Security (security.cpp, keystore.cpp): certificates and S/MIME with libcrypto.
+find_package(OpenSSL 1.1 REQUIRED)
 adit_library(platform_dds
-  SOURCES transport.cpp topics.cpp window_stats.cpp sample_check.cpp
+  SOURCES security.cpp keystore.cpp transport.cpp topics.cpp window_stats.cpp sample_check.cpp
           telemetry_publisher.cpp telemetry_subscriber.cpp vehicle_topics.cpp ros_names.cpp vehicle_link.cpp
   DEPS adit::memory adit::platform_rt adit::platform_vehicle CycloneDDS::ddsc
-  PRIVATE_DEPS adit_telemetry_types adit_vehicle_types)
+  PRIVATE_DEPS adit_telemetry_types adit_vehicle_types OpenSSL::Crypto)
+# Where this Cyclone's security plugins are (they are loaded by path, not linked); the
+# run-time probe in security.cpp also knows Debian's multiarch paths.
+if(TARGET CycloneDDS::dds_security_auth)
+  target_compile_definitions(adit_platform_dds PRIVATE
+    ADIT_DDS_SECURITY_BUILD_LIBDIR="$<TARGET_FILE_DIR:CycloneDDS::dds_security_auth>")
+endif()
 # The generated header (adit_telemetry.h) is part of the public interface; the generated
 # .c is compiled once, into this library (the idlc target is INTERFACE with sources).
 target_include_directories(adit_platform_dds PUBLIC ${CMAKE_CURRENT_BINARY_DIR})

@@ -13,6 +13,7 @@ int soak_main(int argc, char** argv);        // adit soak
 int table_main(int argc, char** argv);       // adit table
 int replay_main(int argc, char** argv);      // adit replay LOG
 int vehicle_main(int argc, char** argv);     // adit vehicle (the simulator on DDS)
+int keys_main(int argc, char** argv);        // adit keys init|add (DDS Security keystore)
 
 // Part of the line `adit monitor` writes to stderr when it goes over from a silent shared
 // memory to UDP; `adit soak` looks for it in each subscriber's log.

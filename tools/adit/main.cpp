@@ -25,6 +25,7 @@ void print_usage(std::FILE* out) {
       "  table        the paper's exploration table from fast-mode runs (seeds x worlds)\n"
       "  replay       end-points and mapping on a CARMEN laser log: adit replay LOG\n"
       "  vehicle      the simulator as a vehicle on DDS, for a planner in another process\n"
+      "  keys         DDS Security keystore: adit keys init DIR | add DIR NAME\n"
       "\n"
       "adit <command> --help shows the options and exit codes of a command. Everywhere:\n"
       "0 done, 2 bad options or input (one line on stderr naming the file, line or field);\n"
@@ -48,6 +49,7 @@ constexpr Command kCommands[] = {
     {"table", adit::cli::table_main},
     {"replay", adit::cli::replay_main},
     {"vehicle", adit::cli::vehicle_main},
+    {"keys", adit::cli::keys_main},
 };
 
 }  // namespace
