@@ -296,7 +296,7 @@ std::string governance_xml() {
          "xsi:noNamespaceSchemaLocation=\"http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd\">\n"
          "  <domain_access_rules>\n"
          "    <domain_rule>\n"
-         "      <domains><id_range><min>0</min><max>232</max></id_range></domains>\n"
+         "      <domains><id_range><min>0</min><max>230</max></id_range></domains>\n"
          "      <allow_unauthenticated_participants>false</allow_unauthenticated_participants>\n"
          "      <enable_join_access_control>true</enable_join_access_control>\n"
          "      <discovery_protection_kind>ENCRYPT</discovery_protection_kind>\n"
@@ -313,7 +313,7 @@ std::string governance_xml() {
 std::string permissions_xml(const IdentityGrant& grant, const std::string& subject,
                             const std::string& not_before, const std::string& not_after) {
   std::string rule = "      <allow_rule>\n"
-                     "        <domains><id_range><min>0</min><max>232</max></id_range></domains>\n";
+                     "        <domains><id_range><min>0</min><max>230</max></id_range></domains>\n";
   if (!grant.publish.empty()) rule += "        <publish><topics>\n" + topic_list(grant.publish) + "        </topics></publish>\n";
   if (!grant.subscribe.empty()) rule += "        <subscribe><topics>\n" + topic_list(grant.subscribe) + "        </topics></subscribe>\n";
   rule += "      </allow_rule>\n";

@@ -6,7 +6,7 @@
 //   DIR/enclaves/NAME/cert.pem, key.pem                          the identity (CN=NAME,O=adit)
 //   DIR/enclaves/NAME/identity_ca.cert.pem, permissions_ca.cert.pem, governance.p7s,
 //                     permissions.xml, permissions.p7s           what a participant loads
-// Keys are ECDSA P-256, certificates SHA-256 signed; governance and permissions are S/MIME
+// Domains 0..230 (Cyclone's access control refuses ids above 230). Keys are ECDSA P-256, certificates SHA-256 signed; governance and permissions are S/MIME
 // (text, detached) signed by the permissions CA, as Cyclone DDS's access control plugin
 // reads them (SMIME_read_PKCS7 + PKCS7_verify with PKCS7_TEXT).
 // Not thread-safe (files); errors name the file.

@@ -150,12 +150,30 @@ Expected<DdsParticipant> DdsParticipant::open(const DomainConfig& config) {
     p.domain_id_ = config.domain_id;
   }
   const auto domain = static_cast<dds_domainid_t>(p.domain_id_);
-  const bool shm_allowed = config.shm == ShmMode::kAuto && !env_shm_off();
+  const bool secured = config.security.enabled();
+  const bool shm_allowed = config.shm == ShmMode::kAuto && !env_shm_off() && !secured;
+  // Security: every file checked before anything is created (errors name the file).
+  dds_qos_t* qos = nullptr;
+  if (secured) {
+    Expected<SecurityFiles> files = check_security_files(config.security);
+    if (!files) return files.error();
+    Expected<dds_qos_t*> q = security_qos(*files);
+    if (!q) return q.error();
+    qos = *q;
+  }
+  struct QosFree {
+    dds_qos_t* q;
+    ~QosFree() { if (q != nullptr) dds_delete_qos(q); }
+  } qos_free{qos};
 
   const char* uri = std::getenv("CYCLONEDDS_URI");
   if (uri != nullptr && *uri != '\0') {
     p.source_ = ConfigSource::kUser;
     p.shm_configured_ = user_config_mentions_shm(uri);
+    if (secured && p.shm_configured_) {
+      return make_error("--security: CYCLONEDDS_URI enables SharedMemory, which bypasses DDS Security in "
+                        "Cyclone DDS 0.10: take <SharedMemory> out of it");
+    }
     if (p.shm_configured_ && !roudi_alive()) {
       std::fprintf(stderr,
                    "adit: warning: CYCLONEDDS_URI enables SharedMemory but no RouDi is "
@@ -166,6 +184,10 @@ Expected<DdsParticipant> DdsParticipant::open(const DomainConfig& config) {
     auto it = domain_table().find(p.domain_id_);
     if (it != domain_table().end()) {
       p.shm_configured_ = it->second.shm;
+      if (secured && p.shm_configured_) {
+        return make_error("--security: DDS domain " + std::to_string(p.domain_id_) +
+                          " was opened with shared memory in this process, which bypasses DDS Security");
+      }
     } else {
       const bool shm = shm_allowed && roudi_alive();
       const std::string xml = builtin_config_xml(shm);
@@ -189,19 +211,26 @@ Expected<DdsParticipant> DdsParticipant::open(const DomainConfig& config) {
     }
   }
 
-  p.participant_ = dds_create_participant(domain, nullptr, nullptr);
+  p.participant_ = dds_create_participant(domain, qos, nullptr);
   if (p.participant_ < 0) {
     const dds_entity_t rc = p.participant_;
     p.participant_ = 0;
     return make_error("DDS domain " + std::to_string(p.domain_id_) +
                       ": dds_create_participant failed: " + dds_strretcode(rc) +
-                      (p.source_ == ConfigSource::kUser ? " (check CYCLONEDDS_URI)" : ""));
+                      (secured ? " (Cyclone DDS refused the --security files of identity '" +
+                                     config.security.identity + "' in " + config.security.keystore +
+                                     ": see its message above)"
+                       : p.source_ == ConfigSource::kUser ? " (check CYCLONEDDS_URI)" : ""));
   }
+  p.secured_ = secured;
   if (config.log) {
-    std::fprintf(stderr, "adit: DDS domain %d, %s configuration%s, shared memory %s\n",
+    std::fprintf(stderr, "adit: DDS domain %d, %s configuration%s, %s, shared memory %s\n",
                  p.domain_id_, config_source_name(p.source_),
                  p.source_ == ConfigSource::kUser ? " (CYCLONEDDS_URI)" : " (loopback)",
-                 p.source_ == ConfigSource::kUser
+                 secured ? ("DDS Security on (identity '" + config.security.identity + "')").c_str()
+                         : "DDS Security off",
+                 secured && p.source_ == ConfigSource::kBuiltin ? "off (DDS Security: Cyclone 0.10's shared memory bypasses it)"
+                 : p.source_ == ConfigSource::kUser
                      ? (p.shm_configured_ ? "enabled by CYCLONEDDS_URI" : "not configured")
                  : p.shm_configured_ ? "enabled (RouDi alive)"
                  : shm_allowed       ? "off (no live RouDi)"
@@ -220,6 +249,7 @@ DdsParticipant& DdsParticipant::operator=(DdsParticipant&& other) noexcept {
     source_ = other.source_;
     shm_configured_ = other.shm_configured_;
     holds_domain_ref_ = other.holds_domain_ref_;
+    secured_ = other.secured_;
     other.participant_ = 0;
     other.holds_domain_ref_ = false;
   }

@@ -10,6 +10,9 @@
 // (or ShmMode::kOff) keeps shared memory out of the built-in configuration.
 // Within one process, all built-in-config participants of a domain share the domain (and
 // so the SHM choice) of the first one opened; it is deleted with the last of them.
+// With config.security set (security.h): the identity's files are checked first (an Error
+// naming the file, never an open participant instead), shared memory is left out (Cyclone
+// 0.10's iceoryx path bypasses DDS Security) and the participant gets the dds.sec.* QoS.
 // Thread-safety: open() and the destructor may be called from any thread (a process-wide
 // mutex guards the domain table); the handle is used by one owner.
 #include <dds/dds.h>
@@ -17,6 +20,7 @@
 #include <string>
 
 #include "memory/expected.h"
+#include "platform/dds/security.h"
 
 namespace adit::dds {
 
@@ -27,6 +31,7 @@ struct DomainConfig {
   int domain_id = -1;          // -1: ROS_DOMAIN_ID, or 0 when unset
   ShmMode shm = ShmMode::kAuto;
   bool log = true;             // one line on stderr naming the choice
+  SecurityConfig security{};   // keystore empty: an open participant
 };
 
 // ROS_DOMAIN_ID parsed: unset or empty -> 0; an integer 0..232 (Cyclone's default port
@@ -59,6 +64,7 @@ class DdsParticipant {
   // The configuration enables iceoryx (built-in: RouDi was alive at open; user: unknown,
   // true, check dds_is_shared_memory_available() on the endpoints).
   bool shm_configured() const noexcept { return shm_configured_; }
+  bool secured() const noexcept { return secured_; }  // opened with DDS Security
   // Deletes every entity of this participant; idempotent.
   void close() noexcept;
 
@@ -69,6 +75,7 @@ class DdsParticipant {
   ConfigSource source_ = ConfigSource::kBuiltin;
   bool shm_configured_ = false;
   bool holds_domain_ref_ = false;
+  bool secured_ = false;
 };
 
 const char* config_source_name(ConfigSource source) noexcept;  // "builtin" / "user"

@@ -24,6 +24,7 @@
 #include "platform/dds/telemetry_publisher.h"
 #include "platform/dds/telemetry_subscriber.h"
 #include "platform/dds/transport.h"
+#include "tools/adit/security_option.h"
 #endif
 
 namespace adit::cli {
@@ -48,12 +49,15 @@ int64_t mono_ns() {
 void print_usage(std::FILE* out) {
   std::fputs(
       "usage: adit monitor [--duration S] [--json] [--domain N] [--namespace NS | --list]\n"
+      "                    [--security DIR [--identity NAME]]\n"
       "  --duration S  stop after S seconds (default: until SIGINT/SIGTERM)\n"
       "  --json        one JSON line per sample received, and a final summary line\n"
       "  --domain N    DDS domain 0..232 (default: ROS_DOMAIN_ID, or 0)\n"
       "  --namespace NS  the planner of `adit run --namespace NS` (default: the root one);\n"
       "                each planner's telemetry is under its namespace, never mixed\n"
       "  --list        list the planners on the domain by namespace (for 2 s, or --duration)\n"
+      "  --security DIR  DDS Security with the keystore DIR (also ADIT_SECURITY=DIR), as the\n"
+      "                keystore identity monitor (or --identity NAME); shared memory off\n"
       "Transport: CYCLONEDDS_URI if set, else adit's loopback configuration, with iceoryx\n"
       "shared memory when a RouDi is running (ADIT_DDS_SHM=off disables it). When a\n"
       "planner's writers match but nothing comes over shared memory in 3 s (the planner\n"
@@ -70,6 +74,7 @@ struct Options {
   int domain = -1;
   std::string ros_namespace;  // normalised
   bool list = false;
+  SecurityOptions security;
 };
 
 // Returns 0 to run, 1 for --help, 2 for a usage error (already reported).
@@ -88,7 +93,8 @@ int parse(int argc, char** argv, Options& o) {
     const bool is_duration = std::strcmp(a, "--duration") == 0;
     const bool is_domain = std::strcmp(a, "--domain") == 0;
     const bool is_namespace = std::strcmp(a, "--namespace") == 0;
-    if (!is_duration && !is_domain && !is_namespace) {
+    const bool is_security = std::strcmp(a, "--security") == 0 || std::strcmp(a, "--identity") == 0;
+    if (!is_duration && !is_domain && !is_namespace && !is_security) {
       std::fprintf(stderr, "adit monitor: unknown option '%s' (see adit monitor --help)\n", a);
       return 2;
     }
@@ -97,7 +103,13 @@ int parse(int argc, char** argv, Options& o) {
       return 2;
     }
     const char* v = argv[++i];
-    if (is_namespace) {
+    if (is_security) {
+      if (*v == '\0') {
+        std::fprintf(stderr, "adit monitor: %s: empty value\n", a);
+        return 2;
+      }
+      (std::strcmp(a, "--security") == 0 ? o.security.keystore : o.security.identity) = v;
+    } else if (is_namespace) {
       Expected<std::string> ns = dds::normalize_namespace(v);
       if (!ns) {
         std::fprintf(stderr, "adit monitor: --namespace: %s\n", ns.error().message.c_str());
@@ -418,6 +430,12 @@ int monitor_main(int argc, char** argv) {
 
   dds::DomainConfig dc;
   dc.domain_id = o.domain;
+  auto security = resolve_security("adit monitor", o.security, "monitor");
+  if (!security) {
+    std::fprintf(stderr, "%s\n", security.error().message.c_str());
+    return 2;
+  }
+  dc.security = *security;
   if (o.list) {
     struct sigaction sl {};
     sl.sa_handler = on_signal;
@@ -487,10 +505,10 @@ int monitor_main(int argc, char** argv) {
   }
   const dds::SubscriberCounts& c = (*sub)->counts();
   if (o.json) {
-    std::printf("{\"type\":\"summary\",\"domain\":%d,\"namespace\":\"%s\",\"transport\":\"%s\",\"shm_fallback\":%s,"
+    std::printf("{\"type\":\"summary\",\"domain\":%d,\"namespace\":\"%s\",\"transport\":\"%s\",\"security\":\"%s\",\"shm_fallback\":%s,"
                 "\"stats\":%" PRIu64 ",\"misses\":%" PRIu64 ",\"plans\":%" PRIu64 ",\"malformed\":%" PRIu64
                 ",\"invalid\":%" PRIu64 ",\"errors\":%" PRIu64 "}\n",
-                (*sub)->participant().domain_id(), o.ros_namespace.c_str(), transport, fell_back ? "true" : "false", c.stats, c.misses,
+                (*sub)->participant().domain_id(), o.ros_namespace.c_str(), transport, dc.security.enabled() ? "on" : "off", fell_back ? "true" : "false", c.stats, c.misses,
                 c.plans, c.malformed, c.invalid, c.errors);
   } else {
     std::printf("adit monitor: %" PRIu64 " stats, %" PRIu64 " misses, %" PRIu64

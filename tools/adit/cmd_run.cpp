@@ -37,6 +37,7 @@
 #include "tools/adit/pipeline_config_file.h"
 #include "tools/adit/sim_frame_source.h"
 #include "tools/adit/sim_thread_source.h"
+#include "tools/adit/security_option.h"
 #include "tools/adit/trace_sink.h"
 #include "tools/adit/world_names.h"
 #include "tools/sim/scripted_source.h"
@@ -113,6 +114,7 @@ struct RunOptions {
   bool no_dds = false;
   bool quiet = false;
   bool print_config = false;
+  SecurityOptions security;  // identity planner by default
 };
 
 // Signal handling: SIGINT/SIGTERM ask the executor to stop (async-signal-safe). A SIGTERM
@@ -169,7 +171,11 @@ Expected<RunOptions> parse_options(int argc, char** argv) {
   while (args.next()) {
     if (args.is("--help") || args.is("-h")) {
       std::fputs(kUsage, stdout);
+      std::fputs(kSecurityUsage, stdout);
       std::exit(0);
+    } else if (auto sec = parse_security_option(args, o.security); !sec) {
+      return sec.error();
+    } else if (*sec) {
     } else if (args.is("--frames")) {
       auto v = args.uint_value(1, uint64_t{1} << 40);
       if (!v) return v.error();
@@ -269,6 +275,9 @@ Expected<RunOptions> parse_options(int argc, char** argv) {
   }
   if (Status world = check_world(o.world); !world) return make_error("adit run: " + world.error().message);
   if (o.fast && o.scripted) return make_error("adit run: --fast and --scripted exclude each other");
+  if (!o.security.keystore.empty() && (o.fast || o.no_dds)) {
+    return make_error("adit run: --security secures DDS: not with --fast or --no-dds (they have none)");
+  }
   if (o.source == "dds") {
     if (o.fast || o.scripted || o.world_given || !o.picture_path.empty() || o.corruption.any()) {
       return make_error("adit run: --source dds flies the vehicle on DDS: --fast, --scripted, --world, "
@@ -521,6 +530,18 @@ int run_main(int argc, char** argv) {
     return 2;
   }
   if (o.fast) return run_fast_mode(o, config);
+#ifdef ADIT_WITH_DDS
+  // DDS Security for both participants (vehicle link and telemetry), checked before either.
+  dds::SecurityConfig security;
+  if (o.source == "dds" || !o.no_dds) {
+    auto resolved = resolve_security("adit run", o.security, "planner", o.px4);
+    if (!resolved) {
+      std::fprintf(stderr, "%s\n", resolved.error().message.c_str());
+      return 2;
+    }
+    security = *resolved;
+  }
+#endif
 
   const double period_s = config.period_ms / 1000.0;
   uint64_t target_frames = o.frames;
@@ -544,6 +565,7 @@ int run_main(int argc, char** argv) {
     lc.vehicle = config.vehicle;
     lc.max_path_points = std::max<uint32_t>(config.path_capacity(), config.explorer.max_path_points);
     lc.cpu_core = config.threads.telemetry.cpu;  // the non-real-time core
+    lc.domain.security = security;
     auto created = dds::VehicleLink::create(lc, &map_grid);
     if (!created) {
       std::fprintf(stderr, "adit run: vehicle: %s\n", created.error().message.c_str());
@@ -656,6 +678,7 @@ int run_main(int argc, char** argv) {
     tc.cpu_core = config.threads.telemetry.cpu;
     tc.ros_namespace = o.ros_namespace;
     tc.poll_ms = 10.0f;  // as the executor's telemetry thread: 100 wake-ups a second
+    tc.domain.security = security;
     for (std::size_t i = 0; i < kFrameStageCount; ++i) {
       tc.stage_budget_ms[i] = static_cast<float>(config.budgets_ms.stage_ms[i]);
     }
@@ -815,6 +838,7 @@ int run_main(int argc, char** argv) {
     publisher->stop();
     const dds::TelemetryStatus ts = publisher->status();
     extra["transport"] = transport;
+    extra["security"] = security.enabled() ? "on" : "off";
     extra["telemetry"] = Json{{"roudi_lost", ts.roudi_lost},
                               {"events_lost", ts.events_lost},
                               {"write_failures", ts.write_failures},
@@ -825,9 +849,11 @@ int run_main(int argc, char** argv) {
                               {"roudi_sigterms_ignored", g_ignored_roudi_signals.load()}};
   } else {
     extra["transport"] = "none";
+    extra["security"] = "off";
   }
 #else
   extra["transport"] = "none";
+  extra["security"] = "off";
 #endif
   Expected<Json> process = parse_json_strict(to_json(process_start, process_end), "process");
   extra["process"] = process ? *process : Json(nullptr);

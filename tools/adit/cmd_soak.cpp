@@ -41,6 +41,7 @@
 #include "tools/adit/json_value.h"
 #include "tools/adit/report_files.h"
 #include "tools/adit/run_records.h"
+#include "tools/adit/security_option.h"
 #include "tools/adit/soak_verdict.h"
 #include "tools/adit/world_names.h"
 
@@ -60,7 +61,7 @@ constexpr double kDeadlineMs = 100.0;
 void print_usage(std::FILE* out) {
   std::fputs(
       "usage: adit soak --duration S [--stress] [--resolution R] [--out DIR] [--no-roudi]\n"
-      "                 [--break-deadline] [--world W] [--scripted]\n"
+      "                 [--break-deadline] [--world W] [--scripted] [--security DIR [--identity NAME]]\n"
       "  --duration S      soak length in seconds (>= 10)\n"
       "  --stress          stress-ng on both cores for the whole soak: --cpu 2 --vm 1\n"
       "                    --vm-bytes 256M --io 1\n"
@@ -70,6 +71,9 @@ void print_usage(std::FILE* out) {
       "  --scripted        adit run --scripted: fly the mine centreline (small or subt)\n"
       "  --out DIR         report directory (default reports/soak-<UTC time>)\n"
       "  --no-roudi        no iox-roudi (no shared memory, no RouDi kill/restart faults)\n"
+      "  --security DIR    adit run and every subscriber with DDS Security (keystore DIR, also\n"
+      "                    ADIT_SECURITY=DIR; identities planner, or --identity NAME, and\n"
+      "                    monitor): shared memory is off, so no RouDi faults\n"
       "  --break-deadline  A*'s overrun is +130 ms, past the 100 ms deadline: those frames\n"
       "                    must miss (and only those), which tests the miss accounting\n"
       "Injected: stage overruns past their budgets that fit the deadline (endpoint +20 ms,\n"
@@ -92,6 +96,7 @@ struct Options {
   std::string resolution;
   std::string out_dir;
   bool help = false;  // --help: print the usage and exit 0
+  SecurityOptions security;
 };
 
 Expected<Options> parse(int argc, char** argv) {
@@ -101,6 +106,9 @@ Expected<Options> parse(int argc, char** argv) {
     if (args.is("--help") || args.is("-h")) {
       o.help = true;
       return o;
+    } else if (auto sec = parse_security_option(args, o.security); !sec) {
+      return sec.error();
+    } else if (*sec) {
     } else if (args.is("--stress")) {
       o.stress = true;
     } else if (args.is("--no-roudi")) {
@@ -296,6 +304,21 @@ int soak_main(int argc, char** argv) {
       return 2;
     }
   }
+#ifdef ADIT_WITH_DDS
+  // Both children's identities are checked here, before anything starts.
+  auto security = resolve_security("adit soak", o.security, "planner");
+  if (security && security->enabled()) {
+    SecurityOptions monitor_security{security->keystore, "monitor"};
+    if (auto m = resolve_security("adit soak", monitor_security, "monitor"); !m) security = m.error();
+  }
+  if (!security) {
+    std::fprintf(stderr, "%s\n", security.error().message.c_str());
+    return 2;
+  }
+  const bool secured = security->enabled();
+#else
+  const bool secured = false;
+#endif
   Expected<std::string> report_dir = make_report_dir(o.out_dir, "soak");
   if (!report_dir) {
     std::fprintf(stderr, "adit soak: --out: %s\n", report_dir.error().message.c_str());
@@ -338,7 +361,9 @@ int soak_main(int argc, char** argv) {
   bool roudi_faults = false;
 #ifdef ADIT_WITH_DDS
   OwnedRoudi roudi(dir);
-  if (!o.roudi) {
+  if (secured) {
+    std::fprintf(stderr, "adit soak: --security: shared memory off (Cyclone 0.10's bypasses DDS Security), no RouDi faults\n");
+  } else if (!o.roudi) {
     std::fprintf(stderr, "adit soak: --no-roudi: no shared memory, no RouDi faults\n");
   } else if (!program_on_path("iox-roudi")) {
     std::fprintf(stderr, "adit soak: iox-roudi not on PATH (Debian package iceoryx): no RouDi faults\n");
@@ -380,6 +405,9 @@ int soak_main(int argc, char** argv) {
   if (!o.resolution.empty()) run_argv.insert(run_argv.end(), {"--resolution", o.resolution});
   if (!o.world.empty()) run_argv.insert(run_argv.end(), {"--world", o.world});
   if (o.scripted) run_argv.push_back("--scripted");
+#ifdef ADIT_WITH_DDS
+  if (secured) run_argv.insert(run_argv.end(), {"--security", security->keystore, "--identity", security->identity});
+#endif
   std::remove((dir + "/run_summary.json").c_str());
   Expected<ChildProcess> run = ChildProcess::start(run_argv, dir + "/run.out", dir + "/run.log");
   if (!run) {
@@ -450,9 +478,12 @@ int soak_main(int argc, char** argv) {
           monitor_log = dir + "/monitor-" + std::to_string(monitors) + ".log";
           std::vector<std::string> env;
           if (e.udp) env.push_back("ADIT_DDS_SHM=off");
-          Expected<ChildProcess> m = ChildProcess::start(
-              {self_exe(), "monitor", "--json", "--duration", json_number(o.duration_s + 60.0)}, monitor_out,
-              monitor_log, env);
+          std::vector<std::string> monitor_argv = {self_exe(), "monitor", "--json", "--duration",
+                                                   json_number(o.duration_s + 60.0)};
+#ifdef ADIT_WITH_DDS
+          if (secured) monitor_argv.insert(monitor_argv.end(), {"--security", security->keystore});
+#endif
+          Expected<ChildProcess> m = ChildProcess::start(monitor_argv, monitor_out, monitor_log, env);
           FaultRecord r{std::string("telemetry subscriber joined") + (e.udp ? " (UDP)" : " (SHM if RouDi)"), t, false, ""};
           if (m) {
             monitor = std::move(*m);
@@ -744,6 +775,7 @@ int soak_main(int argc, char** argv) {
   }
   j["faults"] = fault_list;
   j["transport"] = member("transport");
+  j["security"] = secured ? "on" : "off";
   j["telemetry"] = member("telemetry");
   if (Status written = write_file_atomic(dir + "/soak.json", json_text(j, 2) + "\n"); !written) {
     std::fprintf(stderr, "adit soak: %s\n", written.error().message.c_str());

@@ -37,6 +37,7 @@
 #include "tools/adit/sim_dds_malformed.h"
 #include "tools/adit/sim_dds_vehicle.h"
 #endif
+#include "tools/adit/security_option.h"
 
 namespace adit::cli {
 namespace {
@@ -62,6 +63,7 @@ constexpr const char* kUsage =
     "  --picture PATH.png       draw the trajectory over the vehicle's own map\n"
     "  --summary PATH           write the summary as JSON\n"
     "  --quiet                  no progress line\n"
+    "%s"
     "  SIGINT/SIGTERM stop the vehicle: the summary of what was flown is written, with\n"
     "  \"interrupted\": true.\n"
     "Exit codes: 0 the planner's status said done and the vehicle hovers (or interrupted);\n"
@@ -79,6 +81,7 @@ struct VehicleOptions {
   std::string picture_path;
   std::string summary_path;
   bool quiet = false;
+  SecurityOptions security;  // identity vehicle by default
 };
 
 Expected<VehicleOptions> parse_options(int argc, char** argv) {
@@ -86,8 +89,11 @@ Expected<VehicleOptions> parse_options(int argc, char** argv) {
   ArgReader args("adit vehicle", argc, argv);
   while (args.next()) {
     if (args.is("--help") || args.is("-h")) {
-      std::fputs(kUsage, stdout);
+      std::printf(kUsage, kSecurityUsage);
       std::exit(0);
+    } else if (auto sec = parse_security_option(args, o.security); !sec) {
+      return sec.error();
+    } else if (*sec) {
     } else if (args.is("--world")) {
       auto v = args.string_value();
       if (!v) return v.error();
@@ -221,6 +227,11 @@ int run_vehicle(const VehicleOptions& o) {
   install_signal_handlers();
   auto ns = dds::normalize_namespace(o.ns);
   if (!ns) return fail("--namespace: " + ns.error().message);
+  auto security = resolve_security("adit vehicle", o.security, "vehicle", o.px4);
+  if (!security) {
+    std::fprintf(stderr, "%s\n", security.error().message.c_str());
+    return 2;
+  }
   for (const auto& [path, option] : {std::pair<const std::string&, const char*>{o.summary_path, "--summary"},
                                      {o.picture_path, "--picture"}}) {
     if (path.empty()) continue;
@@ -242,6 +253,7 @@ int run_vehicle(const VehicleOptions& o) {
   dc.px4 = o.px4;
   dc.range_max_m = sim.scanner_max_range_m();
   dc.scan_period_s = 1.0 / o.scan_hz;
+  dc.domain.security = *security;
   auto link = SimDdsVehicle::open(dc);
   if (!link) return fail("DDS: " + link.error().message);
   SimDdsVehicle& dds_link = **link;
@@ -253,6 +265,7 @@ int run_vehicle(const VehicleOptions& o) {
     mc.rate_hz = o.malformed_rate;
     mc.range_min_m = dc.range_min_m;
     mc.range_max_m = dc.range_max_m;
+    mc.security = *security;
     auto m = SimDdsMalformed::open(mc);
     if (!m) return fail("DDS (--malformed): " + m.error().message);
     malformed = std::move(*m);
@@ -391,6 +404,7 @@ int run_vehicle(const VehicleOptions& o) {
                {"stop_signal", g_stop_signal.load()},
                {"namespace", *ns},
                {"px4_mode", o.px4},
+               {"security", security->enabled() ? "on" : "off"},
                {"scan_hz", o.scan_hz},
                {"scans_published", c.scans_published},
                {"odometry_published", c.odometry_published},

@@ -85,7 +85,7 @@ Expected<std::unique_ptr<SimDdsMalformed>> SimDdsMalformed::open(const SimDdsMal
   if (!(std::isfinite(config.rate_hz) && config.rate_hz > 0.0 && config.rate_hz <= 1000.0)) {
     return make_error("--malformed " + std::to_string(config.rate_hz) + " must be in (0, 1000]");
   }
-  auto participant = dds::DdsParticipant::open(dds::DomainConfig{-1, dds::ShmMode::kAuto, false});
+  auto participant = dds::DdsParticipant::open(dds::DomainConfig{-1, dds::ShmMode::kAuto, false, config.security});
   if (!participant) return participant.error();
   auto impl = std::make_unique<Impl>(std::move(*participant));
   impl->config = config;

@@ -35,6 +35,7 @@ struct SimDdsMalformedConfig {
   double rate_hz = 1.0;        // bad samples a second, (0, 1000]
   double range_min_m = 0.05;   // the good scans' limits, kept in the bad ones
   double range_max_m = 20.0;
+  dds::SecurityConfig security{};  // the vehicle's identity when it is secured
 };
 
 class SimDdsMalformed {

@@ -76,7 +76,7 @@ Expected<std::unique_ptr<SimDdsVehicle>> SimDdsVehicle::open(const SimDdsVehicle
     return make_error("vehicle: max_beams = " + std::to_string(config.max_beams) + " must be in [1, " +
                       std::to_string(kMaxScanBeams) + "]");
   }
-  auto participant = dds::DdsParticipant::open(dds::DomainConfig{});
+  auto participant = dds::DdsParticipant::open(config.domain);
   if (!participant) return participant.error();
   auto impl = std::make_unique<Impl>(std::move(*participant));
   impl->config = config;

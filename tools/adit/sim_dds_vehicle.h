@@ -24,6 +24,7 @@
 
 #include "memory/expected.h"
 #include "memory/laser_scan.h"
+#include "platform/dds/transport.h"
 
 namespace adit::cli {
 
@@ -34,6 +35,7 @@ struct SimDdsVehicleConfig {
   double range_max_m = 20.0;    // LaserScan.range_max (the scanner's)
   double scan_period_s = 0.1;   // LaserScan.scan_time
   uint32_t max_beams = kMaxScanBeams;
+  dds::DomainConfig domain{};   // domain id, SHM, DDS Security (identity vehicle)
 };
 
 // The vehicle's state as the odometry gives it: ENU world pose, world velocity, yaw rate.
