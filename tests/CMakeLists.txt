@@ -60,6 +60,22 @@ if(ADIT_WITH_DDS)
   add_test(NAME vehicle_loop_px4_40hz
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/vehicle_loop.py
             --adit $<TARGET_FILE:adit> --case single --px4 --scan-hz 40 --domain 162 --max-time 300)
-  set_tests_properties(vehicle_loop_single vehicle_loop_two_namespaces vehicle_loop_px4_40hz PROPERTIES
-    LABELS dds_host_only TIMEOUT 600)
+  # Issue 18: the same loop with DDS Security (a keystore made by adit keys init in the
+  # test's temporary directory), domain 176.
+  add_test(NAME vehicle_loop_secure
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/vehicle_loop.py
+            --adit $<TARGET_FILE:adit> --case single --make-keys --domain 176 --max-time 300)
+  set_tests_properties(vehicle_loop_single vehicle_loop_two_namespaces vehicle_loop_px4_40hz vehicle_loop_secure
+    PROPERTIES LABELS dds_host_only TIMEOUT 600)
+  # Issue 18's DDS Security across processes (tests/scripts/security_cases.py), domains
+  # 171..174: who hears whom with --security, and bad keystore files.
+  foreach(case telemetry other-ca fake-vehicle bad-files)
+    string(REPLACE "-" "_" name ${case})
+    list(FIND "telemetry;other-ca;fake-vehicle;bad-files" ${case} index)
+    math(EXPR domain "171 + ${index}")
+    add_test(NAME security_${name}
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/security_cases.py
+              --adit $<TARGET_FILE:adit> --case ${case} --domain ${domain})
+    set_tests_properties(security_${name} PROPERTIES LABELS dds TIMEOUT 60)
+  endforeach()
 endif()

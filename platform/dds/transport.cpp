@@ -18,6 +18,8 @@ namespace {
 
 // Cyclone's default port mapping (7400 + 250 x domain + offsets) leaves no room above 232.
 constexpr int kMaxDomainId = 232;
+// Cyclone's access control parser refuses domain ids above 230 in governance/permissions.
+constexpr int kMaxSecureDomainId = 230;
 
 // Domains this process created with dds_create_domain, shared by all of its participants
 // (publisher and monitor in one test process), deleted with the last of them.
@@ -154,6 +156,11 @@ Expected<DdsParticipant> DdsParticipant::open(const DomainConfig& config) {
   const bool shm_allowed = config.shm == ShmMode::kAuto && !env_shm_off() && !secured;
   // Security: every file checked before anything is created (errors name the file).
   dds_qos_t* qos = nullptr;
+  if (secured && p.domain_id_ > kMaxSecureDomainId) {
+    return make_error("--security: DDS domain " + std::to_string(p.domain_id_) +
+                      ": Cyclone DDS's access control takes domains 0.." + std::to_string(kMaxSecureDomainId) +
+                      " only (the keystore's governance covers those)");
+  }
   if (secured) {
     Expected<SecurityFiles> files = check_security_files(config.security);
     if (!files) return files.error();

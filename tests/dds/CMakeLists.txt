@@ -25,3 +25,9 @@ adit_test(vehicle_wire_test SOURCES vehicle_wire_test.cpp
 adit_test(vehicle_process_test SOURCES vehicle_process_test.cpp
   DEPS adit::platform_dds adit::platform_vehicle LABELS dds TIMEOUT 120)
 add_dependencies(vehicle_process_test adit)
+
+# DDS Security (issue 18), domains 170..179: the keystore, per-role permissions and the
+# checks of damaged files in one process (170); who hears whom across processes in
+# tests/scripts/security_cases.py (171..175).
+adit_test(dds_security_test SOURCES security_test.cpp
+  DEPS adit::platform_dds LABELS dds TIMEOUT 60)

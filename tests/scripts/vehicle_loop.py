@@ -15,6 +15,11 @@ Cases:
 
 Usage: vehicle_loop.py --adit PATH --case CASE [--domain N] [--world W] [--max-time S]
                        [--malformed RATE] [--keep] [--px4] [--scan-hz H]
+                       [--security DIR | --make-keys]
+
+--security DIR runs both processes with DDS Security from the keystore DIR (identities
+planner and vehicle); --make-keys makes a fresh one with `adit keys init` in the work
+directory first. Either way both summaries must say "security": "on".
 Exit status: 0 when every check passes, 1 otherwise (each failure printed), 2 bad usage.
 Assertions are on behaviour (exit codes, counts, scores), never on timing.
 """
@@ -102,6 +107,9 @@ def pair(args, work, ns, world, seed, max_time, malformed=0, domain=None):
     if args.px4:
         planner_cmd.append("--px4")
         vehicle_cmd.append("--px4")
+    if args.security:
+        planner_cmd += ["--security", args.security]
+        vehicle_cmd += ["--security", args.security]
     if args.scan_hz:
         vehicle_cmd += ["--scan-hz", str(args.scan_hz)]
     if malformed:
@@ -136,14 +144,21 @@ def case_single(args, work):
     veh = r.get("vehicle", {})
     check(veh.get("rejected_total") == 0, f"planner rejected nothing from a good vehicle, got {veh.get('rejected')}")
     check(veh.get("last_state") == "done", f"planner's last state done, got {veh.get('last_state')}")
-    # Every scan the vehicle sent went into the map (none lost at 40 Hz).
-    check(veh.get("scans_accepted") == v.get("scans_published") and veh.get("scans_backlog_lost") == 0,
-          f"every scan accepted and mapped: vehicle sent {v.get('scans_published')}, planner accepted "
+    # Every scan the vehicle sent went into the map (none lost at 40 Hz). With security the
+    # vehicle's first scans go out while the authentication handshake is still on (no
+    # matched reader yet, and the topics are volatile): up to one second of them may be lost.
+    startup_loss = int(v.get("scan_hz", 10)) if args.security else 0
+    sent, accepted = v.get("scans_published", 0), veh.get("scans_accepted", -1)
+    check(sent - startup_loss <= accepted <= sent and veh.get("scans_backlog_lost") == 0,
+          f"every scan accepted and mapped (but {startup_loss} before the secure match): vehicle sent {v.get('scans_published')}, planner accepted "
           f"{veh.get('scans_accepted')}, backlog lost {veh.get('scans_backlog_lost')}, "
           f"mapped alone {r.get('map', {}).get('backlog_scans')}")
     check(r.get("heap_allocs_after_start") == 0,
           f"no heap allocation on the real-time threads after start, got {r.get('heap_allocs_after_start')}")
-    print(f"figures: vehicle {json.dumps({k: v.get(k) for k in ('exploration_time_s', 'distance_m', 'explored_fraction', 'min_clearance_m')})}; "
+    want = "on" if args.security else "off"
+    check(r.get("security") == want and v.get("security") == want,
+          f"security {want} in both summaries, got planner {r.get('security')}, vehicle {v.get('security')}")
+    print(f"figures: security {want}; vehicle {json.dumps({k: v.get(k) for k in ('exploration_time_s', 'distance_m', 'explored_fraction', 'min_clearance_m')})}; "
           f"planner transport {veh.get('transport')}, misses {r.get('misses')}, setpoint latency {veh.get('setpoint_latency_ms')}, "
           f"scan age {veh.get('scan_age_at_release_ms')}", flush=True)
 
@@ -197,13 +212,27 @@ def main():
     ap.add_argument("--scan-hz", type=int, default=0, help="the vehicle's scan rate (default its own, 10)")
     ap.add_argument("--keep", action="store_true", help="keep the work directory")
     ap.add_argument("--shm", action="store_true", help="let adit use shared memory (start iox-roudi first)")
+    ap.add_argument("--security", default="", help="DDS Security keystore (adit keys init DIR) for both processes")
+    ap.add_argument("--make-keys", action="store_true", help="make a keystore with adit keys init in the work directory")
     args = ap.parse_args()
     global SHM
     SHM = args.shm
     if not os.access(args.adit, os.X_OK):
         print(f"vehicle_loop.py: --adit {args.adit}: not an executable", file=sys.stderr)
         return 2
+    if args.security and args.make_keys:
+        print("vehicle_loop.py: --security and --make-keys exclude each other", file=sys.stderr)
+        return 2
+    if (args.security or args.make_keys) and (args.shm or args.px4):
+        print("vehicle_loop.py: --security/--make-keys: not with --shm or --px4 (adit refuses both)", file=sys.stderr)
+        return 2
     work = tempfile.mkdtemp(prefix="adit-vehicle-loop-")
+    if args.make_keys:
+        args.security = os.path.join(work, "keys")
+        rc = subprocess.call([args.adit, "keys", "init", args.security])
+        if rc != 0:
+            print(f"vehicle_loop.py: adit keys init {args.security} exited {rc}", file=sys.stderr)
+            return 1
     try:
         {"single": case_single, "two-namespaces": case_two_namespaces, "soak": case_soak}[args.case](args, work)
     finally:
