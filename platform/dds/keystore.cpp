@@ -9,7 +9,9 @@
 #include <openssl/rand.h>
 #include <openssl/x509.h>
 #include <openssl/x509v3.h>
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
@@ -86,9 +88,15 @@ Status make_dir(const std::string& path, mode_t mode) {
 
 Status write_file(const std::string& path, const std::string& text, mode_t mode) {
   if (exists(path)) return make_error(path + ": exists, refusing to overwrite it");
-  std::FILE* f = std::fopen(path.c_str(), "wx");
-  if (f == nullptr) return make_error(path + ": cannot create: " + std::strerror(errno));
-  ::chmod(path.c_str(), mode);
+  // Created with its final mode (a private key is never readable by others, not even briefly).
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, mode);
+  if (fd < 0) return make_error(path + ": cannot create: " + std::strerror(errno));
+  ::fchmod(fd, mode);  // the umask may have taken bits that the mode wants (0644)
+  std::FILE* f = ::fdopen(fd, "w");
+  if (f == nullptr) {
+    ::close(fd);
+    return make_error(path + ": cannot create: " + std::strerror(errno));
+  }
   const bool ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
   if (std::fclose(f) != 0 || !ok) return make_error(path + ": write failed: " + std::strerror(errno));
   return {};
