@@ -201,8 +201,11 @@ def case_fake_vehicle(c):
                                            (qv, W, "open planner", "open vehicle")):
         got, sent = planner.get("odometry_accepted", -1), vehicle.get("odometry_published", 0)
         check(0 < got <= sent, f"{pname} took {got} odometry samples, {vname} sent {sent}: none from the other pair")
-        check(planner.get("rejected_total", -1) == 0, f"{pname} rejected nothing (no interleaved foreign stream), "
-                                                      f"got {planner.get('rejected')}")
+        # A foreign stream interleaved with the partner's would be refused for its stamps or
+        # frames; no_pose (a scan finding no pose in time) depends on the load, not on who sent.
+        foreign = {k: n for k, n in planner.get("rejected", {"?": -1}).items() if k != "no_pose" and n != 0}
+        check(not foreign, f"{pname} rejected no sample for its content (no interleaved foreign stream), "
+                           f"got {planner.get('rejected')}")
         flown, written = vehicle.get("setpoints_received", -1), planner.get("setpoints_written", 0)
         check(0 < flown <= written, f"{vname} flew {flown} setpoints, {pname} wrote {written}: none from the other pair")
         check(vehicle.get("setpoints_rejected", -1) == 0, f"{vname} rejected no setpoint")

@@ -505,11 +505,11 @@ int monitor_main(int argc, char** argv) {
   }
   const dds::SubscriberCounts& c = (*sub)->counts();
   if (o.json) {
-    std::printf("{\"type\":\"summary\",\"domain\":%d,\"namespace\":\"%s\",\"transport\":\"%s\",\"security\":\"%s\",\"shm_fallback\":%s,"
+    std::printf("{\"type\":\"summary\",\"domain\":%d,\"namespace\":\"%s\",\"transport\":\"%s\",\"shm_fallback\":%s,"
                 "\"stats\":%" PRIu64 ",\"misses\":%" PRIu64 ",\"plans\":%" PRIu64 ",\"malformed\":%" PRIu64
-                ",\"invalid\":%" PRIu64 ",\"errors\":%" PRIu64 "}\n",
-                (*sub)->participant().domain_id(), o.ros_namespace.c_str(), transport, dc.security.enabled() ? "on" : "off", fell_back ? "true" : "false", c.stats, c.misses,
-                c.plans, c.malformed, c.invalid, c.errors);
+                ",\"invalid\":%" PRIu64 ",\"errors\":%" PRIu64 ",\"security\":\"%s\"}\n",
+                (*sub)->participant().domain_id(), o.ros_namespace.c_str(), transport, fell_back ? "true" : "false", c.stats, c.misses,
+                c.plans, c.malformed, c.invalid, c.errors, dc.security.enabled() ? "on" : "off");
   } else {
     std::printf("adit monitor: %" PRIu64 " stats, %" PRIu64 " misses, %" PRIu64
                 " plans received; %" PRIu64 " malformed samples ignored; transport %s%s\n",
