@@ -150,7 +150,7 @@ def case_single(args, work):
     startup_loss = int(v.get("scan_hz", 10)) if args.security else 0
     sent, accepted = v.get("scans_published", 0), veh.get("scans_accepted", -1)
     check(sent - startup_loss <= accepted <= sent and veh.get("scans_backlog_lost") == 0,
-          f"every scan accepted and mapped (but {startup_loss} before the secure match): vehicle sent {v.get('scans_published')}, planner accepted "
+          f"every scan accepted and mapped{f' (but up to {startup_loss} before the secure match)' if startup_loss else ''}: vehicle sent {v.get('scans_published')}, planner accepted "
           f"{veh.get('scans_accepted')}, backlog lost {veh.get('scans_backlog_lost')}, "
           f"mapped alone {r.get('map', {}).get('backlog_scans')}")
     check(r.get("heap_allocs_after_start") == 0,
