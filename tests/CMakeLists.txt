@@ -78,4 +78,8 @@ if(ADIT_WITH_DDS)
               --adit $<TARGET_FILE:adit> --case ${case} --domain ${domain})
     set_tests_properties(security_${name} PROPERTIES LABELS dds TIMEOUT 60)
   endforeach()
+  # The two that run whole planners with their real-time threads (four processes in
+  # fake_vehicle) run alone, so as not to load the other two-process loops into no_pose
+  # rejections (their checks are strict: nothing rejected).
+  set_tests_properties(security_fake_vehicle vehicle_loop_secure PROPERTIES RUN_SERIAL TRUE)
 endif()
