@@ -10,6 +10,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include "platform/dds/keystore.h"
@@ -61,7 +62,9 @@ void write(const std::string& path, const std::string& text) {
 }
 std::string read(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
+  std::ostringstream text;  // (an istreambuf_iterator copy trips GCC 12's -Wnull-dereference)
+  text << in.rdbuf();
+  return text.str();
 }
 
 TEST_F(SecurityTest, KeystoreHasTheSrosLayoutAndRefusesToBeOverwritten) {
