@@ -53,16 +53,15 @@ add_test(NAME ros_type_hashes
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/../tools/scripts/ros_type_hash.py
           --check-sources ${CMAKE_CURRENT_SOURCE_DIR}/../platform/dds)
 set_tests_properties(ros_type_hashes PROPERTIES LABELS unit TIMEOUT 60)
-# Issue 14's two-process loop (adit vehicle + adit run --source dds) on DDS domains 160-162:
-# the small mine explored across two processes (ROS topics at 10 Hz; PX4 with a 40 Hz
-# scanner), and two namespaces at once.
+# Issue 14's two-process loop (adit vehicle + adit run --source dds) on DDS domains 161-162:
+# the small mine explored across two processes (PX4 topics with a 40 Hz scanner here; ROS
+# topics at 10 Hz in vehicle_loop_secure below, the same loop with DDS Security on), and
+# two namespaces at once. `tests/scripts/vehicle_loop.py --case single` is the open ROS
+# loop by hand (2 min; left out of CI, which runs it secured).
 if(ADIT_WITH_DDS)
-  add_test(NAME vehicle_loop_single
-    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/vehicle_loop.py
-            --adit $<TARGET_FILE:adit> --case single --domain 160 --max-time 300)
   add_test(NAME vehicle_loop_two_namespaces
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/vehicle_loop.py
-            --adit $<TARGET_FILE:adit> --case two-namespaces --domain 161 --max-time 40)
+            --adit $<TARGET_FILE:adit> --case two-namespaces --domain 161 --max-time 25)
   add_test(NAME vehicle_loop_px4_40hz
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/vehicle_loop.py
             --adit $<TARGET_FILE:adit> --case single --px4 --scan-hz 40 --domain 162 --max-time 300)
@@ -71,7 +70,7 @@ if(ADIT_WITH_DDS)
   add_test(NAME vehicle_loop_secure
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/vehicle_loop.py
             --adit $<TARGET_FILE:adit> --case single --make-keys --domain 176 --max-time 300)
-  set_tests_properties(vehicle_loop_single vehicle_loop_two_namespaces vehicle_loop_px4_40hz vehicle_loop_secure
+  set_tests_properties(vehicle_loop_two_namespaces vehicle_loop_px4_40hz vehicle_loop_secure
     PROPERTIES LABELS dds_host_only TIMEOUT 600)
   # Issue 18's DDS Security across processes (tests/scripts/security_cases.py), domains
   # 171..174: who hears whom with --security, and bad keystore files.
