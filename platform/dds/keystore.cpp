@@ -17,7 +17,9 @@
 #include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
 #include <memory>
+#include <system_error>
 
 #include "platform/dds/security.h"
 
@@ -340,15 +342,10 @@ std::string permissions_xml(const IdentityGrant& grant, const std::string& subje
          "</dds>\n";
 }
 
-Status keystore_init(const std::string& dir, int valid_days) {
-  if (exists(dir + "/enclaves") || exists(dir + "/private") || exists(dir + "/public")) {
-    return make_error(dir + ": a keystore exists there, refusing to overwrite it");
-  }
-  if (exists(dir)) {
-    struct stat st{};
-    ::stat(dir.c_str(), &st);
-    if (!S_ISDIR(st.st_mode)) return make_error(dir + ": exists and is not a directory");
-  }
+namespace {
+
+// Every file of a new keystore, written into `dir` (which must not exist yet).
+Status build_keystore(const std::string& dir, int valid_days) {
   auto id_ca_key = new_key();
   if (!id_ca_key) return id_ca_key.error();
   auto perm_ca_key = new_key();
@@ -382,6 +379,31 @@ Status keystore_init(const std::string& dir, int valid_days) {
     }
   }
   return {};
+}
+
+}  // namespace
+
+Status keystore_init(const std::string& dir, int valid_days) {
+  if (exists(dir + "/enclaves") || exists(dir + "/private") || exists(dir + "/public")) {
+    return make_error(dir + ": a keystore exists there, refusing to overwrite it");
+  }
+  if (exists(dir)) {
+    struct stat st{};
+    ::stat(dir.c_str(), &st);
+    if (!S_ISDIR(st.st_mode)) return make_error(dir + ": exists and is not a directory");
+  }
+  // Built beside its place and renamed into it when complete: a failure (a full disk, a
+  // signal) leaves no half keystore that the next init would refuse to overwrite.
+  const std::string partial = dir + ".partial." + std::to_string(static_cast<long>(::getpid()));
+  std::error_code ignored;
+  std::filesystem::remove_all(partial, ignored);
+  Status built = build_keystore(partial, valid_days);
+  if (built && ::rename(partial.c_str(), dir.c_str()) != 0) {
+    built = make_error(dir + ": cannot move the new keystore into place (" + std::strerror(errno) +
+                       (errno == ENOTEMPTY || errno == EEXIST ? "; the directory must be empty or absent" : "") + ")");
+  }
+  if (!built) std::filesystem::remove_all(partial, ignored);
+  return built;
 }
 
 Status keystore_add(const std::string& dir, const IdentityGrant& grant, int valid_days) {

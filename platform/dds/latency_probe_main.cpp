@@ -3,7 +3,10 @@
 // shared memory when a RouDi is alive, else UDP on loopback; --shm off forces UDP).
 // The writer puts CLOCK_MONOTONIC (ns) in stamp_ns; the reader (a forked child, waitset +
 // dds_take) subtracts it on receipt. Prints median and p99 in microseconds.
-//   adit_dds_latency [--samples N] [--rate HZ] [--domain D] [--shm auto|off]
+//   adit_dds_latency [--samples N] [--rate HZ] [--domain D] [--shm auto|off] [--security DIR]
+// --security DIR: both ends secured with the keystore of `adit keys init DIR` (writer
+// identity planner, reader monitor; shared memory off, as DDS Security needs), to measure
+// what authentication and signing cost the telemetry.
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -30,6 +33,7 @@ struct Options {
   int domain = 150;
   ShmMode shm = ShmMode::kAuto;
   long warmup = 50;
+  std::string keystore;  // --security: empty = open participants
 };
 
 int64_t mono_ns() {
@@ -53,6 +57,9 @@ bool parse(int argc, char** argv, Options& o) {
       auto id = parse_domain_id(v, "--domain");
       if (!id) return false;
       o.domain = *id;
+    } else if (a == "--security" && v) {
+      o.keystore = v;
+      o.shm = ShmMode::kOff;
     } else if (a == "--shm" && v) {
       if (std::strcmp(v, "auto") == 0) o.shm = ShmMode::kAuto;
       else if (std::strcmp(v, "off") == 0) o.shm = ShmMode::kOff;
@@ -88,6 +95,7 @@ int run_reader(const Options& o, int ready_fd) {
   dc.domain_id = o.domain;
   dc.shm = o.shm;
   dc.log = false;
+  if (!o.keystore.empty()) dc.security = SecurityConfig{o.keystore, "monitor"};
   auto sub = TelemetrySubscriber::create(dc);
   if (!sub) {
     std::fprintf(stderr, "adit_dds_latency: reader: %s\n", sub.error().message.c_str());
@@ -110,9 +118,9 @@ int run_reader(const Options& o, int ready_fd) {
     k = std::clamp<std::size_t>(k, 1, v.size());
     return static_cast<double>(v[k - 1]) * 1e-3;
   };
-  std::printf("transport %s: %zu/%ld samples at %.0f Hz, one-way latency median %.1f us, "
+  std::printf("transport %s%s: %zu/%ld samples at %.0f Hz, one-way latency median %.1f us, "
               "p99 %.1f us, max %.1f us\n",
-              transport_name((*sub)->shm()), v.size(), o.samples, o.rate_hz, pct(0.5), pct(0.99),
+              transport_name((*sub)->shm()), o.keystore.empty() ? "" : " (secured)", v.size(), o.samples, o.rate_hz, pct(0.5), pct(0.99),
               v.empty() ? 0.0 : static_cast<double>(v.back()) * 1e-3);
   return static_cast<long>(v.size()) == o.samples ? 0 : 1;
 }
@@ -121,6 +129,7 @@ int run_writer(const Options& o) {
   DomainConfig dc;
   dc.domain_id = o.domain;
   dc.shm = o.shm;
+  if (!o.keystore.empty()) dc.security = SecurityConfig{o.keystore, "planner"};
   auto pp = DdsParticipant::open(dc);
   if (!pp) {
     std::fprintf(stderr, "adit_dds_latency: writer: %s\n", pp.error().message.c_str());
@@ -173,7 +182,7 @@ int main(int argc, char** argv) {
   if (!parse(argc, argv, o)) {
     std::fprintf(stderr,
                  "usage: adit_dds_latency [--samples N] [--rate HZ] [--domain 0..232] "
-                 "[--shm auto|off]\n");
+                 "[--shm auto|off] [--security DIR]\n");
     return 2;
   }
   int fds[2];
