@@ -1,7 +1,7 @@
 #pragma once
 // The vehicle interface's DDS topics: names under a ROS namespace, types (vehicle_msgs.idl)
 // and the one QoS per topic that adit's readers and writers use, chosen so that they match
-// any ROS 2 node and PX4's uXRCE-DDS agent (/work/shared/notes/ros2-px4-wire.md 1.5, 3.3):
+// any ROS 2 node and PX4's uXRCE-DDS agent (the shared notes, notes/ros2-px4-wire.md 1.5, 3.3):
 //  - sensor inputs (scan, odom, PX4 vehicle_odometry): best effort, keep-last 256,
 //    volatile: matches reliable and best-effort publishers alike (ROS SensorDataQoS); the
 //    deep history keeps every sample while the normal-priority reader is held off the CPU

@@ -1,6 +1,6 @@
 // Wire format of the vehicle interface (platform/dds/vehicle_msgs.idl): every type adit
 // writes or reads is written with dds_write and read back raw with dds_takecdr, and its
-// bytes are checked against the layout of /work/shared/notes/ros2-px4-wire.md (1.3, 3.5)
+// bytes are checked against the layout of the shared notes, notes/ros2-px4-wire.md (1.3, 3.5)
 // by a small CDR reader of its own (shares no code with Cyclone's serializer):
 // encapsulation 00 01 00 0x (XCDR1 little-endian, the last byte Cyclone's padding count),
 // 4-byte header then a body aligned to min(size, 8) from its first byte, strings as a

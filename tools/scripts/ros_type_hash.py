@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """ROS 2 type hashes (RIHS01) of adit's message types, for the USER_DATA "typehash=...;"
 that Iron/Jazzy's rmw_cyclonedds reads from every endpoint (without it, ROS 2 graph tools
-warn once per endpoint: /work/shared/notes/ros2-px4-wire.md 1.6).
+warn once per endpoint: the shared notes, notes/ros2-px4-wire.md 1.6).
 
 The algorithm is rosidl_generator_type_description's calculate_type_hash: SHA-256 over the
 JSON of the type description ({"type_description": {type_name, fields}, "referenced_type_
