@@ -21,30 +21,11 @@
 #include <memory>
 #include <system_error>
 
+#include "platform/dds/openssl_handles.h"
 #include "platform/dds/security.h"
 
 namespace adit::dds {
 namespace {
-
-struct Free {
-  void operator()(EVP_PKEY* p) const { EVP_PKEY_free(p); }
-  void operator()(X509* p) const { X509_free(p); }
-  void operator()(BIO* p) const { BIO_free(p); }
-  void operator()(PKCS7* p) const { PKCS7_free(p); }
-};
-using KeyPtr = std::unique_ptr<EVP_PKEY, Free>;
-using CertPtr = std::unique_ptr<X509, Free>;
-using BioPtr = std::unique_ptr<BIO, Free>;
-using Pkcs7Ptr = std::unique_ptr<PKCS7, Free>;
-
-std::string ssl_error() {
-  const unsigned long e = ERR_get_error();
-  if (e == 0) return "unknown OpenSSL error";
-  char buf[256];
-  ERR_error_string_n(e, buf, sizeof buf);
-  ERR_clear_error();
-  return buf;
-}
 
 // The topics, as DDS names; each with and without a ROS namespace (rt/NS/...).
 void both(std::vector<std::string>& out, const char* leaf) {
@@ -123,7 +104,7 @@ std::string bio_text(BIO* bio) {
 
 Expected<KeyPtr> new_key() {
   KeyPtr key(EVP_EC_gen("P-256"));
-  if (!key) return make_error("EC P-256 key generation failed: " + ssl_error());
+  if (!key) return make_error("EC P-256 key generation failed: " + openssl_error());
   return key;
 }
 
@@ -132,10 +113,10 @@ Expected<KeyPtr> new_key() {
 Expected<CertPtr> new_cert(const std::string& cn, EVP_PKEY* key, X509* issuer, EVP_PKEY* issuer_key,
                            int valid_days, bool ca) {
   CertPtr cert(X509_new());
-  if (!cert) return make_error("X509_new failed: " + ssl_error());
+  if (!cert) return make_error("X509_new failed: " + openssl_error());
   X509_set_version(cert.get(), 2);
   unsigned char serial[16];
-  if (RAND_bytes(serial, sizeof serial) != 1) return make_error("RAND_bytes failed: " + ssl_error());
+  if (RAND_bytes(serial, sizeof serial) != 1) return make_error("RAND_bytes failed: " + openssl_error());
   serial[0] &= 0x7f;  // positive
   BIGNUM* bn = BN_bin2bn(serial, sizeof serial, nullptr);
   BN_to_ASN1_INTEGER(bn, X509_get_serialNumber(cert.get()));
@@ -158,12 +139,12 @@ Expected<CertPtr> new_cert(const std::string& cn, EVP_PKEY* key, X509* issuer, E
   };
   for (const auto& [nid, value] : exts) {
     X509_EXTENSION* ext = X509V3_EXT_conf_nid(nullptr, &ctx, nid, value);
-    if (ext == nullptr) return make_error(std::string("certificate extension ") + value + ": " + ssl_error());
+    if (ext == nullptr) return make_error(std::string("certificate extension ") + value + ": " + openssl_error());
     X509_add_ext(cert.get(), ext, -1);
     X509_EXTENSION_free(ext);
   }
   if (X509_sign(cert.get(), issuer_key != nullptr ? issuer_key : key, EVP_sha256()) == 0) {
-    return make_error("certificate signing failed: " + ssl_error());
+    return make_error("certificate signing failed: " + openssl_error());
   }
   return cert;
 }
@@ -184,11 +165,11 @@ std::string pem_of(EVP_PKEY* key) {
 Expected<std::string> smime_sign(const std::string& document, X509* cert, EVP_PKEY* key) {
   BioPtr in(BIO_new_mem_buf(document.data(), static_cast<int>(document.size())));
   Pkcs7Ptr p7(PKCS7_sign(cert, key, nullptr, in.get(), PKCS7_DETACHED | PKCS7_TEXT));
-  if (!p7) return make_error("S/MIME signing failed: " + ssl_error());
+  if (!p7) return make_error("S/MIME signing failed: " + openssl_error());
   BioPtr again(BIO_new_mem_buf(document.data(), static_cast<int>(document.size())));
   BioPtr out(BIO_new(BIO_s_mem()));
   if (SMIME_write_PKCS7(out.get(), p7.get(), again.get(), PKCS7_DETACHED | PKCS7_TEXT) != 1) {
-    return make_error("S/MIME output failed: " + ssl_error());
+    return make_error("S/MIME output failed: " + openssl_error());
   }
   return bio_text(out.get());
 }
@@ -198,7 +179,7 @@ Expected<CertPtr> load_cert(const std::string& path) {
   if (!text) return text.error();
   BioPtr bio(BIO_new_mem_buf(text->data(), static_cast<int>(text->size())));
   CertPtr cert(PEM_read_bio_X509(bio.get(), nullptr, nullptr, nullptr));
-  if (!cert) return make_error(path + ": not a PEM certificate: " + ssl_error());
+  if (!cert) return make_error(path + ": not a PEM certificate: " + openssl_error());
   return cert;
 }
 
@@ -207,7 +188,7 @@ Expected<KeyPtr> load_key(const std::string& path) {
   if (!text) return text.error();
   BioPtr bio(BIO_new_mem_buf(text->data(), static_cast<int>(text->size())));
   KeyPtr key(PEM_read_bio_PrivateKey(bio.get(), nullptr, nullptr, nullptr));
-  if (!key) return make_error(path + ": not a PEM private key: " + ssl_error());
+  if (!key) return make_error(path + ": not a PEM private key: " + openssl_error());
   return key;
 }
 

@@ -17,29 +17,10 @@
 #include <memory>
 #include <vector>
 
+#include "platform/dds/openssl_handles.h"
+
 namespace adit::dds {
 namespace {
-
-struct Free {
-  void operator()(EVP_PKEY* p) const { EVP_PKEY_free(p); }
-  void operator()(X509* p) const { X509_free(p); }
-  void operator()(BIO* p) const { BIO_free(p); }
-  void operator()(PKCS7* p) const { PKCS7_free(p); }
-  void operator()(X509_STORE* p) const { X509_STORE_free(p); }
-  void operator()(X509_STORE_CTX* p) const { X509_STORE_CTX_free(p); }
-};
-using KeyPtr = std::unique_ptr<EVP_PKEY, Free>;
-using CertPtr = std::unique_ptr<X509, Free>;
-using BioPtr = std::unique_ptr<BIO, Free>;
-
-std::string ssl_error() {
-  const unsigned long e = ERR_get_error();
-  ERR_clear_error();
-  if (e == 0) return "unknown OpenSSL error";
-  char buf[256];
-  ERR_error_string_n(e, buf, sizeof buf);
-  return buf;
-}
 
 Expected<std::string> read_file(const std::string& path, const char* what) {
   struct stat st{};
@@ -63,7 +44,7 @@ Expected<CertPtr> load_cert(const std::string& path, const char* what) {
   if (!text) return text.error();
   BioPtr bio(BIO_new_mem_buf(text->data(), static_cast<int>(text->size())));
   CertPtr cert(PEM_read_bio_X509(bio.get(), nullptr, nullptr, nullptr));
-  if (!cert) return make_error("--security: " + path + " (" + what + "): not a PEM certificate: " + ssl_error());
+  if (!cert) return make_error("--security: " + path + " (" + what + "): not a PEM certificate: " + openssl_error());
   return cert;
 }
 
@@ -93,9 +74,9 @@ Expected<std::string> verify_smime(const std::string& path, const char* what, X5
   if (!text) return text.error();
   BioPtr in(BIO_new_mem_buf(text->data(), static_cast<int>(text->size())));
   BIO* content = nullptr;
-  std::unique_ptr<PKCS7, Free> p7(SMIME_read_PKCS7(in.get(), &content));
+  Pkcs7Ptr p7(SMIME_read_PKCS7(in.get(), &content));
   BioPtr content_owner(content);
-  if (!p7) return make_error("--security: " + path + " (" + what + "): not an S/MIME signed document: " + ssl_error());
+  if (!p7) return make_error("--security: " + path + " (" + what + "): not an S/MIME signed document: " + openssl_error());
   if (content == nullptr) return make_error("--security: " + path + " (" + what + "): no signed content");
   STACK_OF(X509)* signers = sk_X509_new_null();
   sk_X509_push(signers, ca);
@@ -105,7 +86,7 @@ Expected<std::string> verify_smime(const std::string& path, const char* what, X5
   sk_X509_free(signers);
   if (ok != 1) {
     return make_error("--security: " + path + " (" + what + "): not signed by the permissions CA " + ca_path +
-                      ": " + ssl_error());
+                      ": " + openssl_error());
   }
   char* data = nullptr;
   const long n = BIO_get_mem_data(out.get(), &data);
@@ -148,8 +129,8 @@ Expected<SecurityFiles> check_security_files(const SecurityConfig& config, long 
 
   // Signed by the identity CA (at `now`).
   {
-    std::unique_ptr<X509_STORE, Free> store(X509_STORE_new());
-    std::unique_ptr<X509_STORE_CTX, Free> ctx(X509_STORE_CTX_new());
+    StorePtr store(X509_STORE_new());
+    StoreCtxPtr ctx(X509_STORE_CTX_new());
     X509_STORE_add_cert(store.get(), id_ca->get());
     X509_STORE_CTX_init(ctx.get(), store.get(), cert->get(), nullptr);
     X509_STORE_CTX_set_time(ctx.get(), 0, now);
@@ -164,7 +145,7 @@ Expected<SecurityFiles> check_security_files(const SecurityConfig& config, long 
     if (!text) return text.error();
     BioPtr bio(BIO_new_mem_buf(text->data(), static_cast<int>(text->size())));
     KeyPtr key(PEM_read_bio_PrivateKey(bio.get(), nullptr, nullptr, nullptr));
-    if (!key) return make_error("--security: " + f.key + " (private key): not a PEM private key: " + ssl_error());
+    if (!key) return make_error("--security: " + f.key + " (private key): not a PEM private key: " + openssl_error());
     if (X509_check_private_key(cert->get(), key.get()) != 1) {
       ERR_clear_error();
       return make_error("--security: " + f.key + " (private key): does not match " + f.cert);
