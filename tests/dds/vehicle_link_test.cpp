@@ -31,12 +31,6 @@ namespace {
 using vehicle::RejectReason;
 constexpr double kPi = 3.14159265358979323846;
 
-int64_t real_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
-
 DomainConfig domain(int id) {
   unsetenv("CYCLONEDDS_URI");
   DomainConfig d;
@@ -180,7 +174,7 @@ TEST(VehicleLink, GoodSamplesReachTheFrameAndEveryScanTheMap) {
   auto link = make_link(140, "good");
   ASSERT_TRUE(link);
   TestVehicle v(140, "good");
-  const int64_t t0 = real_ns() - 200000000;
+  const int64_t t0 = rt::real_now_ns() - 200000000;
   // Odometry at 50 Hz over 0.2 s, four scans (a 40 Hz scanner) in between.
   for (int i = 0; i <= 10; ++i) v.odometry(t0 + i * 20000000LL, 1.0 + 0.01 * i, 2.0, 1.5, 0.5);
   ASSERT_TRUE(eventually([&] { return link->counters().odometry_accepted.load() == 11; }));
@@ -207,7 +201,7 @@ TEST(VehicleLink, BacklogGivesEveryEarlierScanOnce) {
   auto link = make_link(141, "backlog");
   ASSERT_TRUE(link);
   TestVehicle v(141, "backlog");
-  const int64_t t0 = real_ns() - 200000000;
+  const int64_t t0 = rt::real_now_ns() - 200000000;
   for (int i = 0; i <= 10; ++i) v.odometry(t0 + i * 20000000LL, 0.0, 0.0, 1.0, 0.0);
   ASSERT_TRUE(eventually([&] { return link->counters().odometry_accepted.load() == 11; }));
   for (int k = 0; k < 4; ++k) v.scan(t0 + 25000000LL * (k + 1));
@@ -235,7 +229,7 @@ TEST(VehicleLink, EveryRejectionReasonIsCountedAndNothingRejectedIsUsed) {
   auto link = make_link(142, "bad");
   ASSERT_TRUE(link);
   TestVehicle v(142, "bad");
-  const int64_t t0 = real_ns() - 500000000;
+  const int64_t t0 = rt::real_now_ns() - 500000000;
   auto expect_rejected = [&](RejectReason r) {
     EXPECT_TRUE(eventually([&] { return link->rejects().get(r) == 1; }, 3.0))
         << vehicle::reject_reason_name(r) << " counted " << link->rejects().get(r);
@@ -255,7 +249,7 @@ TEST(VehicleLink, EveryRejectionReasonIsCountedAndNothingRejectedIsUsed) {
   expect_rejected(RejectReason::kWrongFrame);
   v.odometry(t0 - 10000000, 0.0, 0.0, 1.0, 0.0);  // before the accepted one
   expect_rejected(RejectReason::kStampBackwards);
-  v.odometry(real_ns() + 10000000000LL, 0.0, 0.0, 1.0, 0.0);  // 10 s ahead
+  v.odometry(rt::real_now_ns() + 10000000000LL, 0.0, 0.0, 1.0, 0.0);  // 10 s ahead
   expect_rejected(RejectReason::kStampFuture);
   nav_msgs_msg_dds__Odometry_ bad_stamp{};
   bad_stamp.header.stamp.sec = 1;
@@ -301,7 +295,7 @@ struct Streamer {
     thread = std::thread([this] {
       int i = 0;
       while (run.load()) {
-        const int64_t now = real_ns();
+        const int64_t now = rt::real_now_ns();
         v.odometry(now, x.load(), 0.0, 1.0, 0.0);
         if (i++ % 5 == 0) v.scan(now);
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -326,7 +320,7 @@ TEST(VehicleLink, StaleInputsHoldAtTheLastGoodPoseAndRecover) {
   ASSERT_TRUE(eventually([&] { return link->counters().scans_accepted.load() >= 2; }));
   // A plan along +x: the setpoint lies ahead of the vehicle.
   const std::vector<Eigen::Vector3d> path{{2.0, 0.0, 1.0}, {3.0, 0.0, 1.0}, {4.0, 0.0, 1.0}};
-  link->set_plan(1, rt::now_ns(), real_ns(), true, path.data(), 3);
+  link->set_plan(1, rt::now_ns(), rt::real_now_ns(), true, path.data(), 3);
   geometry_msgs_msg_dds__PoseStamped_ sp{};
   ASSERT_TRUE(eventually([&] { return v.take_setpoint(sp) && sp.pose.position.x > 2.3; }));
   EXPECT_NEAR(sp.pose.position.x, 2.6, 0.05);  // lookahead 0.6 m
@@ -367,7 +361,7 @@ TEST(VehicleLink, Px4StreamsOffboardModeBeforeTheFirstSetpointInNed) {
   EXPECT_FALSE(mode.velocity);
   EXPECT_EQ(v.take_count(v.trajectory(), &traj, sizeof traj), 0);
   // PX4 odometry 1.5 m up (NED z = -1.5), 1 m north, heading east (yaw_ned = pi/2).
-  v.px4_odometry(real_ns(), 1.0, 0.0, -1.5, 0.5 * kPi);
+  v.px4_odometry(rt::real_now_ns(), 1.0, 0.0, -1.5, 0.5 * kPi);
   Pose first;
   ASSERT_TRUE(link->wait_for_odometry(5.0, first));
   EXPECT_NEAR(first.position_m.x(), 0.0, 1e-6);  // ENU: east
@@ -387,7 +381,7 @@ TEST(VehicleLink, TwoNamespacesOnOneDomainDoNotMix) {
   auto b = make_link(145, "beta");
   ASSERT_TRUE(a && b);
   TestVehicle va(145, "alpha");
-  const int64_t t = real_ns();
+  const int64_t t = rt::real_now_ns();
   for (int i = 0; i < 5; ++i) va.odometry(t + i * 20000000LL, 1.0, 1.0, 1.0, 0.0);
   ASSERT_TRUE(eventually([&] { return a->counters().odometry_accepted.load() == 5; }));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));

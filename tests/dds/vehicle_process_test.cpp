@@ -29,6 +29,7 @@
 #include "platform/dds/vehicle_topics.h"
 #include "platform/vehicle/input_check.h"
 #include "platform/vehicle/px4_frames.h"
+#include "platform/rt/clock.h"
 #include "tests/tests_support/test_support.h"
 
 namespace adit::dds {
@@ -36,12 +37,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 using Json = nlohmann::json;
-
-int64_t real_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
-}
 
 void set_env(int domain) {
   unsetenv("CYCLONEDDS_URI");
@@ -123,7 +118,7 @@ struct Peer {
 
   void send_status(const char* state) const {
     adit_msg_dds__PlannerStatus_ s{};
-    const int64_t now = real_ns();
+    const int64_t now = rt::real_now_ns();
     s.header.stamp = {static_cast<int32_t>(now / 1000000000), static_cast<uint32_t>(now % 1000000000)};
     char odom_frame[] = "odom";
     s.header.frame_id = odom_frame;
@@ -132,7 +127,7 @@ struct Peer {
   }
   void send_setpoint(const Eigen::Vector3d& p) const {
     geometry_msgs_msg_dds__PoseStamped_ s{};
-    const int64_t now = real_ns();
+    const int64_t now = rt::real_now_ns();
     s.header.stamp = {static_cast<int32_t>(now / 1000000000), static_cast<uint32_t>(now % 1000000000)};
     char odom_frame[] = "odom";
     s.header.frame_id = odom_frame;
@@ -142,13 +137,13 @@ struct Peer {
   }
   void send_offboard() const {
     px4_msgs_msg_dds__OffboardControlMode_ m{};
-    m.timestamp = static_cast<uint64_t>(real_ns() / 1000);
+    m.timestamp = static_cast<uint64_t>(rt::real_now_ns() / 1000);
     m.position = true;
     dds_write(offboard, &m);
   }
   void send_trajectory(const Eigen::Vector3d& ned) const {
     px4_msgs_msg_dds__TrajectorySetpoint_ t{};
-    t.timestamp = static_cast<uint64_t>(real_ns() / 1000);
+    t.timestamp = static_cast<uint64_t>(rt::real_now_ns() / 1000);
     for (int i = 0; i < 3; ++i) {
       t.position[i] = static_cast<float>(ned[i]);
       t.velocity[i] = t.acceleration[i] = t.jerk[i] = NAN;
@@ -221,7 +216,7 @@ void take_px4_odometry(const Peer& p, Seen& seen) {
     ++seen.odometry;
     const Eigen::Vector4d wxyz(o->q[0], o->q[1], o->q[2], o->q[3]);
     const Eigen::Vector3d ned(o->position[0], o->position[1], o->position[2]);
-    const double age_s = (static_cast<double>(real_ns()) * 1e-3 - static_cast<double>(o->timestamp)) * 1e-6;
+    const double age_s = (static_cast<double>(rt::real_now_ns()) * 1e-3 - static_cast<double>(o->timestamp)) * 1e-6;
     if (o->pose_frame != 1 || o->velocity_frame != 1 || o->timestamp == 0 ||
         o->timestamp != o->timestamp_sample || std::abs(age_s) > 60.0 || !ned.allFinite() ||
         std::abs(wxyz.norm() - 1.0) > 1e-3 || !(ned.z() < 0.0)) {
@@ -417,7 +412,7 @@ TEST_F(VehicleProcess, RefusesBadSetpointsAndStatuses) {
   const Eigen::Vector3d ahead = seen.position + Eigen::Vector3d(std::cos(seen.yaw), std::sin(seen.yaw), 0.0);
   char odom_frame[] = "odom";
   char map_frame[] = "map";
-  const int64_t now = real_ns();
+  const int64_t now = rt::real_now_ns();
   const auto stamped = [&](const Eigen::Vector3d& p, char* frame, int32_t sec) {
     geometry_msgs_msg_dds__PoseStamped_ sp{};
     sp.header.stamp = {sec, static_cast<uint32_t>(now % 1000000000)};
@@ -514,7 +509,7 @@ struct Classifier {
   vehicle::RejectReason stamp(int32_t sec, uint32_t nsec, int64_t& last) const {
     int64_t ns = 0;
     if (!vehicle::stamp_to_ns(sec, nsec, ns)) return vehicle::RejectReason::kBadStamp;
-    return vehicle::check_stamp(ns, last, real_ns(), 1.0);
+    return vehicle::check_stamp(ns, last, rt::real_now_ns(), 1.0);
   }
   void scan(const sensor_msgs_msg_dds__LaserScan_& s, dds_instance_handle_t w) {
     int64_t ns = 0;
@@ -526,7 +521,7 @@ struct Classifier {
     if (r == vehicle::RejectReason::kCount) {
       r = vehicle::check_scan(s.angle_min, s.angle_max, s.angle_increment, s.range_min, s.range_max, s.ranges._length);
     }
-    if (r == vehicle::RejectReason::kCount) r = vehicle::check_stamp(ns, last_scan_ns, real_ns(), 1.0);
+    if (r == vehicle::RejectReason::kCount) r = vehicle::check_stamp(ns, last_scan_ns, rt::real_now_ns(), 1.0);
     if (r == vehicle::RejectReason::kCount) last_scan_ns = ns;
     count(r, w);
   }
@@ -543,7 +538,7 @@ struct Classifier {
         (std::strcmp(o.header.frame_id, "odom") != 0 || std::strcmp(o.child_frame_id, "base_link") != 0)) {
       r = vehicle::RejectReason::kWrongFrame;
     }
-    if (r == vehicle::RejectReason::kCount) r = vehicle::check_stamp(ns, last_odom_ns, real_ns(), 1.0);
+    if (r == vehicle::RejectReason::kCount) r = vehicle::check_stamp(ns, last_odom_ns, rt::real_now_ns(), 1.0);
     if (r == vehicle::RejectReason::kCount) last_odom_ns = ns;
     count(r, w);
   }
@@ -556,7 +551,7 @@ struct Classifier {
                               Eigen::Vector4d(o.q[1], o.q[2], o.q[3], o.q[0]));
     }
     if (r == vehicle::RejectReason::kCount && o.pose_frame != 1) r = vehicle::RejectReason::kWrongFrame;
-    if (r == vehicle::RejectReason::kCount) r = vehicle::check_stamp(ns, last_odom_ns, real_ns(), 1.0);
+    if (r == vehicle::RejectReason::kCount) r = vehicle::check_stamp(ns, last_odom_ns, rt::real_now_ns(), 1.0);
     if (r == vehicle::RejectReason::kCount) last_odom_ns = ns;
     count(r, w);
   }
