@@ -12,6 +12,7 @@
 
 #include "platform/dds/vehicle_topics.h"
 #include "platform/rt/clock.h"
+#include "platform/vehicle/flight_choice.h"
 #include "platform/vehicle/pose_history.h"
 #include "platform/vehicle/px4_frames.h"
 #include "platform/vehicle/scan_model.h"
@@ -21,8 +22,6 @@ namespace adit::dds {
 namespace {
 
 using vehicle::RejectReason;
-
-constexpr double kOverHomeM = 0.3;  // DONE: within this of home (first odometry) it hovers there
 
 builtin_interfaces_msg_dds__Time_ ros_time(int64_t ns) noexcept {
   builtin_interfaces_msg_dds__Time_ t{};
@@ -348,34 +347,36 @@ void VehicleLink::Impl::out_loop() noexcept {
       vehicle_pose = newest_pose.front().pose;
       has_vehicle_pose = true;
     }
-    // The same choice as the simulator's closed loop (tools/adit/closed_loop.cpp): the
-    // newest usable plan; a failed plan hovers at the frame's clearest point next to the
-    // vehicle; DONE flies its plans home until the vehicle is over home, then hovers there.
+    // What to fly: the same rule as the simulator's closed loop (flight_choice.h).
     const bool over_home = has_vehicle_pose && has_first_odometry.load(std::memory_order_acquire) &&
-                           (vehicle_pose.position_m - first_odometry.position_m).head<2>().norm() < kOverHomeM;
+                           (vehicle_pose.position_m - first_odometry.position_m).head<2>().norm() < vehicle::kOverHomeM;
     if (new_plan) {
       const PlanRecord& p = plans.front();
       plan_usable = p.usable;
       answered_stamp_ns = p.stamp_ns;
-      if (state != PlannerState::kDone || (!over_home && p.usable && p.count > 0)) {
-        if (p.usable && p.count > 0) {
+      const bool has_path = p.usable && p.count > 0;
+      switch (vehicle::on_new_plan(state == PlannerState::kDone, over_home, has_path, p.has_hold)) {
+        case vehicle::PlanMove::kFollow:
           fly_count = std::min<uint32_t>(p.count, static_cast<uint32_t>(fly.size()));
           std::copy(p.points.begin(), p.points.begin() + fly_count, fly.begin());
-        } else if (p.has_hold) {
+          break;
+        case vehicle::PlanMove::kHold:
           fly[0] = p.hold;
           fly_count = 1;
-        } else if (has_vehicle_pose) {
-          fly[0] = vehicle_pose.position_m;  // a failed plan: hover where the vehicle is
-          fly_count = 1;
-        }
+          break;
+        case vehicle::PlanMove::kHoverHere:
+          if (has_vehicle_pose) {
+            fly[0] = vehicle_pose.position_m;
+            fly_count = 1;
+          }
+          break;
+        case vehicle::PlanMove::kKeep: break;
       }
     }
     if (decisions.take()) {
       const DecisionRecord& d = decisions.front();
       state = d.state;
-      // Its own trail back while the planner has no path, and the hover home when DONE.
-      const bool hover_home = d.state == PlannerState::kDone && (over_home || !plan_usable);
-      if (d.trail && d.count > 0 && (hover_home || (d.state != PlannerState::kDone && !plan_usable))) {
+      if (vehicle::fly_trail(d.state == PlannerState::kDone, over_home, plan_usable, d.trail, d.count)) {
         fly_count = std::min<uint32_t>(d.count, static_cast<uint32_t>(fly.size()));
         std::copy(d.points.begin(), d.points.begin() + fly_count, fly.begin());
       }

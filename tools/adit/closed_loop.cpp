@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "runtime/frame_step.h"
+#include "platform/vehicle/flight_choice.h"
 #include "runtime/hold_point.h"
 #include "runtime/pipeline_stages.h"
 #include "tools/sim/map_picture.h"
@@ -22,7 +23,6 @@ double rounded(double v) { return std::round(v * 1000.0) / 1000.0; }
 // surface half a voxel nearer than its centre, the vehicle anywhere in its own voxel).
 constexpr double kStopClearanceM = 0.3;
 constexpr double kStopLookM = 2.4;
-constexpr double kOverHomeM = 0.3;  // DONE: within this of home the vehicle hovers there  // within the 5 m frame around the vehicle
 
 // How far the frame's free space reaches from the vehicle in each direction before the
 // ESDF drops below kStopClearanceM (or below the vehicle's own value, if it is already
@@ -147,6 +147,10 @@ void ClosedLoopDriver::configure_pipeline(PipelineConfig& pipeline) const noexce
   pipeline.map.no_return_free_m = sim_.scanner_max_range_m();
 }
 
+bool ClosedLoopDriver::over_home() const noexcept {
+  return (sim_.vehicle().state().position_m.head<2>() - start_m_.head<2>()).norm() < vehicle::kOverHomeM;
+}
+
 void ClosedLoopDriver::apply_inputs() noexcept {
   // The newest plan, if the A* side published one since the last look.
   if (plans_->take()) {
@@ -156,22 +160,20 @@ void ClosedLoopDriver::apply_inputs() noexcept {
     if (r.envelope.valid) sim_.set_stop_envelope(r.envelope);
     endpoint_ = r.endpoint;
     // A failed plan stops the vehicle: the previous path may run into space that was
-    // unknown (free to the planner) when it was planned and is rock now. (Flying back
-    // along its own trail, the explorer's path takes over below.)
-    // DONE: plans (to home) are flown until the vehicle is over home, then it hovers
-    // there; a straight hop home could clip the wall it came round.
-    const bool over_home = (sim_.vehicle().state().position_m.head<2>() - start_m_.head<2>()).norm() < kOverHomeM;
-    if (mode_ != ExplorerMode::kDone || (!over_home && r.count > 0)) {
-      if (r.count > 0) {
-        sim_.set_path(r.points.data(), r.count);
-      } else if (r.has_hold) {
-        // Not where it happens to be, which may be within a wall's margin after a turn:
-        // the clearest point next to it.
-        sim_.set_path(&r.hold_m, 1);
-      } else {
+    // unknown (free to the planner) when it was planned and is rock now; it hovers not where
+    // it happens to be (maybe within a wall's margin after a turn) but at the clearest point
+    // next to it. DONE: plans (to home) are flown until the vehicle is over home, then it
+    // hovers there; a straight hop home could clip the wall it came round.
+    // (platform/vehicle/flight_choice.h, shared with the DDS vehicle link.)
+    switch (vehicle::on_new_plan(mode_ == ExplorerMode::kDone, over_home(), r.count > 0, r.has_hold)) {
+      case vehicle::PlanMove::kFollow: sim_.set_path(r.points.data(), r.count); break;
+      case vehicle::PlanMove::kHold: sim_.set_path(&r.hold_m, 1); break;
+      case vehicle::PlanMove::kHoverHere: {
         const Eigen::Vector3d here = sim_.vehicle().state().position_m;
         sim_.set_path(&here, 1);
+        break;
       }
+      case vehicle::PlanMove::kKeep: break;
     }
     if (mode_ == ExplorerMode::kExplore && endpoint_.status == EndpointStatus::kOk &&
         frames_ % 5 == 0 && endpoints_count_ < endpoints_m_.size()) {
@@ -188,9 +190,7 @@ void ClosedLoopDriver::apply_inputs() noexcept {
     const bool plan_usable = has_plan_ && (plan_status_ == AstarStatus::kFound ||
                                            plan_status_ == AstarStatus::kGoalMoved ||
                                            plan_status_ == AstarStatus::kPartial);
-    const bool over_home = (sim_.vehicle().state().position_m.head<2>() - start_m_.head<2>()).norm() < kOverHomeM;
-    const bool hover_home = d.mode == ExplorerMode::kDone && (over_home || !plan_usable);
-    if (d.path_count > 0 && d.path_is_trail && (hover_home || (d.mode != ExplorerMode::kDone && !plan_usable))) {
+    if (vehicle::fly_trail(d.mode == ExplorerMode::kDone, over_home(), plan_usable, d.path_is_trail, d.path_count)) {
       sim_.set_path(d.path_m.data(), d.path_count);
     }
     if (d.dead_end && dead_ends_count_ < dead_ends_m_.size()) {

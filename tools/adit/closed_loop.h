@@ -111,6 +111,7 @@ class ClosedLoopDriver final : public PlanSink, public SimVehicle {
   };
   explicit ClosedLoopDriver(sim::ClosedLoopSim s) : sim_(std::move(s)) {}
   void apply_inputs() noexcept;
+  bool over_home() const noexcept;  // within vehicle::kOverHomeM of the start (x, y)
 
   sim::ClosedLoopSim sim_;
   double max_time_s_ = 900.0;
