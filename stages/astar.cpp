@@ -97,6 +97,14 @@ struct HeapEntry {
   uint32_t unused;  // pads the entry to 16 bytes: 4 entries to a cache line
 };
 
+struct PlaneEntry {  // the plane heuristic's Dijkstra heap (binary, decrease-key)
+  double key;
+  uint32_t cell;
+  uint32_t unused;
+};
+constexpr uint32_t kPlaneNotOpen = 0xFFFFFFFFu;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
 struct Dir {
   int dx = 0, dy = 0, dz = 0;
   uint32_t kind = 0;      // coordinates changed: 1, 2 or 3 (index into kStepLength)
@@ -351,6 +359,13 @@ struct AstarStage::Nodes {
   HeapEntry* heap = nullptr;
   uint32_t heap_size = 0;
   uint32_t stamp = 0;
+  // The plane heuristic's per-query arrays, one entry per (x, y) column: allocated when
+  // config.plane_heuristic and max_shape is 3D, for max_shape.nx * max_shape.ny columns.
+  std::size_t plane_capacity = 0;
+  CArray<float> column_max;      // the largest ESDF of the column (m)
+  CArray<double> plane_h;        // cost-to-go of the column (voxel units); +inf: none
+  CArray<uint32_t> plane_pos;    // heap position while open, else kPlaneNotOpen
+  CArray<PlaneEntry> plane_heap;
 
   void place(uint32_t i, const HeapEntry& e) noexcept {
     heap[i] = e;
@@ -439,6 +454,20 @@ struct AstarStage::Nodes {
   }
 };
 
+const char* astar_status_name(AstarStatus status) noexcept {
+  switch (status) {
+    case AstarStatus::kFound: return "found";
+    case AstarStatus::kGoalMoved: return "goal_moved";
+    case AstarStatus::kPartial: return "partial";
+    case AstarStatus::kStartBlocked: return "start_blocked";
+    case AstarStatus::kGoalBlocked: return "goal_blocked";
+    case AstarStatus::kNoPath: return "no_path";
+    case AstarStatus::kPathTooLong: return "path_too_long";
+    case AstarStatus::kBadInput: return "bad_input";
+  }
+  return "unknown";
+}
+
 AstarStage::AstarStage(const AstarConfig& config, std::unique_ptr<Nodes> nodes)
     : config_(config), nodes_(std::move(nodes)) {}
 AstarStage::AstarStage(AstarStage&&) noexcept = default;
@@ -486,6 +515,19 @@ Expected<AstarStage> AstarStage::create(const AstarConfig& config) {
   nodes->closed_storage = calloc_array<uint32_t>(n + 2 * Nodes::kClosedPad);
   const bool with_depth = config.epsilon > 0.0;
   if (with_depth) nodes->depth = calloc_array<uint32_t>(n);
+  const bool with_plane = config.plane_heuristic && s.nz > 1;
+  const std::size_t columns = with_plane ? static_cast<std::size_t>(s.nx) * static_cast<std::size_t>(s.ny) : 0;
+  if (with_plane) {
+    nodes->column_max = calloc_array<float>(columns);
+    nodes->plane_h = calloc_array<double>(columns);
+    nodes->plane_pos = calloc_array<uint32_t>(columns);
+    nodes->plane_heap = calloc_array<PlaneEntry>(columns);
+    if (!nodes->column_max || !nodes->plane_h || !nodes->plane_pos || !nodes->plane_heap) {
+      return make_error("astar: cannot allocate the plane heuristic's arrays for " +
+                        std::to_string(columns) + " columns");
+    }
+    nodes->plane_capacity = columns;
+  }
   if (!nodes->node || !nodes->heap_storage || !nodes->closed_storage ||
       (with_depth && !nodes->depth)) {
     const std::size_t bytes = n * (sizeof(Node) + (with_depth ? 8 : 4)) +
@@ -503,6 +545,12 @@ Expected<AstarStage> AstarStage::create(const AstarConfig& config) {
     prefault(nodes->heap_storage.get(), entries + 7);
     prefault(nodes->closed_storage.get(), n + 2 * Nodes::kClosedPad);
     if (with_depth) prefault(nodes->depth.get(), n);
+    if (with_plane) {
+      prefault(nodes->column_max.get(), columns);
+      prefault(nodes->plane_h.get(), columns);
+      prefault(nodes->plane_pos.get(), columns);
+      prefault(nodes->plane_heap.get(), columns);
+    }
   }
   return AstarStage(config, std::move(nodes));
 }
@@ -524,6 +572,7 @@ struct Query {
   Index3 goal_xyz;
   uint32_t max_expansions;  // 0 = none
   const AstarBudget* budget;
+  const double* plane_h;    // the plane heuristic's cost-to-go per column, or null (octile)
 };
 
 // Octile distances, without a branch: which axis is the longest changes from one neighbour
@@ -608,9 +657,12 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path) noexcept {
   const int n_steps = std::max({std::abs(goal.x - st.x), std::abs(goal.y - st.y),
                                 std::abs(goal.z - st.z)});
   const double inv_n = n_steps > 0 ? 1.0 / n_steps : 0.0;
+  const double* plane_h = q.plane_h;
   auto h_of = [&](int x, int y, int z) noexcept {
     if (D == 2) return octile2(goal.x - x, goal.y - y);
-    return octile(goal.x - x, goal.y - y, goal.z - z);
+    const double h = octile(goal.x - x, goal.y - y, goal.z - z);
+    if (plane_h == nullptr) return h;
+    return std::max(h, plane_h[static_cast<std::size_t>(y) * nx + static_cast<std::size_t>(x)]);
   };
   auto hweight = [&](uint32_t dep) noexcept {
     if (!kPohl || dep >= static_cast<uint32_t>(n_steps)) return 1.0;
@@ -751,10 +803,11 @@ AstarResult search(NodesT& nodes, const Query& q, PathView& path) noexcept {
       }
       const double g_new = gn + cost;
       if (seen && !(g_new < v.g)) continue;
+      const double h = h_of(x + move.dx, y + move.dy, z + move.dz);
+      if (!(h < kInfinity)) continue;  // plane heuristic: no column path to the goal
       v.g = g_new;
       v.meta = stamp_hi | static_cast<uint32_t>(d);
       if (kPohl) depth[nb] = child_depth;
-      const double h = h_of(x + move.dx, y + move.dy, z + move.dz);
       const HeapEntry e{make_key(g_new + hw * h, h, q), nb, 0};
       if (seen) {
         nodes.update(v.heap_pos, e);
@@ -864,6 +917,113 @@ bool goal_sealed(NodesT& nodes, const float* esdf, GridShape s, double radius, s
   return true;
 }
 
+// The plane heuristic. Project the 3D search onto the (x, y) plane: column c is passable
+// when one of its voxels is traversable (its largest ESDF, column_max, > radius), and
+// entering it costs f_dist(column_max), the least any of its voxels costs. Every 3D move
+// projects onto a move of this plane that costs no more: its length does not grow (a
+// vertical move projects onto staying put), f_dist of the voxel entered is >= that of its
+// column (f_dist falls as the clearance grows), and the box of a 3D diagonal projects onto
+// passable columns (no corner cutting in the plane either). So the cost-to-go of a column
+// in the plane, an exact 8-connected Dijkstra from the goal's column, is a lower bound of
+// the 3D cost-to-go of each of its voxels, and a consistent one (it is an exact distance of
+// a graph whose edges cost no more than the 3D ones). A column it does not reach can reach
+// the goal in no way. On a frame extruded from a 2.5D map over a height band the bound is
+// nearly tight: the search follows the cheapest plane instead of flooding the tunnel's
+// cross-section, whose voxels octile alone cannot tell apart.
+// Fills plane_h (+inf where unreached); returns the settled columns and the largest finite
+// cost-to-go (for the heap key's scale). Cost: nx * ny columns, each settled once and
+// relaxing 8 neighbours; a binary heap with decrease-key (at most one entry per column).
+struct PlaneSearch {
+  uint32_t settled = 0;
+  double max_h = 0.0;
+};
+
+template <class NodesT>
+PlaneSearch plane_cost_to_go(NodesT& nodes, const float* esdf, GridShape s, float radius_f,
+                             double weight, double ref, int goal_x, int goal_y) noexcept {
+  const std::size_t nx = static_cast<std::size_t>(s.nx);
+  const std::size_t columns = nx * static_cast<std::size_t>(s.ny);
+  float* const cmax = nodes.column_max.get();
+  double* const h = nodes.plane_h.get();
+  uint32_t* const pos = nodes.plane_pos.get();
+  PlaneEntry* const heap = nodes.plane_heap.get();
+  std::memcpy(cmax, esdf, columns * sizeof(float));
+  for (int z = 1; z < s.nz; ++z) {
+    const float* layer = esdf + static_cast<std::size_t>(z) * columns;
+    for (std::size_t c = 0; c < columns; ++c) cmax[c] = std::max(cmax[c], layer[c]);
+  }
+  for (std::size_t c = 0; c < columns; ++c) {
+    h[c] = kInfinity;
+    pos[c] = kPlaneNotOpen;
+  }
+  uint32_t size = 0;
+  auto place = [&](uint32_t i, const PlaneEntry& e) noexcept {
+    heap[i] = e;
+    pos[e.cell] = i;
+  };
+  auto sift_up = [&](uint32_t i, const PlaneEntry& e) noexcept {
+    while (i > 0) {
+      const uint32_t parent = (i - 1) / 2;
+      if (heap[parent].key <= e.key) break;
+      place(i, heap[parent]);
+      i = parent;
+    }
+    place(i, e);
+  };
+  auto pop = [&]() noexcept {
+    const PlaneEntry top = heap[0];
+    pos[top.cell] = kPlaneNotOpen;
+    const PlaneEntry last = heap[--size];
+    if (size == 0) return top;
+    uint32_t i = 0;
+    for (;;) {
+      uint32_t c = 2 * i + 1;
+      if (c >= size) break;
+      if (c + 1 < size && heap[c + 1].key < heap[c].key) ++c;
+      if (!(heap[c].key < last.key)) break;
+      place(i, heap[c]);
+      i = c;
+    }
+    place(i, last);
+    return top;
+  };
+  auto passable = [&](int x, int y) noexcept {
+    return x >= 0 && y >= 0 && x < s.nx && y < s.ny &&
+           cmax[static_cast<std::size_t>(y) * nx + static_cast<std::size_t>(x)] > radius_f;
+  };
+  PlaneSearch out;
+  const auto goal_cell = static_cast<uint32_t>(static_cast<std::size_t>(goal_y) * nx + static_cast<std::size_t>(goal_x));
+  h[goal_cell] = 0.0;
+  place(size++, PlaneEntry{0.0, goal_cell, 0});
+  while (size > 0) {
+    const PlaneEntry m = pop();
+    ++out.settled;
+    out.max_h = m.key;  // settled in increasing order
+    const int mx = static_cast<int>(m.cell % nx), my = static_cast<int>(m.cell / nx);
+    double enter = 0.0;  // what entering m costs beyond the step (its column's f_dist)
+    if (weight > 0.0) {
+      const double clearance = static_cast<double>(cmax[m.cell]);
+      if (clearance < ref) {
+        const double t = (ref - clearance) / ref;
+        enter = weight * t * t;
+      }
+    }
+    for (uint32_t d = 0; d < 8; ++d) {
+      const Dir& dir = kDirTable.dirs[d];
+      const int vx = mx + dir.dx, vy = my + dir.dy;
+      if (!passable(vx, vy)) continue;
+      if (dir.kind == 2 && !(passable(vx, my) && passable(mx, vy))) continue;
+      const auto v = static_cast<uint32_t>(static_cast<std::size_t>(vy) * nx + static_cast<std::size_t>(vx));
+      const double cand = m.key + kStepLength[dir.kind] + enter;
+      if (!(cand < h[v])) continue;  // settled ones are never improved (costs >= 0)
+      h[v] = cand;
+      const PlaneEntry e{cand, v, 0};
+      sift_up(pos[v] == kPlaneNotOpen ? size++ : pos[v], e);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 AstarResult AstarStage::plan(GridView<const float> esdf_m, double resolution_m, Index3 start,
@@ -946,7 +1106,32 @@ AstarResult AstarStage::plan(GridView<const float> esdf_m, double resolution_m, 
 
   // Key scales: a bound on every f of the query (a parent tree's path has at most voxels - 1
   // steps, each <= sqrt3 + weight; h <= its value across the whole grid) maps to < 2^48.
-  const double h_max = octile(shape.nx - 1, shape.ny - 1, shape.nz - 1);
+  // The plane heuristic, when the stage has it and the frame is 3D with columns that fit.
+  const double* plane_h = nullptr;
+  double plane_max_h = 0.0;
+  uint32_t plane_cells = 0;
+  if (shape.nz > 1 && nodes.plane_capacity > 0 &&
+      static_cast<std::size_t>(shape.nx) * static_cast<std::size_t>(shape.ny) <= nodes.plane_capacity) {
+    float radius_f = static_cast<float>(radius);  // as search(): e > radius_f <=> e > radius
+    if (static_cast<double>(radius_f) > radius) {
+      radius_f = std::nextafter(radius_f, -std::numeric_limits<float>::infinity());
+    }
+    const PlaneSearch ps = plane_cost_to_go(nodes, esdf_m.data, shape, radius_f, config_.obstacle_weight,
+                                            config_.clearance_ref_m, goal.x, goal.y);
+    plane_cells = ps.settled;
+    plane_max_h = ps.max_h;
+    plane_h = nodes.plane_h.get();
+    const std::size_t start_column = static_cast<std::size_t>(start.y) * static_cast<std::size_t>(shape.nx) +
+                                     static_cast<std::size_t>(start.x);
+    if (!(plane_h[start_column] < kInfinity)) {
+      result.status = AstarStatus::kNoPath;
+      result.goal_sealed = true;
+      result.plane_cells = plane_cells;
+      return result;
+    }
+  }
+
+  const double h_max = std::max(octile(shape.nx - 1, shape.ny - 1, shape.nz - 1), plane_max_h);
   const double f_bound = static_cast<double>(shape.voxels() - 1) *
                              (kSqrt3 + config_.obstacle_weight) +
                          (1.0 + config_.epsilon) * h_max + 1.0;
@@ -968,7 +1153,8 @@ AstarResult AstarStage::plan(GridView<const float> esdf_m, double resolution_m, 
           static_cast<uint32_t>(shape.voxels()),
           goal,
           budget.max_expansions != 0 ? budget.max_expansions : config_.max_expansions,
-          &budget};
+          &budget,
+          plane_h};
   const bool weighted = config_.obstacle_weight > 0.0;
   const bool pohl = nodes.depth != nullptr;  // allocated exactly when epsilon > 0
   AstarResult r;
@@ -984,6 +1170,7 @@ AstarResult AstarStage::plan(GridView<const float> esdf_m, double resolution_m, 
                          : search<3, false, false>(nodes, q, path));
   }
   r.goal = goal;
+  r.plane_cells = plane_cells;
   if (moved && r.status == AstarStatus::kFound) r.status = AstarStatus::kGoalMoved;
   return r;
 }

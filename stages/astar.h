@@ -6,6 +6,7 @@
 // depth <= N, else 0, N the estimated path length in steps (octile distance start-goal).
 // A voxel is traversable when its ESDF value is > robot_radius_m (so radius 0 = free).
 // With obstacle_weight 0 and epsilon 0 the result is an exact shortest path.
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 
@@ -34,6 +35,14 @@ struct AstarConfig {
                                      // reaching the start the goal is unreachable, kNoPath at
                                      // once (a goal sealed in a pocket otherwise costs a
                                      // search of all the start's free space). 0 = off
+  // 3D only: h = max(octile, the exact cost-to-go over the frame's plan view), computed per
+  // query by a 2D Dijkstra from the goal's column (see stages/astar.cpp, "plane
+  // heuristic"). A relaxation of the 3D search, so still admissible and consistent (the same
+  // path cost as octile alone), but it knows the obstacle cost: on frames extruded from a
+  // 2.5D map A* expands little more than the path instead of the tunnel's whole volume, and
+  // a goal no column path reaches is kNoPath before the search. Costs a Dijkstra over nx * ny
+  // cells per query. Off: octile only (the Moving AI benchmarks).
+  bool plane_heuristic = false;
   bool prefault = true;              // touch every page of the node arrays at create() so the
                                      // run phase never page-faults; off for huge offline grids
                                      // (Moving AI A1: 89 M voxels) where only the searched
@@ -51,6 +60,10 @@ enum class AstarStatus : uint8_t {
   kPathTooLong,   // the path does not fit the caller's buffer (count = 0)
   kBadInput,      // shape too large, bad resolution
 };
+inline constexpr std::size_t kAstarStatusCount = 8;
+// "found", "goal_moved", "partial", "start_blocked", "goal_blocked", "no_path",
+// "path_too_long", "bad_input" (the summaries' keys); "unknown" for any other value.
+const char* astar_status_name(AstarStatus status) noexcept;
 
 struct AstarBudget {
   uint32_t max_expansions = 0;        // 0 = config's value
@@ -64,7 +77,10 @@ struct AstarResult {
   double cost = 0.0;             // g of the last path voxel (voxel units, incl. f_dist)
   double length = 0.0;           // geometric length of the path (voxel units)
   uint32_t expansions = 0;
-  bool goal_sealed = false;      // kNoPath found by the goal-side flood, before any search
+  bool goal_sealed = false;      // kNoPath found before any search: by the goal-side flood,
+                                 // or because no column path reaches the start (plane
+                                 // heuristic)
+  uint32_t plane_cells = 0;      // plane heuristic: cells its Dijkstra settled (0 when off)
 };
 
 class AstarStage {

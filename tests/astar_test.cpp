@@ -178,10 +178,12 @@ AstarConfig exact_config(GridShape max_shape) {
 
 // Obstacle densities are drawn from [0, max_density); the default is 0.45 in 2D, 0.35 in 3D.
 void compare_random(int dims, int grids, int queries_per_grid, uint32_t seed,
-                    double max_density = 0.0) {
+                    double max_density = 0.0, bool plane_heuristic = false) {
   std::mt19937 rng(seed);
   const GridShape max_shape = dims == 2 ? GridShape{40, 40, 1} : GridShape{14, 14, 14};
-  AstarStage stage = make_stage(exact_config(max_shape));
+  AstarConfig config = exact_config(max_shape);
+  config.plane_heuristic = plane_heuristic;
+  AstarStage stage = make_stage(config);
   PathBuffer buffer(static_cast<uint32_t>(max_shape.voxels()));
   int found = 0;
   int no_path = 0;
@@ -554,6 +556,112 @@ TEST(AstarEsdfCost, CostIsTheWeightedDijkstraMinimum) {
     }
   }
   EXPECT_GE(compared, 100);
+}
+
+// ---- the plane heuristic (stages/astar.cpp) ----------------------------------------------
+
+// A relaxation, so the same shortest lengths on any 3D grid, also those no 2.5D map gives.
+TEST(AstarPlaneHeuristic, ShortestPathsOnRandom3dGrids) {
+  compare_random(3, 200, 4, 778u, 0.0, /*plane_heuristic=*/true);
+}
+
+// A 2D map extruded over a height band, floor and ceiling occupied: what the mapping stage
+// cuts. The weighted costs against the oracle, with and without the plane heuristic, and
+// what it saves: the search follows the cheapest plane instead of the band's volume.
+Oracle extruded_grid(std::mt19937& rng, GridShape shape, double density) {
+  Oracle o;
+  o.shape = shape;
+  o.free.resize(shape.voxels());
+  std::bernoulli_distribution blocked(density);
+  const auto nx = static_cast<std::size_t>(shape.nx);
+  std::vector<char> column(nx * static_cast<std::size_t>(shape.ny));
+  for (auto& c : column) c = blocked(rng) ? 0 : 1;
+  for (std::size_t i = 0; i < o.free.size(); ++i) {
+    const Index3 p = shape.unindex(i);
+    const bool band = p.z > 0 && p.z < shape.nz - 1;
+    o.free[i] = band ? column[static_cast<std::size_t>(p.y) * nx + static_cast<std::size_t>(p.x)] : 0;
+  }
+  return o;
+}
+
+void compare_weighted(bool extruded, uint32_t seed) {
+  std::mt19937 rng(seed);
+  const double res = 0.1, weight = 10.0, ref = 0.4;
+  const GridShape shape{18, 16, 9};
+  uint64_t expansions_octile = 0, expansions_plane = 0;
+  int compared = 0, unreachable = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    const Oracle o = extruded ? extruded_grid(rng, shape, 0.25) : random_grid(rng, shape, 0.2);
+    const std::vector<float> esdf = brute_esdf(o, res);
+    std::vector<double> enter(esdf.size());
+    for (std::size_t i = 0; i < esdf.size(); ++i) {
+      const double t = std::max(0.0, (ref - static_cast<double>(esdf[i])) / ref);
+      enter[i] = weight * t * t;
+    }
+    AstarConfig c = exact_config(shape);
+    c.obstacle_weight = weight;
+    c.clearance_ref_m = ref;
+    c.goal_pocket_voxels = 0;  // unreachable goals must be told by the plane, not the flood
+    AstarStage octile_stage = make_stage(c);
+    c.plane_heuristic = true;
+    AstarStage plane_stage = make_stage(c);
+    PathBuffer buffer(static_cast<uint32_t>(shape.voxels()));
+    for (int k = 0; k < 6; ++k) {
+      const Index3 s = random_free(rng, o);
+      const Index3 t = random_free(rng, o);
+      if (s.x < 0 || t.x < 0) continue;
+      const double expected = o.dijkstra(s, &enter)[shape.index(t)];
+      SCOPED_TRACE(::testing::Message() << "trial " << trial << " query " << k);
+      PathView path = buffer.view();
+      const AstarResult a = octile_stage.plan({esdf.data(), shape}, res, s, t, {}, path);
+      PathView plane_path = buffer.view();
+      const AstarResult b = plane_stage.plan({esdf.data(), shape}, res, s, t, {}, plane_path);
+      if (std::isinf(expected)) {
+        EXPECT_EQ(a.status, AstarStatus::kNoPath);
+        EXPECT_EQ(b.status, AstarStatus::kNoPath);
+        // On an extruded frame the plane tells every unreachable goal before the search.
+        if (extruded) {
+          EXPECT_TRUE(b.goal_sealed);
+          EXPECT_EQ(b.expansions, 0u);
+        }
+        ++unreachable;
+        continue;
+      }
+      ASSERT_EQ(b.status, AstarStatus::kFound);
+      EXPECT_NEAR(a.cost, expected, 1e-9);
+      EXPECT_NEAR(b.cost, expected, 1e-9);
+      check_path(o, plane_path, s, t);
+      EXPECT_GT(b.plane_cells, 0u);
+      expansions_octile += a.expansions;
+      expansions_plane += b.expansions;
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 60);
+  if (extruded) {
+    EXPECT_GT(unreachable, 0);
+    // Measured on these small frames: 15.7x fewer expansions (4.7x on the random 3D
+    // grids, which no 2.5D map gives); the test asks for 4x.
+    EXPECT_LT(4 * expansions_plane, expansions_octile);
+  }
+}
+
+TEST(AstarPlaneHeuristic, WeightedCostIsTheDijkstraMinimumOnExtrudedFrames) { compare_weighted(true, 31u); }
+TEST(AstarPlaneHeuristic, WeightedCostIsTheDijkstraMinimumOnAny3dGrid) { compare_weighted(false, 32u); }
+
+// 2D grids and stages without the option keep the octile heuristic (plane_cells 0).
+TEST(AstarPlaneHeuristic, OffIn2dAndByDefault) {
+  const GridShape flat{20, 20, 1};
+  AstarConfig c = exact_config(flat);
+  c.plane_heuristic = true;
+  AstarStage stage = make_stage(c);
+  const std::vector<float> esdf(flat.voxels(), 1.0f);
+  PathBuffer buffer(static_cast<uint32_t>(flat.voxels()));
+  PathView path = buffer.view();
+  const AstarResult r = stage.plan({esdf.data(), flat}, 0.1, {1, 1, 0}, {15, 9, 0}, {}, path);
+  EXPECT_EQ(r.status, AstarStatus::kFound);
+  EXPECT_EQ(r.plane_cells, 0u);
+  EXPECT_FALSE(AstarConfig{}.plane_heuristic);
 }
 
 TEST(AstarEsdfCost, KeepsTheRadiusAndDoesNotLowerTheMeanClearance) {
