@@ -109,6 +109,7 @@ struct Executor::Impl {
   LatencyHistogram explore_hist;
   LatencyHistogram frame_hist;
   LatencyHistogram jitter_hist;
+  LatencyHistogram astar_expansions_hist;  // A* thread: expansions of each good frame
 
   PipelineCounters counters;                     // frames/drops: release; the rest: A*
   std::array<Counter, kStages> misses_by_stage;  // A* thread
@@ -218,6 +219,7 @@ void Executor::Impl::finish_frame(FrameSlot& slot) noexcept {
   }
   const auto plan = static_cast<std::size_t>(slot.astar.status);
   if (plan < plan_status.size()) plan_status[plan].add();
+  astar_expansions_hist.record(slot.astar.expansions);
   const auto ep = static_cast<std::size_t>(slot.endpoint.status);
   if (ep < endpoint_status.size()) endpoint_status[ep].add();
   const int64_t end = slot.stage_end_ns[kAstarPosition];
@@ -518,6 +520,7 @@ RunSummary Executor::summary() const {
   s.deadline_ms = m.config.deadline_ms;
   s.resolution_m = m.config.resolution_m;
   s.frame_latency_ms = summarize(m.frame_hist, 1e6);
+  s.astar_expansions = summarize(m.astar_expansions_hist, 1.0);
   s.jitter_us = summarize(m.jitter_hist, 1e3);
   if (m.started) {
     s.realtime = m.release_thread.applied().realtime;

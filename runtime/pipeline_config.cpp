@@ -1,5 +1,6 @@
 #include "runtime/pipeline_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -59,6 +60,14 @@ uint32_t PipelineConfig::path_capacity() const noexcept {
   return 64u * static_cast<uint32_t>(voxels_per_edge() > 0 ? voxels_per_edge() : 0);
 }
 
+uint32_t PipelineConfig::astar_expansion_cap() const noexcept {
+  if (astar.max_expansions != 0) return astar.max_expansions;
+  const double cap = std::floor(budgets_ms[StageId::kAstar] * 1e6 / astar_ns_per_expansion);
+  constexpr double kMaxCap = 1073741824.0;  // 2^30, the config key's range
+  if (!(cap >= 1.0)) return 1;
+  return static_cast<uint32_t>(std::min(cap, kMaxCap));
+}
+
 Status PipelineConfig::validate() const {
   if (Status v = vehicle.validate(); !v) return v;
   if (Status s = positive("period_ms", period_ms); !s) return s;
@@ -79,6 +88,7 @@ Status PipelineConfig::validate() const {
     if (Status s = rt::validate(threads.stages[i]); !s) return make_error("threads: " + s.error().message);
   }
   if (Status s = non_negative("budgets.explore_ms", budgets_ms.explore_ms); !s) return s;
+  if (Status s = positive("astar.ns_per_expansion", astar_ns_per_expansion); !s) return s;
   for (const rt::ThreadConfig* t : {&threads.release, &threads.explore, &threads.telemetry}) {
     if (Status s = rt::validate(*t); !s) return make_error("threads: " + s.error().message);
   }

@@ -40,14 +40,20 @@ struct StageBudgetsMs {
   }
 };
 
-// astar.max_expansions stays 0 (no cap) in the pipeline, on measurement: an expansion costs
-// 175-245 ns (BM_AstarKind, loaded 2-core x86), so a 5 ms A* would be a cap of ~20 000; but
-// a search the cap ends returns kPartial, a path to the expanded voxel nearest the goal, and
-// the closed loop follows it: with 20 000 at 0.1 m, `adit run --world office --seed 1 --fast`
-// took 193 s with a collision instead of 156 s; with 40 000 at 0.05 m it was stuck at 22 %
-// explored after 900 s instead of 100 % in 146 s (40 000 at 0.1 m: unchanged). The key is
-// there to set per deployment; what a stuck search costs is bounded by the frame deadline
-// (the executor's AstarBudget) and, for goals sealed in a pocket, by astar.goal_pocket_voxels.
+// A*'s cost per frame is bounded by content, not by the frames it was tuned on: the plane
+// heuristic (stages/astar.cpp) costs one Dijkstra over the frame's nx * ny columns, and the
+// search is capped at astar.max_expansions voxels. 0 there (the default) derives the cap
+// from the A* stage budget: floor(budgets.astar_ms * 1e6 / astar.ns_per_expansion), with
+// ns_per_expansion measured (BM_AstarKind; set it per machine: a TX2 core is slower). A
+// search the cap ends returns kPartial, the path to the expanded voxel of least cost-to-go,
+// flown like any plan and counted in the summary (plan_status.partial).
+// The pipeline's A*: the plane heuristic on (its frames are extruded from the 2.5D map:
+// stages/astar.cpp), the rest the stage's defaults.
+inline AstarConfig pipeline_astar_defaults() noexcept {
+  AstarConfig c;
+  c.plane_heuristic = true;
+  return c;
+}
 
 // Which explorer decides where the frames go (issue 16): the paper's (stages/exploration.h)
 // or the nearest-frontier baseline (stages/nearest_frontier.h), flown with the same
@@ -122,7 +128,8 @@ struct PipelineConfig {
   ThresholdConfig threshold{};
   EsdtConfig esdt{};        // max_shape is set from max_shape() by the executor
   EndpointConfig endpoint{};
-  AstarConfig astar{};      // max_shape is set from max_shape() by the executor
+  AstarConfig astar = pipeline_astar_defaults();  // max_shape: set from max_shape() by the executor
+  double astar_ns_per_expansion = 250.0;  // ns one A* expansion costs (astar.ns_per_expansion)
   // The explorer (adit-explore, after A*). Its samples / horizon / max range are taken
   // from `endpoint`; its frontier search reads the mapping stage's map.
   bool explore_enabled = true;
@@ -138,6 +145,9 @@ struct PipelineConfig {
   // (e.g. fewer layers for a 2.5D map).
   GridShape max_shape() const noexcept;
   uint32_t path_capacity() const noexcept;
+  // The A* stage's expansion cap: astar.max_expansions, or when that is 0 the stage budget
+  // over astar_ns_per_expansion (at least 1, at most 2^30).
+  uint32_t astar_expansion_cap() const noexcept;
   // Checks ranges of every field above (stage configs are checked by their create()).
   Status validate() const;
 };

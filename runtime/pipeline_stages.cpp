@@ -10,6 +10,7 @@ Expected<PipelineStages> PipelineStages::create(const PipelineConfig& config, ui
   esdt_config.workers = esdt_workers;
   AstarConfig astar_config = config.astar;
   astar_config.max_shape = config.max_shape();
+  astar_config.max_expansions = config.astar_expansion_cap();
   OccupancyMapConfig map_config = config.map;
   map_config.frame_resolution_m = config.resolution_m;
   map_config.frame_size_m = config.local_map_size_m;

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "runtime/fault_injection.h"
+#include "stages/astar.h"
 
 namespace adit {
 namespace {
@@ -45,12 +46,13 @@ std::string to_json(const RunSummary& s) {
   j["bad"] = s.bad;
   j["misses_by_stage"] = per_stage(s.misses_by_stage);
   j["overruns"] = per_stage(s.overruns);
-  static constexpr const char* kPlan[] = {"found", "goal_moved", "partial", "start_blocked",
-                                          "goal_blocked", "no_path", "path_too_long", "bad_input"};
-  static_assert(std::size(kPlan) == std::tuple_size<decltype(s.plan_status)>::value);
+  static_assert(kAstarStatusCount == std::tuple_size<decltype(s.plan_status)>::value);
   Json plan = Json::object();
-  for (std::size_t i = 0; i < s.plan_status.size(); ++i) plan[kPlan[i]] = s.plan_status[i];
+  for (std::size_t i = 0; i < s.plan_status.size(); ++i) {
+    plan[astar_status_name(static_cast<AstarStatus>(i))] = s.plan_status[i];
+  }
   j["plan_status"] = plan;
+  j["astar_expansions"] = percentiles(s.astar_expansions);
   static constexpr const char* kEnd[] = {"ok", "no_candidate", "bad_scan", "bad_pose"};
   static_assert(std::size(kEnd) == std::tuple_size<decltype(s.endpoint_status)>::value);
   Json end = Json::object();

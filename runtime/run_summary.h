@@ -56,6 +56,7 @@ struct RunSummary {
   uint64_t map_backlog_scans = 0;    // scans no frame took, integrated into the map alone
   Percentiles frame_latency_ms{};  // scheduled release to end of A*
   Percentiles jitter_us{};         // actual minus scheduled wake-up of the release thread
+  Percentiles astar_expansions{};  // voxels A* expanded per good frame (a count, not a time)
 };
 
 // The summary as one JSON object (keys of issue 3: frames, completed, misses, drops, bad,

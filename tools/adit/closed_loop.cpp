@@ -72,7 +72,21 @@ Json ClosedLoopResult::to_json() const {
               {"dead_ends", dead_ends},
               {"oscillations", oscillations},
               {"frames", frames},
-              {"map_blocks_used", map_blocks_used}};}
+              {"map_blocks_used", map_blocks_used},
+              {"astar_expansions", Json{{"p50", astar_expansions_p50},
+                                        {"p99", astar_expansions_p99},
+                                        {"p999", astar_expansions_p999},
+                                        {"max", astar_expansions_max}}},
+              {"plan_status", plan_status_json()}};
+}
+
+Json ClosedLoopResult::plan_status_json() const {
+  Json out = Json::object();
+  for (std::size_t i = 0; i < plan_status.size(); ++i) {
+    out[astar_status_name(static_cast<AstarStatus>(i))] = plan_status[i];
+  }
+  return out;
+}
 
 PipelineConfig closed_loop_pipeline_config() {
   PipelineConfig c;
@@ -131,6 +145,7 @@ Expected<std::unique_ptr<ClosedLoopDriver>> ClosedLoopDriver::create(
   d->decisions_ = std::make_unique<LatestValue<ExploreOutcome>>(outcome);
   const auto frames = static_cast<std::size_t>(max_time_s / (pipeline.period_ms * 1e-3)) + 16;
   d->trajectory_m_.resize(frames);
+  d->expansions_.resize(frames);
   d->endpoints_m_.resize(frames / 5 + 16);
   d->dead_ends_m_.resize(1024);
   d->collisions_m_.resize(1024);
@@ -245,6 +260,11 @@ void ClosedLoopDriver::on_plan(const FrameSlot& slot) noexcept {
     for (uint32_t i = 0; i < r.count; ++i) r.points[i] = slot.frame.center_of(slot.path.voxels[i]);
   }
   plans_->publish();
+  if (!slot.bad()) {
+    if (expansions_count_ < expansions_.size()) expansions_[expansions_count_++] = slot.astar.expansions;
+    const auto status = static_cast<std::size_t>(slot.astar.status);
+    if (status < plan_status_counts_.size()) ++plan_status_counts_[status];
+  }
 }
 
 void ClosedLoopDriver::on_explore(const ExploreOutcome& outcome) noexcept {
@@ -272,6 +292,18 @@ ClosedLoopResult ClosedLoopDriver::result(const OccupancyMap& map) const {
   r.oscillations = oscillations_;
   r.frames = frames_;
   r.map_blocks_used = map.blocks_used();
+  std::vector<uint32_t> e(expansions_.begin(), expansions_.begin() + static_cast<std::ptrdiff_t>(expansions_count_));
+  std::sort(e.begin(), e.end());
+  const auto rank = [&e](double q) {  // nearest rank, as percentiles_of
+    const double k = std::ceil(q * static_cast<double>(e.size()));
+    const std::size_t i = k < 1.0 ? 0 : static_cast<std::size_t>(k) - 1;
+    return e.empty() ? 0.0 : static_cast<double>(e[std::min(i, e.size() - 1)]);
+  };
+  r.astar_expansions_p50 = rank(0.50);
+  r.astar_expansions_p99 = rank(0.99);
+  r.astar_expansions_p999 = rank(0.999);
+  r.astar_expansions_max = e.empty() ? 0.0 : static_cast<double>(e.back());
+  r.plan_status = plan_status_counts_;
   return r;
 }
 

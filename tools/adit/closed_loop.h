@@ -9,6 +9,7 @@
 // and the explorer step in order on one thread) and by the real-time `adit run`, where the
 // vehicle runs on its own thread (sim_thread_source.h) and the plans and decisions arrive
 // from the pipeline's threads through latest-value buffers.
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -47,10 +48,16 @@ struct ClosedLoopResult {
   uint32_t oscillations = 0;
   uint64_t frames = 0;              // scans the vehicle gave the pipeline
   uint32_t map_blocks_used = 0;     // of the vehicle's map (map.pool_blocks)
+  // A* per planned frame (frames the A* stage ran on): expansions (nearest rank), and the
+  // frames by AstarStatus (kPartial: the expansion budget or the deadline ended the search).
+  double astar_expansions_p50 = 0.0, astar_expansions_p99 = 0.0, astar_expansions_p999 = 0.0;
+  double astar_expansions_max = 0.0;
+  std::array<uint64_t, kAstarStatusCount> plan_status{};
   bool interrupted = false;         // run_fast stopped by FastRunOptions::stop (not in to_json)
 
   // The result as a JSON object (distances and times rounded to 1 mm / 1 ms), for a summary.
   Json to_json() const;
+  Json plan_status_json() const;  // {"found": N, ...} by astar_status_name
 };
 
 // The closed-loop pipeline defaults: A* keeps a margin beyond the vehicle radius and is
@@ -138,6 +145,10 @@ class ClosedLoopDriver final : public PlanSink, public SimVehicle {
   std::vector<Eigen::Vector2d> collisions_m_;
   std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> choices_m_;  // dead end -> target
   std::size_t trajectory_count_ = 0;
+  // A* expansions of every planned frame (the A* side's; read by result() after the run).
+  std::vector<uint32_t> expansions_;
+  std::size_t expansions_count_ = 0;
+  std::array<uint64_t, kAstarStatusCount> plan_status_counts_{};
   std::size_t endpoints_count_ = 0;
   std::size_t dead_ends_count_ = 0;
   std::size_t collisions_count_ = 0;

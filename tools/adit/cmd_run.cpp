@@ -829,6 +829,10 @@ int run_main(int argc, char** argv) {
     // The executor's `frames` counts releases; the closed loop's, the frames it flew on.
     loop["loop_frames"] = loop["frames"];
     loop.erase("frames");
+    // The executor counts the plans and their expansions itself (plan_status,
+    // astar_expansions), over every good frame: the loop's copies would repeat the keys.
+    loop.erase("plan_status");
+    loop.erase("astar_expansions");
     extra.update(loop);
     print_closed_loop(result);
     if (!o.picture_path.empty()) {

@@ -95,6 +95,8 @@ void bind_pipeline_config(ConfigBinder& b, PipelineConfig& c, PolicyNames& polic
   b.add("astar.goal_search_radius_m", &c.astar.goal_search_radius_m, 0.0, 100.0);
   b.add("astar.max_expansions", &c.astar.max_expansions, uint32_t{0}, uint32_t{1} << 30);
   b.add("astar.goal_pocket_voxels", &c.astar.goal_pocket_voxels, uint32_t{0}, uint32_t{1} << 30);
+  b.add_bool("astar.plane_heuristic", &c.astar.plane_heuristic);
+  b.add("astar.ns_per_expansion", &c.astar_ns_per_expansion, 1.0, 1e6);
 }
 
 void apply_policies(const PolicyNames& policies, PipelineConfig& config) {
