@@ -1,9 +1,13 @@
-// A* plan() on every frame kind of tools/sim/frame_kinds.h (issue 15): BM_AstarKind/KIND/N
-// plans from the traversable voxel nearest the frame centre to the one nearest a point
-// 2.2 m out along +x+y (the corner of the frame, as a far end-point projects), with the
-// pipeline's A* defaults (robot radius 0.175 m, weight 0, epsilon 0) and no budget, so that
-// the costliest frames show whole. Counters: expansions, ns_per_expansion (the figure
-// astar.max_expansions is sized from, runtime/pipeline_config.h), status (AstarStatus).
+// A* plan() on every frame kind of tools/sim/frame_kinds.h (issue 15):
+// BM_AstarKind/KIND/N/{octile,plane} plans from the traversable voxel nearest the frame
+// centre to the one nearest a point 2.2 m out along +x+y (the corner of the frame, as a far
+// end-point projects), with the closed loop's obstacle cost (weight 10, reference clearance
+// 1 m), the stage's robot radius (0.175 m, so that the clutter kinds have room), epsilon 0
+// and no budget, so that the costliest frames show whole; `octile` with the octile heuristic
+// alone, `plane` with the pipeline's plane heuristic (stages/astar.cpp). Counters:
+// expansions, plane_cells (columns the plane heuristic settled), ns_per_expansion (the
+// whole plan() over the expansions: the figure astar.ns_per_expansion is set from,
+// runtime/pipeline_config.h), status (AstarStatus).
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -37,7 +41,7 @@ bool nearest_traversable(const std::vector<float>& esdf, adit::GridShape s, adit
   return false;
 }
 
-void BM_AstarKind(benchmark::State& state, adit::sim::FrameKind kind, int n) {
+void BM_AstarKind(benchmark::State& state, adit::sim::FrameKind kind, int n, bool plane) {
   const adit::GridShape shape{n, n, n};
   const double res = adit::sim::kFrameKindSideM / n;
   const std::vector<uint8_t> occ = adit::sim::make_kind_frame(kind, n);
@@ -49,6 +53,9 @@ void BM_AstarKind(benchmark::State& state, adit::sim::FrameKind kind, int n) {
   }
   adit::AstarConfig config;
   config.max_shape = shape;
+  config.obstacle_weight = 10.0;
+  config.clearance_ref_m = 1.0;
+  config.plane_heuristic = plane;
   auto stage = adit::AstarStage::create(config);
   adit::Index3 start{}, goal{};
   const int far = static_cast<int>(n / 2 + 2.2 / res);
@@ -71,6 +78,7 @@ void BM_AstarKind(benchmark::State& state, adit::sim::FrameKind kind, int n) {
     total_expansions += r.expansions;
   }
   state.counters["expansions"] = r.expansions;
+  state.counters["plane_cells"] = r.plane_cells;
   state.counters["ns_per_expansion"] =
       total_expansions > 0 ? total_ns / static_cast<double>(total_expansions) : 0.0;
   state.counters["status"] = static_cast<double>(r.status);
@@ -81,9 +89,11 @@ const bool kAstarKindsRegistered = [] {
     for (int k = 0; k < adit::sim::kFrameKindCount; ++k) {
       const adit::sim::FrameKind kind = adit::sim::all_frame_kinds()[k];
       if (kind == adit::sim::FrameKind::kAllOccupied) continue;  // nowhere to start
-      const std::string name =
-          std::string("BM_AstarKind/") + adit::sim::frame_kind_name(kind) + "/" + std::to_string(n);
-      benchmark::RegisterBenchmark(name.c_str(), BM_AstarKind, kind, n)->Unit(benchmark::kMicrosecond);
+      for (const bool plane : {false, true}) {
+        const std::string name = std::string("BM_AstarKind/") + adit::sim::frame_kind_name(kind) + "/" +
+                                 std::to_string(n) + (plane ? "/plane" : "/octile");
+        benchmark::RegisterBenchmark(name.c_str(), BM_AstarKind, kind, n, plane)->Unit(benchmark::kMicrosecond);
+      }
     }
   }
   return true;
