@@ -27,6 +27,14 @@ inline int64_t real_now_ns() noexcept {
   return static_cast<int64_t>(ts.tv_sec) * kNsPerS + static_cast<int64_t>(ts.tv_nsec);
 }
 
+// CPU time of the calling thread, nanoseconds: what a step cost the CPU, without the time
+// the thread waited preempted (a profile on a busy machine; not a deadline clock).
+inline int64_t thread_cpu_ns() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * kNsPerS + static_cast<int64_t>(ts.tv_nsec);
+}
+
 inline timespec to_timespec(int64_t t_ns) noexcept {
   timespec ts{};
   ts.tv_sec = static_cast<time_t>(t_ns / kNsPerS);

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <cstdio>
 
+#include "platform/rt/clock.h"
 #include "runtime/frame_step.h"
+#include "tools/adit/run_records.h"
 #include "platform/vehicle/flight_choice.h"
 #include "runtime/hold_point.h"
 #include "runtime/pipeline_stages.h"
@@ -58,7 +60,7 @@ sim::StopEnvelope stop_envelope(const FrameSlot& slot) noexcept {
 }  // namespace
 
 Json ClosedLoopResult::to_json() const {
-  return Json{{"world", world},
+  Json j{{"world", world},
               {"seed", seed},
               {"explorer", explorer},
               {"exploration_time_s", rounded(exploration_time_s)},
@@ -78,6 +80,16 @@ Json ClosedLoopResult::to_json() const {
                                         {"p999", astar_expansions_p999},
                                         {"max", astar_expansions_max}}},
               {"plan_status", plan_status_json()}};
+  if (!stage_ms.empty()) {
+    Json stages = Json::object();
+    for (std::size_t i = 0; i < stage_ms.size() && i < kFrameStageCount; ++i) {
+      const StageMs& m = stage_ms[i];
+      stages[kFrameStages[i].name] = Json{{"p50", rounded(m.p50)}, {"p99", rounded(m.p99)},
+                                          {"p999", rounded(m.p999)}, {"max", rounded(m.max)}};
+    }
+    j["stage_ms"] = stages;
+  }
+  return j;
 }
 
 Json ClosedLoopResult::plan_status_json() const {
@@ -292,17 +304,12 @@ ClosedLoopResult ClosedLoopDriver::result(const OccupancyMap& map) const {
   r.oscillations = oscillations_;
   r.frames = frames_;
   r.map_blocks_used = map.blocks_used();
-  std::vector<uint32_t> e(expansions_.begin(), expansions_.begin() + static_cast<std::ptrdiff_t>(expansions_count_));
-  std::sort(e.begin(), e.end());
-  const auto rank = [&e](double q) {  // nearest rank, as percentiles_of
-    const double k = std::ceil(q * static_cast<double>(e.size()));
-    const std::size_t i = k < 1.0 ? 0 : static_cast<std::size_t>(k) - 1;
-    return e.empty() ? 0.0 : static_cast<double>(e[std::min(i, e.size() - 1)]);
-  };
-  r.astar_expansions_p50 = rank(0.50);
-  r.astar_expansions_p99 = rank(0.99);
-  r.astar_expansions_p999 = rank(0.999);
-  r.astar_expansions_max = e.empty() ? 0.0 : static_cast<double>(e.back());
+  const SamplePercentiles e = percentiles_of(std::vector<double>(
+      expansions_.begin(), expansions_.begin() + static_cast<std::ptrdiff_t>(expansions_count_)));
+  r.astar_expansions_p50 = e.p50;
+  r.astar_expansions_p99 = e.p99;
+  r.astar_expansions_p999 = e.p999;
+  r.astar_expansions_max = e.max;
   r.plan_status = plan_status_counts_;
   return r;
 }
@@ -345,6 +352,7 @@ Expected<ClosedLoopResult> run_fast(const FastRunOptions& o) {
   ExploreInputRecord record;
   ExploreOutcome outcome = explore->outcome_prototype();
 
+  std::array<std::vector<double>, kFrameStageCount> stage_ms;  // CPU ms per good frame, by stage
   const double period_s = pc.period_ms * 1e-3;
   const auto period_ns = static_cast<int64_t>(std::llround(pc.period_ms * 1e6));
   auto wall_last = std::chrono::steady_clock::now();
@@ -360,7 +368,14 @@ Expected<ClosedLoopResult> run_fast(const FastRunOptions& o) {
       slot.goal_override = true;
       slot.goal_override_m = Eigen::Vector3d(outcome.goal_m.x(), outcome.goal_m.y(), slot.pose.position_m.z());
     }
-    run_frame(*stages, slot, state);
+    // The frame step, stage by stage, each timed in this thread's CPU time
+    // (ClosedLoopResult::stage_ms): on a busy machine the wall time would measure the load.
+    for (std::size_t i = 0; i < kFrameStageCount; ++i) {
+      const int64_t t0 = rt::thread_cpu_ns();
+      run_frame_stage(i, *stages, slot, state);
+      const int64_t t1 = rt::thread_cpu_ns();
+      if (!slot.bad()) stage_ms[i].push_back(static_cast<double>(t1 - t0) * 1e-6);
+    }
     driver.on_plan(slot);
     if (slot.bad_reason != BadReason::kSource) {
       record_for_explorer(slot, record);
@@ -382,6 +397,10 @@ Expected<ClosedLoopResult> run_fast(const FastRunOptions& o) {
   r.world = o.world;
   r.seed = o.seed;
   r.interrupted = stopped();
+  for (std::vector<double>& v : stage_ms) {
+    const SamplePercentiles p = percentiles_of(std::move(v));
+    r.stage_ms.push_back({p.p50, p.p99, p.p999, p.max});
+  }
   if (!o.picture.empty()) {
     if (Status s = driver.write_picture(o.picture, stages->map.map()); !s) return s.error();
   }

@@ -53,6 +53,14 @@ struct ClosedLoopResult {
   double astar_expansions_p50 = 0.0, astar_expansions_p99 = 0.0, astar_expansions_p999 = 0.0;
   double astar_expansions_max = 0.0;
   std::array<uint64_t, kAstarStatusCount> plan_status{};
+  // Fast mode only (run_fast): the CPU time of each frame stage on every frame of this
+  // closed loop (ms, nearest rank), one thread in order, so that a stage's cost is seen on
+  // the frames of every world and map flown, not only on the benchmarks'. Empty in real
+  // time, where the executor measures the stages itself (latency_ms).
+  struct StageMs {
+    double p50 = 0.0, p99 = 0.0, p999 = 0.0, max = 0.0;
+  };
+  std::vector<StageMs> stage_ms;  // index = pipeline position (memory/stage_table.h)
   bool interrupted = false;         // run_fast stopped by FastRunOptions::stop (not in to_json)
 
   // The result as a JSON object (distances and times rounded to 1 mm / 1 ms), for a summary.
