@@ -108,6 +108,16 @@ std::vector<float> brute_esdf(const Oracle& o, double resolution_m) {
   return out;
 }
 
+// The paper's penalty as the cost of entering each voxel: f_dist(d) = w * max(0, (ref - d) / ref)^2.
+std::vector<double> enter_costs(const std::vector<float>& esdf, double weight, double ref) {
+  std::vector<double> enter(esdf.size());
+  for (std::size_t i = 0; i < esdf.size(); ++i) {
+    const double t = std::max(0.0, (ref - static_cast<double>(esdf[i])) / ref);
+    enter[i] = weight * t * t;
+  }
+  return enter;
+}
+
 std::vector<float> plus_minus_one(const Oracle& o) {
   std::vector<float> out(o.shape.voxels());
   for (std::size_t i = 0; i < out.size(); ++i) out[i] = o.free[i] != 0 ? 1.0f : -1.0f;
@@ -522,11 +532,7 @@ TEST(AstarEsdfCost, CostIsTheWeightedDijkstraMinimum) {
     const GridShape shape = three_d ? GridShape{10, 10, 8} : GridShape{24, 20, 1};
     const Oracle o = random_grid(rng, shape, three_d ? 0.2 : 0.3);
     const std::vector<float> esdf = brute_esdf(o, res);
-    std::vector<double> enter(esdf.size());
-    for (std::size_t i = 0; i < esdf.size(); ++i) {
-      const double t = std::max(0.0, (ref - static_cast<double>(esdf[i])) / ref);
-      enter[i] = weight * t * t;
-    }
+    const std::vector<double> enter = enter_costs(esdf, weight, ref);
     AstarConfig c = exact_config(shape);
     c.obstacle_weight = weight;
     c.clearance_ref_m = ref;
@@ -593,11 +599,7 @@ void compare_weighted(bool extruded, uint32_t seed) {
   for (int trial = 0; trial < 24; ++trial) {
     const Oracle o = extruded ? extruded_grid(rng, shape, 0.25) : random_grid(rng, shape, 0.2);
     const std::vector<float> esdf = brute_esdf(o, res);
-    std::vector<double> enter(esdf.size());
-    for (std::size_t i = 0; i < esdf.size(); ++i) {
-      const double t = std::max(0.0, (ref - static_cast<double>(esdf[i])) / ref);
-      enter[i] = weight * t * t;
-    }
+    const std::vector<double> enter = enter_costs(esdf, weight, ref);
     AstarConfig c = exact_config(shape);
     c.obstacle_weight = weight;
     c.clearance_ref_m = ref;

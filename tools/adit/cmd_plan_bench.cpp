@@ -80,19 +80,6 @@ double percentile(std::vector<double> v, double p) {
   return v[lo] * (1.0 - t) + v[hi] * t;
 }
 
-const char* status_name(AstarStatus s) {
-  switch (s) {
-    case AstarStatus::kFound: return "found";
-    case AstarStatus::kGoalMoved: return "goal_moved";
-    case AstarStatus::kPartial: return "partial";
-    case AstarStatus::kStartBlocked: return "start_blocked";
-    case AstarStatus::kGoalBlocked: return "goal_blocked";
-    case AstarStatus::kNoPath: return "no_path";
-    case AstarStatus::kPathTooLong: return "path_too_long";
-    case AstarStatus::kBadInput: return "bad_input";
-  }
-  return "unknown";
-}
 
 }  // namespace
 
@@ -243,7 +230,7 @@ int plan_bench_main(int argc, char** argv) {
                    "adit plan-bench: scenario %zu (%d,%d,%d)->(%d,%d,%d): %s, length %.8f, "
                    "published %.8f\n",
                    i, sc.start.x, sc.start.y, sc.start.z, sc.goal.x, sc.goal.y, sc.goal.z,
-                   status_name(r.status), r.length, sc.optimal_length);
+                   astar_status_name(r.status), r.length, sc.optimal_length);
     }
   }
   const double mean_expansions =
