@@ -18,6 +18,7 @@
 #include "runtime/executor.h"
 #include "runtime/fault_injection.h"
 #include "runtime/frame_source.h"
+#include "runtime/pipeline_stages.h"
 
 namespace adit {
 namespace {
@@ -322,6 +323,33 @@ TEST(Executor, RejectsBadConfigNamingFieldAndValue) {
   auto ex3 = Executor::create(c, source);
   ASSERT_FALSE(ex3);
   EXPECT_NE(ex3.error().message.find("adit-esdt-with-a-long-name"), std::string::npos);
+}
+
+// astar.max_expansions 0 derives A*'s cap from its stage budget (runtime/pipeline_config.h),
+// and the stage the pipeline creates has that cap.
+TEST(PipelineConfig, AstarCapComesFromTheStageBudget) {
+  PipelineConfig c;
+  c.budgets_ms[StageId::kAstar] = 5.0;
+  c.astar_ns_per_expansion = 250.0;
+  EXPECT_EQ(c.astar_expansion_cap(), 20000u);
+  c.astar.max_expansions = 777;  // an explicit cap wins
+  EXPECT_EQ(c.astar_expansion_cap(), 777u);
+  c.astar.max_expansions = 0;
+  c.budgets_ms[StageId::kAstar] = 0.0;  // no time at all: one expansion, never none
+  EXPECT_EQ(c.astar_expansion_cap(), 1u);
+  c.budgets_ms[StageId::kAstar] = 1e6;
+  c.astar_ns_per_expansion = 1.0;
+  EXPECT_EQ(c.astar_expansion_cap(), 1u << 30);  // the key's range
+  c.astar_ns_per_expansion = 0.0;
+  ASSERT_FALSE(c.validate());
+  EXPECT_NE(c.validate().error().message.find("astar.ns_per_expansion"), std::string::npos);
+
+  PipelineConfig d;
+  d.budgets_ms[StageId::kAstar] = 2.0;
+  auto stages = PipelineStages::create(d);
+  ASSERT_TRUE(stages) << stages.error().message;
+  EXPECT_EQ(stages->astar.config().max_expansions, d.astar_expansion_cap());
+  EXPECT_TRUE(stages->astar.config().plane_heuristic);  // the pipeline's default
 }
 
 TEST(FaultInjection, ParsesAndRejectsWithTheBadPart) {
