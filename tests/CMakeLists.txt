@@ -47,6 +47,12 @@ find_package(Python3 COMPONENTS Interpreter REQUIRED)
 add_test(NAME malformed_inputs
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/scripts/malformed_inputs.py --adit $<TARGET_FILE:adit>)
 set_tests_properties(malformed_inputs PROPERTIES LABELS unit_host_only TIMEOUT 300)
+# Issue 15's stage costs on flown frames: the script runs a short flight and prints its table.
+add_test(NAME stage_costs_script
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/../tools/scripts/stage_costs.py
+          --adit $<TARGET_FILE:adit> --worlds small --maps none --resolutions 0.1 --max-time 10)
+set_tests_properties(stage_costs_script PROPERTIES LABELS unit_host_only TIMEOUT 120
+                     PASS_REGULAR_EXPRESSION "worst p99 by stage: map small")
 # The ROS 2 type hashes in adit's QoS tables: the algorithm reproduces the standard types'
 # published hashes, and every adit and PX4 type's hash is in platform/dds.
 add_test(NAME ros_type_hashes
