@@ -933,6 +933,21 @@ bool goal_sealed(NodesT& nodes, const float* esdf, GridShape s, double radius, s
 // Fills plane_h (+inf where unreached); returns the settled columns and the largest finite
 // cost-to-go (for the heap key's scale). Cost: nx * ny columns, each settled once and
 // relaxing 8 neighbours; a binary heap with decrease-key (at most one entry per column).
+// cmax[c] = max(cmax[c], layer[c]), 4 columns a step where the target has SIMD (the
+// scalar loop does not vectorise: GCC must assume the arrays overlap, and std::max's NaN
+// rule is not MAXPS's). The ESDF holds no NaN, so both give the same values.
+inline void column_max_into(float* __restrict cmax, const float* __restrict layer, std::size_t n) noexcept {
+  std::size_t c = 0;
+#if defined(__SSE2__)
+  for (; c + 4 <= n; c += 4) {
+    _mm_storeu_ps(cmax + c, _mm_max_ps(_mm_loadu_ps(layer + c), _mm_loadu_ps(cmax + c)));
+  }
+#elif defined(__aarch64__)
+  for (; c + 4 <= n; c += 4) vst1q_f32(cmax + c, vmaxq_f32(vld1q_f32(layer + c), vld1q_f32(cmax + c)));
+#endif
+  for (; c < n; ++c) cmax[c] = layer[c] > cmax[c] ? layer[c] : cmax[c];
+}
+
 struct PlaneSearch {
   uint32_t settled = 0;
   double max_h = 0.0;
@@ -949,8 +964,7 @@ PlaneSearch plane_cost_to_go(NodesT& nodes, const float* esdf, GridShape s, floa
   PlaneEntry* const heap = nodes.plane_heap.get();
   std::memcpy(cmax, esdf, columns * sizeof(float));
   for (int z = 1; z < s.nz; ++z) {
-    const float* layer = esdf + static_cast<std::size_t>(z) * columns;
-    for (std::size_t c = 0; c < columns; ++c) cmax[c] = std::max(cmax[c], layer[c]);
+    column_max_into(cmax, esdf + static_cast<std::size_t>(z) * columns, columns);
   }
   for (std::size_t c = 0; c < columns; ++c) {
     h[c] = kInfinity;
