@@ -36,20 +36,26 @@ struct StageInfo {
   const char* budget_key;   // config file key of that budget, under [budgets_ms]
 };
 
-// The frame's stages in pipeline order. Budgets (ms):
-//   map 10: the map stage at 0.05 m in real time, p99.9 3.2 ms on the small mine (README);
-//   esdt 15: the worst frame kind at 100^3 = 0.05 m single-threaded, 7.0 ms (blobs1,
-//     fastest of 3 paired bench rounds, BM_EsdtKind) to 13.1 ms (median of 11, load
-//     average 3-5 on 2 cores): x2 / x1.15. The pipeline shares a frame with a helper
-//     thread: office at 0.05 m in real time, esdt p99.9 4.3 ms;
-//   astar 40: not lowered, A* is still bounded only by the deadline (see astar.h);
-//   threshold 10, endpoint 5: not re-measured.
+// The frame's stages in pipeline order. Budgets (ms) from the worst frame measured of each
+// stage (issue 15, 18 Dec): real time, idle machine, 600-3000 frames of small, subt,
+// office, forest and willow-full at 0.1 m and 0.05 m (`adit run --world W --resolution R
+// --frames 600 --summary F`, latency_ms.NAME.max), and fast mode on every world and
+// occmaps map at both resolutions (`tools/scripts/stage_costs.py`, CPU ms, max). The margin
+// over that worst frame is written beside each:
+//   map 10: worst 5.06 ms real time (forest, 0.05 m), 5.14 ms CPU (warehouse): x1.9;
+//   threshold 3: worst 0.43 ms real time (scripted, 0.05 m), 1.55 ms CPU (forest): x1.9;
+//   esdt 15: worst 7.55 ms real time (small, 0.05 m, the frame shared with the helper
+//     thread), 10.1 ms CPU on one thread (willow-full, 0.05 m): x1.5;
+//   endpoint 1: worst 0.03 ms real time, 0.04 ms CPU: x25 (1 ms keeps timer noise out);
+//   astar 10: worst 2.31 ms real time (subt, 0.05 m), 5.15 ms CPU (willow-full): x1.9. It
+//     also sets A*'s expansion cap (runtime/pipeline_config.h): 10 ms / 250 ns = 40 000.
+// Their sum, 39 ms, leaves the 100 ms deadline room for the hand-offs and a stalled VM.
 inline constexpr std::array<StageInfo, 5> kFrameStages{{
     {StageId::kMap, "map", "adit-map", 10.0, "map_ms"},
-    {StageId::kThreshold, "threshold", "adit-threshold", 10.0, "threshold_ms"},
+    {StageId::kThreshold, "threshold", "adit-threshold", 3.0, "threshold_ms"},
     {StageId::kEsdt, "esdt", "adit-esdt", 15.0, "esdt_ms"},
-    {StageId::kEndpoint, "endpoint", "adit-endpoint", 5.0, "endpoint_ms"},
-    {StageId::kAstar, "astar", "adit-astar", 40.0, "astar_ms"},
+    {StageId::kEndpoint, "endpoint", "adit-endpoint", 1.0, "endpoint_ms"},
+    {StageId::kAstar, "astar", "adit-astar", 10.0, "astar_ms"},
 }};
 inline constexpr std::size_t kFrameStageCount = kFrameStages.size();
 
