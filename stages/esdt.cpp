@@ -129,8 +129,9 @@ int32_t run_end(const uint8_t* p, int32_t i, int32_t n, bool occupied) noexcept 
 
 // Returns true when every voxel of these rows has the same class (then every value is
 // +-kInf, which the y pass would leave as it is: solid rock above and below a tunnel).
-bool pass_x(const uint8_t* occ, int32_t* h, int32_t nx, std::size_t rows,
-            int32_t* row_scratch) noexcept {
+// vector_rows false: every row by run lengths (EsdtKernel::kReference).
+bool pass_x(const uint8_t* occ, int32_t* h, int32_t nx, std::size_t rows, int32_t* row_scratch,
+            bool vector_rows) noexcept {
   bool uniform = true;
   // Cluttered rows wait here to go through rows_x kSweepLanes at a time.
   const uint8_t* group_in[esdt_detail::kSweepLanes];
@@ -144,7 +145,7 @@ bool pass_x(const uint8_t* occ, int32_t* h, int32_t nx, std::size_t rows,
     // loop below mispredicts once a run, which on i.i.d. clutter was most of the frame's
     // time, and a scalar branch-free row still cost 3 ns a voxel.
     const int32_t end0 = run_end(p, 1, nx, p[0] != 0);
-    if (end0 < nx && run_end(p, end0 + 1, nx, p[end0] != 0) < nx) {
+    if (vector_rows && end0 < nx && run_end(p, end0 + 1, nx, p[end0] != 0) < nx) {
       uniform = false;
       group_in[group] = p;
       group_out[group] = o;
@@ -352,9 +353,10 @@ void to_metres(const int32_t* h, float* out, std::size_t n, float resolution_m) 
 // adjacent columns are copied as rows into a row-major block, swept together
 // (stages/esdt_sweep.h), and the few columns the sweep could not prove get the exact
 // envelope. With `out` set this is the last pass and writes metres there instead of h.
+// sweep false: the envelope on every column (EsdtKernel::kReference).
 void pass_axis(int32_t* h, int32_t nx, int32_t n_outer, std::size_t outer_stride, int32_t len,
                std::size_t len_stride, LineScratch& l, const Envelope& s, float* out,
-               float resolution_m, bool narrow) noexcept {
+               float resolution_m, bool narrow, bool sweep) noexcept {
   const int32_t lanes = narrow ? 2 * esdt_detail::kSweepLanes : esdt_detail::kSweepLanes;
   const std::size_t ulen = static_cast<std::size_t>(len);
   int32_t* const in = l.block_in.get();
@@ -373,7 +375,9 @@ void pass_axis(int32_t* h, int32_t nx, int32_t n_outer, std::size_t outer_stride
       for (std::size_t i = 0; i < ulen; ++i) {
         for (std::size_t x = uw; x < up; ++x) in[i * up + x] = 1;
       }
-      if (narrow) {
+      if (!sweep) {
+        std::memset(l.needs_envelope.get(), 1, uw);
+      } else if (narrow) {
         esdt_detail::sweep_columns_narrow(in, res, l.magnitudes.get(), len, pitch, kSweepRadius,
                                           l.needs_envelope.get());
       } else {
@@ -416,6 +420,10 @@ Expected<EsdtStage> EsdtStage::create(const EsdtConfig& config) {
     return make_error("esdt: max_shape " + shape_text + " is too large (at most " +
                       std::to_string(kMaxAxis) + " voxels per axis and " +
                       std::to_string(kMaxVoxels) + " voxels in all)");
+  }
+  if (config.kernel != EsdtKernel::kVector && config.kernel != EsdtKernel::kReference) {
+    return make_error("esdt: kernel = " + std::to_string(static_cast<int>(config.kernel)) +
+                      " is not an EsdtKernel");
   }
   if (config.workers < 1 || config.workers > kMaxWorkers) {
     return make_error("esdt: workers = " + std::to_string(config.workers) + ": must be in 1.." +
@@ -483,6 +491,7 @@ void EsdtStage::run_chunk(int phase, int chunk, uint32_t worker) noexcept {
   const Envelope env{l.v.get(), l.f.get(), l.t.get()};
   const bool do_y = sh.ny > 1;
   const bool do_z = sh.nz > 1;
+  const bool vector = config_.kernel == EsdtKernel::kVector;
   if (phase == 0) {
     // x then y one slice at a time, so the y pass finds the slice still in cache.
     const int32_t z0 = chunk * kSlicesPerChunk;
@@ -492,9 +501,9 @@ void EsdtStage::run_chunk(int phase, int chunk, uint32_t worker) noexcept {
       float* const out = do_z ? nullptr : frame_.esdf_m.data + z * slice;
       const bool uniform =
           pass_x(frame_.occupied.data + z * slice, hz, sh.nx, static_cast<std::size_t>(sh.ny),
-                 l.rows.get());
+                 l.rows.get(), vector);
       if (do_y && !uniform) {
-        pass_axis(hz, sh.nx, 1, slice, sh.ny, nx, l, env, out, res, frame_.narrow);
+        pass_axis(hz, sh.nx, 1, slice, sh.ny, nx, l, env, out, res, frame_.narrow, vector);
       } else if (out != nullptr) {
         to_metres(hz, out, slice, res);
       }
@@ -505,7 +514,7 @@ void EsdtStage::run_chunk(int phase, int chunk, uint32_t worker) noexcept {
     const int32_t y1 = std::min(sh.ny, y0 + kRowsPerChunk);
     const std::size_t offset = static_cast<std::size_t>(y0) * nx;
     pass_axis(h + offset, sh.nx, y1 - y0, nx, sh.nz, slice, l, env, frame_.esdf_m.data + offset,
-              res, frame_.narrow);
+              res, frame_.narrow, vector);
   }
 }
 

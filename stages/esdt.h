@@ -13,9 +13,18 @@
 
 namespace adit {
 
+// How the x rows and the y and z columns are solved. Both give the same output bit for bit.
+enum class EsdtKernel : uint8_t {
+  kVector,     // cluttered x rows 8 at a time, y and z columns 8 or 16 a SIMD vector by bounded
+               // sweeps, the exact envelope only for the columns a sweep cannot prove (issue 15)
+  kReference,  // scalar run lengths on every row and the exact envelope on every column: the
+               // transform before issue 15, kept as the oracle the tests and benches compare to
+};
+
 struct EsdtConfig {
   GridShape max_shape{50, 50, 50};  // the largest grid step() accepts; scratch is sized from it
   uint32_t workers = 1;             // threads that may share one frame (run_chunk); 1..8
+  EsdtKernel kernel = EsdtKernel::kVector;
 };
 
 enum class EsdtStatus : uint8_t {
