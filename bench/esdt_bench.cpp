@@ -47,10 +47,12 @@ std::vector<uint8_t> random_frame(int n, double occupied_fraction) {
   return occ;
 }
 
-void run(benchmark::State& state, const std::vector<uint8_t>& occ, int n) {
+void run(benchmark::State& state, const std::vector<uint8_t>& occ, int n,
+         adit::EsdtKernel kernel = adit::EsdtKernel::kVector) {
   const adit::GridShape shape{n, n, n};
   adit::EsdtConfig config;
   config.max_shape = shape;
+  config.kernel = kernel;
   auto stage = adit::EsdtStage::create(config);
   if (!stage) {
     state.SkipWithError(stage.error().message.c_str());
@@ -177,9 +179,14 @@ void BM_EsdtScriptedSplit(benchmark::State& state) {
       static_cast<double>(fork_join.helper_chunks()) / static_cast<double>(chunks == 0 ? 1 : chunks);
 }
 
-// One benchmark per frame kind and size, named BM_EsdtKind/KIND/N.
+// One benchmark per frame kind and size, named BM_EsdtKind/KIND/N; BM_EsdtKindRef/KIND/N is
+// the same frame on the reference kernel (EsdtKernel::kReference, the transform before
+// issue 15), registered next to it so that one run times both side by side.
 void BM_EsdtKind(benchmark::State& state, adit::sim::FrameKind kind, int n) {
   run(state, adit::sim::make_kind_frame(kind, n), n);
+}
+void BM_EsdtKindRef(benchmark::State& state, adit::sim::FrameKind kind, int n) {
+  run(state, adit::sim::make_kind_frame(kind, n), n, adit::EsdtKernel::kReference);
 }
 
 const bool kKindsRegistered = [] {
@@ -189,6 +196,10 @@ const bool kKindsRegistered = [] {
       const std::string name =
           std::string("BM_EsdtKind/") + adit::sim::frame_kind_name(kind) + "/" + std::to_string(n);
       benchmark::RegisterBenchmark(name.c_str(), BM_EsdtKind, kind, n)
+          ->Unit(benchmark::kMicrosecond);
+      const std::string ref_name = std::string("BM_EsdtKindRef/") +
+                                   adit::sim::frame_kind_name(kind) + "/" + std::to_string(n);
+      benchmark::RegisterBenchmark(ref_name.c_str(), BM_EsdtKindRef, kind, n)
           ->Unit(benchmark::kMicrosecond);
     }
   }
