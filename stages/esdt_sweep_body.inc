@@ -4,6 +4,7 @@
 // Not a header: it defines functions in the includer's namespace.
 
 constexpr int32_t kUnroll = 4;  // offsets between two tests of "all proven"
+static_assert(kUnroll == 4, "the sweeps reduce a group as a tree of four");
 
 inline V vmin(V a, V b) { return a < b ? a : b; }  // pminsd / vpminsd / smin
 inline bool any_lane(V v) {
@@ -71,7 +72,11 @@ void sweep(const int32_t* in, int32_t* out, int32_t* mag, int32_t len,
       const V floor = select(s, floor_occupied, floor_free);
       // Offsets kUnroll at a time, one test a group. Past an end of the column the row index
       // is clamped: the clamped row is a real site whose offset is smaller than d, so its
-      // candidate with d^2 is larger than one already seen and changes nothing.
+      // candidate with d^2 is larger than one already seen and changes nothing. Groups whose
+      // rows all lie inside the column (most) skip the clamps, and the group's candidates
+      // are reduced in a tree (min(a + e^2, b + e^2) = min(a, b) + e^2: nothing overflows,
+      // see kSweepInf) so that `best` waits on one minimum a group, not on 2 * kUnroll.
+      const int32_t* const mc = mag + c;
       for (int32_t d = 1;; d += kUnroll) {
         const V bad = (best > floor + d * d) & ~envelope;
         if (!any_lane(bad)) break;
@@ -80,13 +85,26 @@ void sweep(const int32_t* in, int32_t* out, int32_t* mag, int32_t len,
           envelope |= bad;
           break;
         }
-        for (int32_t k = 0; k < kUnroll; ++k) {
-          const int32_t e = d + k;
-          const std::size_t ue = static_cast<std::size_t>(e);
-          const std::size_t lo = i >= ue ? i - ue : 0;
-          const std::size_t hi = i + ue < n ? i + ue : n - 1;
-          best = vmin(best, load(mag + lo * p + c) + e * e);
-          best = vmin(best, load(mag + hi * p + c) + e * e);
+        const std::size_t ud = static_cast<std::size_t>(d);
+        if (i >= ud + kUnroll - 1 && i + ud + kUnroll - 1 < n) {
+          const int32_t* lo = mc + (i - ud) * p;
+          const int32_t* hi = mc + (i + ud) * p;
+          V t[kUnroll];
+          for (int32_t k = 0; k < kUnroll; ++k) {
+            const int32_t e = d + k;
+            t[k] = vmin(load(lo), load(hi)) + e * e;
+            lo -= p;
+            hi += p;
+          }
+          best = vmin(best, vmin(vmin(t[0], t[1]), vmin(t[2], t[3])));
+        } else {
+          for (int32_t k = 0; k < kUnroll; ++k) {
+            const int32_t e = d + k;
+            const std::size_t ue = static_cast<std::size_t>(e);
+            const std::size_t lo = i >= ue ? i - ue : 0;
+            const std::size_t hi = i + ue < n ? i + ue : n - 1;
+            best = vmin(best, vmin(load(mc + lo * p), load(mc + hi * p)) + e * e);
+          }
         }
       }
       store(out + i * p + c, (best ^ s) - s);
@@ -231,6 +249,7 @@ void sweep_narrow(const int32_t* in, int32_t* out, int32_t* scratch, int32_t len
       const Pair s = sign_of(load2(in + i * p + c));
       const W cls = narrow(s);
       const W floor = wselect(cls, floor_occupied, floor_free);
+      const uint16_t* const mc = mag + c;
       for (int32_t d = 1;; d += kUnroll) {
         const W bad = reinterpret_cast<W>(best > floor + static_cast<uint16_t>(d * d)) & ~envelope;
         if (!any_lane_w(bad)) break;
@@ -239,14 +258,28 @@ void sweep_narrow(const int32_t* in, int32_t* out, int32_t* scratch, int32_t len
           envelope |= bad;
           break;
         }
-        for (int32_t k = 0; k < kUnroll; ++k) {
-          const int32_t e = d + k;
-          const std::size_t ue = static_cast<std::size_t>(e);
-          const std::size_t lo = i >= ue ? i - ue : 0;
-          const std::size_t hi = i + ue < n ? i + ue : n - 1;
-          const uint16_t ee = static_cast<uint16_t>(e * e);
-          best = wmin(best, wload(mag + lo * p + c) + ee);
-          best = wmin(best, wload(mag + hi * p + c) + ee);
+        // As in sweep(): unclamped groups inside the column, one tree minimum a group.
+        const std::size_t ud = static_cast<std::size_t>(d);
+        if (i >= ud + kUnroll - 1 && i + ud + kUnroll - 1 < n) {
+          const uint16_t* lo = mc + (i - ud) * p;
+          const uint16_t* hi = mc + (i + ud) * p;
+          W t[kUnroll];
+          for (int32_t k = 0; k < kUnroll; ++k) {
+            const int32_t e = d + k;
+            t[k] = wmin(wload(lo), wload(hi)) + static_cast<uint16_t>(e * e);
+            lo -= p;
+            hi += p;
+          }
+          best = wmin(best, wmin(wmin(t[0], t[1]), wmin(t[2], t[3])));
+        } else {
+          for (int32_t k = 0; k < kUnroll; ++k) {
+            const int32_t e = d + k;
+            const std::size_t ue = static_cast<std::size_t>(e);
+            const std::size_t lo = i >= ue ? i - ue : 0;
+            const std::size_t hi = i + ue < n ? i + ue : n - 1;
+            best = wmin(best, wmin(wload(mc + lo * p), wload(mc + hi * p)) +
+                                  static_cast<uint16_t>(e * e));
+          }
         }
       }
       const Pair b32 = widen(best);
