@@ -80,8 +80,7 @@ std::unique_ptr<T[]> allocate(std::size_t n) {
 // Per worker: the buffers of one thread's line passes.
 struct LineScratch {
   // kBlock columns of the longest axis as rows (element (i, x) at i * pitch + x): the pass's
-  // input, output, and the sweep's magnitudes.
-  std::unique_ptr<int32_t[]> block_in;
+  // output and the sweep's magnitudes (it reads its input from h in place).
   std::unique_ptr<int32_t[]> block_out;
   std::unique_ptr<int32_t[]> magnitudes;
   std::unique_ptr<uint8_t[]> needs_envelope;  // kBlock flags from the sweep
@@ -97,7 +96,7 @@ struct LineScratch {
 }  // namespace
 
 struct EsdtStage::Scratch {
-  std::unique_ptr<int32_t[]> h;          // signed squared distances, max_shape voxels
+  std::unique_ptr<int32_t[]> h;          // signed squared distances (max_shape, + kBlock slack)
   std::unique_ptr<LineScratch[]> lines;  // one per worker
 };
 
@@ -359,7 +358,6 @@ void pass_axis(int32_t* h, int32_t nx, int32_t n_outer, std::size_t outer_stride
                float resolution_m, bool narrow, bool sweep) noexcept {
   const int32_t lanes = narrow ? 2 * esdt_detail::kSweepLanes : esdt_detail::kSweepLanes;
   const std::size_t ulen = static_cast<std::size_t>(len);
-  int32_t* const in = l.block_in.get();
   int32_t* const res = l.block_out.get();
   int32_t* const col = l.column.get();
   for (int32_t o = 0; o < n_outer; ++o) {
@@ -370,23 +368,21 @@ void pass_axis(int32_t* h, int32_t nx, int32_t n_outer, std::size_t outer_stride
       const std::size_t uw = static_cast<std::size_t>(w);
       const std::size_t up = static_cast<std::size_t>(pitch);
       const std::size_t bx = base + static_cast<std::size_t>(x0);
-      esdt_detail::copy_rows(in, up, h + bx, len_stride, ulen, uw);
-      // Padding lanes: a free voxel next to an obstacle, proven at once, never written.
-      for (std::size_t i = 0; i < ulen; ++i) {
-        for (std::size_t x = uw; x < up; ++x) in[i * up + x] = 1;
-      }
+      // The sweep reads the grid's rows where they are (lanes past w masked off; h has
+      // kBlock int32 of slack for the last row); only its results go through the block.
+      const int32_t* const in = h + bx;
       if (!sweep) {
         std::memset(l.needs_envelope.get(), 1, uw);
       } else if (narrow) {
-        esdt_detail::sweep_columns_narrow(in, res, l.magnitudes.get(), len, pitch, kSweepRadius,
-                                          l.needs_envelope.get());
+        esdt_detail::sweep_columns_narrow(in, len_stride, w, res, l.magnitudes.get(), len, pitch,
+                                          kSweepRadius, l.needs_envelope.get());
       } else {
-        esdt_detail::sweep_columns(in, res, l.magnitudes.get(), len, pitch, kSweepRadius,
-                                   l.needs_envelope.get());
+        esdt_detail::sweep_columns(in, len_stride, w, res, l.magnitudes.get(), len, pitch,
+                                   kSweepRadius, l.needs_envelope.get());
       }
       for (std::size_t x = 0; x < uw; ++x) {
         if (l.needs_envelope[x] == 0) continue;
-        for (std::size_t i = 0; i < ulen; ++i) col[i] = in[i * up + x];
+        for (std::size_t i = 0; i < ulen; ++i) col[i] = in[i * len_stride + x];
         column_pass(col, len, s);
         for (std::size_t i = 0; i < ulen; ++i) res[i * up + x] = col[i];
       }
@@ -431,14 +427,13 @@ Expected<EsdtStage> EsdtStage::create(const EsdtConfig& config) {
   }
   auto scratch = std::make_unique<Scratch>();
   const std::size_t axis = static_cast<std::size_t>(m.longest_axis());
-  scratch->h = allocate<int32_t>(m.voxels());
+  scratch->h = allocate<int32_t>(m.voxels() + static_cast<std::size_t>(kBlock));
   scratch->lines = std::make_unique<LineScratch[]>(config.workers);
   bool ok = scratch->h != nullptr;
   const std::size_t lanes = static_cast<std::size_t>(kBlock);
   const std::size_t block = axis * lanes;
   for (uint32_t w = 0; w < config.workers; ++w) {
     LineScratch& l = scratch->lines[w];
-    l.block_in = allocate<int32_t>(block);
     l.block_out = allocate<int32_t>(block);
     l.magnitudes = allocate<int32_t>(block);
     l.needs_envelope = allocate<uint8_t>(lanes);
@@ -448,7 +443,7 @@ Expected<EsdtStage> EsdtStage::create(const EsdtConfig& config) {
     l.v = allocate<int32_t>(axis + 3);
     l.f = allocate<int32_t>(axis + 3);
     l.t = allocate<int32_t>(axis + 3);
-    ok = ok && l.block_in && l.block_out && l.magnitudes && l.needs_envelope && l.column && l.rows && l.v &&
+    ok = ok && l.block_out && l.magnitudes && l.needs_envelope && l.column && l.rows && l.v &&
          l.f && l.t;
   }
   if (!ok) {

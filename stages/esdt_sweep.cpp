@@ -54,8 +54,8 @@ static_assert(kNarrowCap * kNarrowCap == kNarrowInf, "no boundary squares to no 
 static_assert(kNarrowInf + (kNarrowMaxRadius + 4) * (kNarrowMaxRadius + 4) < 65536,
               "the narrow sweep never wraps");
 
-using SweepFn = void (*)(const int32_t*, int32_t*, int32_t*, int32_t, int32_t, int32_t,
-                         uint8_t*) noexcept;
+using SweepFn = void (*)(const int32_t*, std::size_t, int32_t, int32_t*, int32_t*, int32_t,
+                         int32_t, int32_t, uint8_t*) noexcept;
 using RowsXFn = void (*)(const uint8_t* const*, int32_t* const*, int32_t, int32_t,
                          int32_t*) noexcept;
 
@@ -97,25 +97,28 @@ const RowsXFn kRowsX = generic::rows_x;
 
 }  // namespace
 
-void sweep_columns(const int32_t* in, int32_t* out, int32_t* mag, int32_t len, int32_t pitch,
-                   int32_t max_radius, uint8_t* needs_envelope) noexcept {
-  kSweep(in, out, mag, len, pitch, max_radius, needs_envelope);
+void sweep_columns(const int32_t* in, std::size_t in_stride, int32_t width, int32_t* out,
+                   int32_t* mag, int32_t len, int32_t pitch, int32_t max_radius,
+                   uint8_t* needs_envelope) noexcept {
+  kSweep(in, in_stride, width, out, mag, len, pitch, max_radius, needs_envelope);
 }
 
-void sweep_columns_narrow(const int32_t* in, int32_t* out, int32_t* mag, int32_t len,
-                          int32_t pitch, int32_t max_radius, uint8_t* needs_envelope) noexcept {
-  kSweepNarrow(in, out, mag, len, pitch, max_radius, needs_envelope);
+void sweep_columns_narrow(const int32_t* in, std::size_t in_stride, int32_t width, int32_t* out,
+                          int32_t* mag, int32_t len, int32_t pitch, int32_t max_radius,
+                          uint8_t* needs_envelope) noexcept {
+  kSweepNarrow(in, in_stride, width, out, mag, len, pitch, max_radius, needs_envelope);
 }
 
-void sweep_columns_narrow_baseline(const int32_t* in, int32_t* out, int32_t* mag, int32_t len,
-                                   int32_t pitch, int32_t max_radius,
+void sweep_columns_narrow_baseline(const int32_t* in, std::size_t in_stride, int32_t width, int32_t* out,
+                                   int32_t* mag, int32_t len, int32_t pitch, int32_t max_radius,
                                    uint8_t* needs_envelope) noexcept {
-  generic::sweep_narrow(in, out, mag, len, pitch, max_radius, needs_envelope);
+  generic::sweep_narrow(in, in_stride, width, out, mag, len, pitch, max_radius, needs_envelope);
 }
 
-void sweep_columns_baseline(const int32_t* in, int32_t* out, int32_t* mag, int32_t len,
-                            int32_t pitch, int32_t max_radius, uint8_t* needs_envelope) noexcept {
-  generic::sweep(in, out, mag, len, pitch, max_radius, needs_envelope);
+void sweep_columns_baseline(const int32_t* in, std::size_t in_stride, int32_t width, int32_t* out,
+                            int32_t* mag, int32_t len, int32_t pitch, int32_t max_radius,
+                            uint8_t* needs_envelope) noexcept {
+  generic::sweep(in, in_stride, width, out, mag, len, pitch, max_radius, needs_envelope);
 }
 
 void rows_x(const uint8_t* const* rows, int32_t* const* outs, int32_t count, int32_t nx,

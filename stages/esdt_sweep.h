@@ -2,13 +2,15 @@
 // The column passes' content-independent kernel (esdt.cpp's y and z passes; issue 15):
 // many adjacent columns at once, one SIMD lane a column, in a row-major block.
 //
-// Input: `len` rows of `pitch` int32 (pitch a multiple of kSweepLanes), element (i, lane) is
+// Input: `len` rows `in_stride` int32 apart, element (i, lane) at in[i * in_stride + lane] is
 // voxel i of column `lane`, in esdt.cpp's signed encoding (sign = class, magnitude = squared
-// distance to the other class over the axes done so far, or kSweepInf). Output: the same
-// layout with this axis folded in, exactly as the lower envelope computes it, for every lane
+// distance to the other class over the axes done so far, or kSweepInf). `pitch` (a multiple of
+// kSweepLanes) int32 are read from every row, so the caller's buffer must hold them; lanes at
+// or past `width` (<= pitch) are taken as +1 whatever is there, proven at once (so the sweep
+// can read the grid's own rows, no copy). Output: `len` rows of `pitch` int32, the columns
+// with this axis folded in, exactly as the lower envelope computes it, for every lane < width
 // whose `needs_envelope[lane]` is 0 on return; lanes set to 1 could not be proven within
-// max_radius voxels and must be solved by the caller (the exact envelope). Lanes the caller
-// pads with +1 are proven at once. Thread-safety: pure; `out` and `mag` (len * pitch int32
+// max_radius voxels and must be solved by the caller (the exact envelope). Thread-safety: pure; `out` and `mag` (len * pitch int32
 // scratch) are the caller's. No allocation. Runs an AVX2 build on x86-64 CPUs that have it (sweep_isa()).
 #include <cstddef>
 #include <cstdint>
@@ -18,8 +20,9 @@ namespace adit::esdt_detail {
 constexpr int32_t kSweepLanes = 8;
 constexpr int32_t kSweepInf = int32_t{1} << 30;
 
-void sweep_columns(const int32_t* in, int32_t* out, int32_t* mag, int32_t len, int32_t pitch,
-                   int32_t max_radius, uint8_t* needs_envelope) noexcept;
+void sweep_columns(const int32_t* in, std::size_t in_stride, int32_t width, int32_t* out,
+                   int32_t* mag, int32_t len, int32_t pitch, int32_t max_radius,
+                   uint8_t* needs_envelope) noexcept;
 
 // The first (x) pass of esdt.cpp on count <= kSweepLanes rows of nx voxels at once, one lane
 // a row, branch-free: outs[l][x] = sign * (distance along the row to the nearest voxel of
@@ -33,15 +36,17 @@ void rows_x(const uint8_t* const* rows, int32_t* const* outs, int32_t count, int
 // (nx-1)^2 + (ny-1)^2 + (nz-1)^2 < kSweepNarrowLimit (up to 115^3), and len < 200. pitch a
 // multiple of 2 * kSweepLanes; max_radius is capped at 64. Same contract otherwise.
 constexpr int32_t kSweepNarrowLimit = 40000;
-void sweep_columns_narrow(const int32_t* in, int32_t* out, int32_t* mag, int32_t len,
-                          int32_t pitch, int32_t max_radius, uint8_t* needs_envelope) noexcept;
-void sweep_columns_narrow_baseline(const int32_t* in, int32_t* out, int32_t* mag, int32_t len,
-                                   int32_t pitch, int32_t max_radius,
-                                   uint8_t* needs_envelope) noexcept;
+void sweep_columns_narrow(const int32_t* in, std::size_t in_stride, int32_t width, int32_t* out,
+                          int32_t* mag, int32_t len, int32_t pitch, int32_t max_radius,
+                          uint8_t* needs_envelope) noexcept;
+void sweep_columns_narrow_baseline(const int32_t* in, std::size_t in_stride, int32_t width,
+                                   int32_t* out, int32_t* mag, int32_t len, int32_t pitch,
+                                   int32_t max_radius, uint8_t* needs_envelope) noexcept;
 
 // sweep_columns on the baseline build whatever the CPU (for the tests: both builds agree).
-void sweep_columns_baseline(const int32_t* in, int32_t* out, int32_t* mag, int32_t len,
-                            int32_t pitch, int32_t max_radius, uint8_t* needs_envelope) noexcept;
+void sweep_columns_baseline(const int32_t* in, std::size_t in_stride, int32_t width, int32_t* out,
+                            int32_t* mag, int32_t len, int32_t pitch, int32_t max_radius,
+                            uint8_t* needs_envelope) noexcept;
 
 // Which build sweep_columns and rows_x run on this CPU: "avx2", "sse2", "neon" or "generic".
 const char* sweep_isa() noexcept;

@@ -27,9 +27,21 @@ inline V load(const int32_t* p) {
 inline void store(int32_t* p, V v) { std::memcpy(p, &v, sizeof(V)); }
 inline V select(V mask, V a, V b) { return (mask & a) | (~mask & b); }
 
-void sweep(const int32_t* in, int32_t* out, int32_t* mag, int32_t len,
-             int32_t pitch, int32_t max_radius, uint8_t* needs_envelope) noexcept {
+// Lanes c..c+kSweepLanes-1 of in's row i, lanes at or past `width` as +1 (see the header).
+inline V load_in(const int32_t* in, std::size_t stride, std::size_t i, std::size_t c, V valid) {
+  return select(valid, load(in + i * stride + c), valid - valid + 1);
+}
+// -1 on lanes c + l < width, 0 on the others.
+inline V lanes_below(std::size_t c, int32_t width) {
+  V lane;
+  for (int32_t l = 0; l < kSweepLanes; ++l) lane[l] = static_cast<int32_t>(c) + l;
+  return lane < width;
+}
+
+void sweep(const int32_t* in, std::size_t in_stride, int32_t width, int32_t* out, int32_t* mag,
+           int32_t len, int32_t pitch, int32_t max_radius, uint8_t* needs_envelope) noexcept {
   const std::size_t p = static_cast<std::size_t>(pitch);
+  const std::size_t is = in_stride;
   const std::size_t n = static_cast<std::size_t>(len);
   const V zero = {};
   const V one = zero + 1;
@@ -40,10 +52,11 @@ void sweep(const int32_t* in, int32_t* out, int32_t* mag, int32_t len,
     // each class's smallest magnitude in the lane (the floor of what its sites can add).
     V floor_free = inf;
     V floor_occupied = inf;
-    V prev = load(in + c) >> 31;
+    const V valid = lanes_below(c, width);
+    V prev = load_in(in, is, 0, c, valid) >> 31;
     V f = cap;
     for (std::size_t i = 0; i < n; ++i) {
-      const V a = load(in + i * p + c);
+      const V a = load_in(in, is, i, c, valid);
       const V s = a >> 31;
       const V m = (a ^ s) - s;
       store(mag + i * p + c, m);
@@ -57,7 +70,7 @@ void sweep(const int32_t* in, int32_t* out, int32_t* mag, int32_t len,
     // min(its own m, b^2).
     V g = cap;
     for (std::size_t i = n; i-- > 0;) {
-      const V s = load(in + i * p + c) >> 31;
+      const V s = load_in(in, is, i, c, valid) >> 31;
       g = select(s ^ prev, one, vmin(g + 1, cap));
       prev = s;
       const V b = vmin(load(out + i * p + c), g);
@@ -66,7 +79,7 @@ void sweep(const int32_t* in, int32_t* out, int32_t* mag, int32_t len,
     V envelope = zero;
     for (std::size_t i = 0; i < n; ++i) {
       V best = load(out + i * p + c);
-      const V s = load(in + i * p + c) >> 31;
+      const V s = load_in(in, is, i, c, valid) >> 31;
       // A site of the voxel's own class at offset >= d adds at least floor + d^2; one of the
       // other class at least d^2 >= b^2, already in best.
       const V floor = select(s, floor_occupied, floor_free);
@@ -208,9 +221,16 @@ inline bool any_lane_w(W v) {
   return any_lane(x);
 }
 
-void sweep_narrow(const int32_t* in, int32_t* out, int32_t* scratch, int32_t len, int32_t pitch,
-                  int32_t max_radius, uint8_t* needs_envelope) noexcept {
+inline Pair load2_in(const int32_t* in, std::size_t stride, std::size_t i, std::size_t c,
+                     const Pair& valid) {
+  return {load_in(in, stride, i, c, valid.lo), load_in(in, stride, i, c + kSweepLanes, valid.hi)};
+}
+
+void sweep_narrow(const int32_t* in, std::size_t in_stride, int32_t width, int32_t* out,
+                  int32_t* scratch, int32_t len, int32_t pitch, int32_t max_radius,
+                  uint8_t* needs_envelope) noexcept {
   const std::size_t p = static_cast<std::size_t>(pitch);
+  const std::size_t is = in_stride;
   const std::size_t n = static_cast<std::size_t>(len);
   uint16_t* const mag = reinterpret_cast<uint16_t*>(scratch);
   uint16_t* const tmp = mag + n * p;
@@ -222,10 +242,11 @@ void sweep_narrow(const int32_t* in, int32_t* out, int32_t* scratch, int32_t len
   for (std::size_t c = 0; c < p; c += kNarrowLanes) {
     W floor_free = inf;
     W floor_occupied = inf;
-    W prev = narrow(sign_of(load2(in + c)));
+    const Pair valid = {lanes_below(c, width), lanes_below(c + kSweepLanes, width)};
+    W prev = narrow(sign_of(load2_in(in, is, 0, c, valid)));
     W f = cap;
     for (std::size_t i = 0; i < n; ++i) {
-      const Pair a = load2(in + i * p + c);
+      const Pair a = load2_in(in, is, i, c, valid);
       const W m = narrow({narrow_magnitude(a.lo), narrow_magnitude(a.hi)});
       const W cls = narrow(sign_of(a));
       wstore(mag + i * p + c, m);
@@ -237,7 +258,7 @@ void sweep_narrow(const int32_t* in, int32_t* out, int32_t* scratch, int32_t len
     }
     W g = cap;
     for (std::size_t i = n; i-- > 0;) {
-      const W cls = narrow(sign_of(load2(in + i * p + c)));
+      const W cls = narrow(sign_of(load2_in(in, is, i, c, valid)));
       g = wselect(cls ^ prev, one, wmin(g + 1, cap));
       prev = cls;
       const W b = wmin(wload(tmp + i * p + c), g);
@@ -246,7 +267,7 @@ void sweep_narrow(const int32_t* in, int32_t* out, int32_t* scratch, int32_t len
     W envelope = wz;
     for (std::size_t i = 0; i < n; ++i) {
       W best = wload(tmp + i * p + c);
-      const Pair s = sign_of(load2(in + i * p + c));
+      const Pair s = sign_of(load2_in(in, is, i, c, valid));
       const W cls = narrow(s);
       const W floor = wselect(cls, floor_occupied, floor_free);
       const uint16_t* const mc = mag + c;

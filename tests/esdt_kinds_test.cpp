@@ -98,12 +98,12 @@ TEST(EsdtKinds, EveryKindMatchesTheSeparableReferenceBitForBit) {
 
 // min(b^2, min over q of |in[q]| + (u - q)^2), b the distance to the nearest voxel of the
 // other class along the column, signed: the column pass as the header defines it.
-int32_t brute_column(const std::vector<int32_t>& in, int32_t len, int32_t pitch, int32_t lane,
+int32_t brute_column(const std::vector<int32_t>& in, int32_t len, int32_t stride, int32_t lane,
                      int32_t u) {
-  const int32_t hu = in[static_cast<std::size_t>(u * pitch + lane)];
+  const int32_t hu = in[static_cast<std::size_t>(u * stride + lane)];
   int64_t best = esdt_detail::kSweepInf;
   for (int32_t q = 0; q < len; ++q) {
-    const int32_t hq = in[static_cast<std::size_t>(q * pitch + lane)];
+    const int32_t hq = in[static_cast<std::size_t>(q * stride + lane)];
     const int64_t d = q - u;
     const int64_t site = (hq < 0) != (hu < 0) ? 0 : (hq < 0 ? -int64_t{hq} : hq);
     if (site >= esdt_detail::kSweepInf) continue;
@@ -113,8 +113,8 @@ int32_t brute_column(const std::vector<int32_t>& in, int32_t len, int32_t pitch,
   return hu < 0 ? -b : b;
 }
 
-using SweepFn = void (*)(const int32_t*, int32_t*, int32_t*, int32_t, int32_t, int32_t,
-                         uint8_t*) noexcept;
+using SweepFn = void (*)(const int32_t*, std::size_t, int32_t, int32_t*, int32_t*, int32_t,
+                         int32_t, int32_t, uint8_t*) noexcept;
 
 // Both widths: 32-bit lanes, and 16-bit lanes (exact here: every answer < 4000 + 70^2).
 class EsdtSweep : public ::testing::TestWithParam<bool> {};
@@ -134,20 +134,34 @@ TEST_P(EsdtSweep, BothBuildsMatchBruteForceOnRandomBlocks) {
     const double p_inf = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
     const double p_occ = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
     const int32_t max_m = t % 2 == 0 ? 9 : 4000;
-    std::vector<int32_t> in(static_cast<std::size_t>(len * pitch));
-    for (int32_t& v : in) {
+    // Rows `stride` apart, of which the sweep reads `pitch` and solves the first `width`:
+    // whatever lies past width (any int32 here) must not change the columns.
+    const int32_t stride = pitch + (t % 3 == 0 ? 0 : std::uniform_int_distribution<int32_t>(0, 20)(rng));
+    const int32_t width = t % 4 == 0 ? pitch : std::uniform_int_distribution<int32_t>(1, pitch)(rng);
+    std::vector<int32_t> in(static_cast<std::size_t>(len * stride));
+    for (std::size_t k = 0; k < in.size(); ++k) {
+      if (static_cast<int32_t>(k % static_cast<std::size_t>(stride)) >= width) {
+        in[k] = static_cast<int32_t>(rng());
+        continue;
+      }
       const bool occupied = std::bernoulli_distribution(p_occ)(rng);
       const int32_t m = std::bernoulli_distribution(p_inf)(rng)
                             ? esdt_detail::kSweepInf
                             : std::uniform_int_distribution<int32_t>(1, max_m)(rng);
-      v = occupied ? -m : m;
+      in[k] = occupied ? -m : m;
     }
-    std::vector<int32_t> out_a(in.size()), out_b(in.size()), mag(in.size());
+    const std::size_t block = static_cast<std::size_t>(len * pitch);
+    std::vector<int32_t> out_a(block), out_b(block);
+    std::vector<int32_t> mag(block);
     std::vector<uint8_t> needs_a(static_cast<std::size_t>(pitch)), needs_b(needs_a.size());
-    dispatched(in.data(), out_a.data(), mag.data(), len, pitch, radius, needs_a.data());
-    baseline(in.data(), out_b.data(), mag.data(), len, pitch, radius, needs_b.data());
-    ASSERT_EQ(needs_a, needs_b) << "case " << t;
-    for (int32_t lane = 0; lane < pitch; ++lane) {
+    const std::size_t us = static_cast<std::size_t>(stride);
+    dispatched(in.data(), us, width, out_a.data(), mag.data(), len, pitch, radius, needs_a.data());
+    baseline(in.data(), us, width, out_b.data(), mag.data(), len, pitch, radius, needs_b.data());
+    for (int32_t lane = 0; lane < width; ++lane) {
+      const std::size_t ul = static_cast<std::size_t>(lane);
+      ASSERT_EQ(needs_a[ul], needs_b[ul]) << "case " << t << " lane " << lane;
+    }
+    for (int32_t lane = 0; lane < width; ++lane) {
       if (needs_a[static_cast<std::size_t>(lane)] != 0) {
         ++handed_back;
         continue;
@@ -155,7 +169,7 @@ TEST_P(EsdtSweep, BothBuildsMatchBruteForceOnRandomBlocks) {
       ++proven;
       for (int32_t u = 0; u < len; ++u) {
         const std::size_t i = static_cast<std::size_t>(u * pitch + lane);
-        ASSERT_EQ(out_a[i], brute_column(in, len, pitch, lane, u))
+        ASSERT_EQ(out_a[i], brute_column(in, len, stride, lane, u))
             << "case " << t << " lane " << lane << " voxel " << u << " (" << esdt_detail::sweep_isa() << ")";
         ASSERT_EQ(out_b[i], out_a[i]) << "case " << t << " lane " << lane << " voxel " << u;
       }
