@@ -10,8 +10,9 @@
 // can read the grid's own rows, no copy). Output: `len` rows of `pitch` int32, the columns
 // with this axis folded in, exactly as the lower envelope computes it, for every lane < width
 // whose `needs_envelope[lane]` is 0 on return; lanes set to 1 could not be proven within
-// max_radius voxels and must be solved by the caller (the exact envelope). Thread-safety: pure; `out` and `mag` (len * pitch int32
-// scratch) are the caller's. No allocation. Runs an AVX2 build on x86-64 CPUs that have it (sweep_isa()).
+// max_radius voxels and must be solved by the caller (the exact envelope).
+// Thread-safety: pure; `out` and `mag` (len * pitch int32 scratch) are the caller's. No
+// allocation. Runs an AVX2 build on x86-64 CPUs that have it (sweep_isa()).
 #include <cstddef>
 #include <cstdint>
 

@@ -136,8 +136,10 @@ TEST_P(EsdtSweep, BothBuildsMatchBruteForceOnRandomBlocks) {
     const int32_t max_m = t % 2 == 0 ? 9 : 4000;
     // Rows `stride` apart, of which the sweep reads `pitch` and solves the first `width`:
     // whatever lies past width (any int32 here) must not change the columns.
-    const int32_t stride = pitch + (t % 3 == 0 ? 0 : std::uniform_int_distribution<int32_t>(0, 20)(rng));
-    const int32_t width = t % 4 == 0 ? pitch : std::uniform_int_distribution<int32_t>(1, pitch)(rng);
+    const int32_t extra = std::uniform_int_distribution<int32_t>(0, 20)(rng);
+    const int32_t stride = pitch + (t % 3 == 0 ? 0 : extra);
+    const int32_t some_width = std::uniform_int_distribution<int32_t>(1, pitch)(rng);
+    const int32_t width = t % 4 == 0 ? pitch : some_width;
     std::vector<int32_t> in(static_cast<std::size_t>(len * stride));
     for (std::size_t k = 0; k < in.size(); ++k) {
       if (static_cast<int32_t>(k % static_cast<std::size_t>(stride)) >= width) {
