@@ -110,8 +110,8 @@ void sweep_columns_narrow(const int32_t* in, std::size_t in_stride, int32_t widt
 }
 
 void sweep_columns_narrow_baseline(const int32_t* in, std::size_t in_stride, int32_t width,
-                                   int32_t* out, int32_t* mag, int32_t len, int32_t pitch, int32_t max_radius,
-                                   uint8_t* needs_envelope) noexcept {
+                                   int32_t* out, int32_t* mag, int32_t len, int32_t pitch,
+                                   int32_t max_radius, uint8_t* needs_envelope) noexcept {
   generic::sweep_narrow(in, in_stride, width, out, mag, len, pitch, max_radius, needs_envelope);
 }
 
