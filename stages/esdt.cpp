@@ -71,6 +71,15 @@ constexpr int32_t kSlicesPerChunk = 4;
 constexpr int32_t kRowsPerChunk = 4;
 constexpr uint32_t kMaxWorkers = 8;
 
+// int32 between two z slices of h: a slice and one vector of 16-bit lanes of slack (what a
+// block's pitch can exceed its width by), so that a sweep reading a slice's last row `pitch`
+// wide (stages/esdt_sweep.h; the lanes past the row are masked off) stays in memory nobody
+// writes, never in the next slice, which another worker may be writing (phase 0) then.
+constexpr std::size_t kSliceSlack = 2 * esdt_detail::kSweepLanes;
+std::size_t slice_stride(GridShape s) {
+  return static_cast<std::size_t>(s.nx) * static_cast<std::size_t>(s.ny) + kSliceSlack;
+}
+
 template <class T>
 std::unique_ptr<T[]> allocate(std::size_t n) {
   // Value-initialised so the pages are touched now, not on the first frame.
@@ -96,7 +105,7 @@ struct LineScratch {
 }  // namespace
 
 struct EsdtStage::Scratch {
-  std::unique_ptr<int32_t[]> h;          // signed squared distances (max_shape, + kBlock slack)
+  std::unique_ptr<int32_t[]> h;          // signed squared distances, z slices slice_stride() apart
   std::unique_ptr<LineScratch[]> lines;  // one per worker
 };
 
@@ -348,13 +357,15 @@ void to_metres(const int32_t* h, float* out, std::size_t n, float resolution_m) 
 }
 
 // Folds one axis into every column along it. Columns are indexed by x (adjacent in memory)
-// and an outer index; element i of a column is at base + i * len_stride. Up to kBlock
+// and an outer index; element i of a column is at base + i * len_stride in h (and at
+// base + i * out_len_stride in `out`). Up to kBlock
 // adjacent columns are copied as rows into a row-major block, swept together
 // (stages/esdt_sweep.h), and the few columns the sweep could not prove get the exact
 // envelope. With `out` set this is the last pass and writes metres there instead of h.
 // sweep false: the envelope on every column (EsdtKernel::kReference).
 void pass_axis(int32_t* h, int32_t nx, int32_t n_outer, std::size_t outer_stride, int32_t len,
                std::size_t len_stride, LineScratch& l, const Envelope& s, float* out,
+               std::size_t out_len_stride,
                float resolution_m, bool narrow, bool sweep) noexcept {
   const int32_t lanes = narrow ? 2 * esdt_detail::kSweepLanes : esdt_detail::kSweepLanes;
   const std::size_t ulen = static_cast<std::size_t>(len);
@@ -368,8 +379,8 @@ void pass_axis(int32_t* h, int32_t nx, int32_t n_outer, std::size_t outer_stride
       const std::size_t uw = static_cast<std::size_t>(w);
       const std::size_t up = static_cast<std::size_t>(pitch);
       const std::size_t bx = base + static_cast<std::size_t>(x0);
-      // The sweep reads the grid's rows where they are (lanes past w masked off; h has
-      // kBlock int32 of slack for the last row); only its results go through the block.
+      // The sweep reads the grid's rows where they are (lanes past w masked off; every
+      // slice of h has kSliceSlack int32 after it); only its results go through the block.
       const int32_t* const in = h + bx;
       if (!sweep) {
         std::memset(l.needs_envelope.get(), 1, uw);
@@ -388,7 +399,7 @@ void pass_axis(int32_t* h, int32_t nx, int32_t n_outer, std::size_t outer_stride
       }
       if (out != nullptr) {
         for (std::size_t i = 0; i < ulen; ++i) {
-          to_metres(res + i * up, out + bx + i * len_stride, uw, resolution_m);
+          to_metres(res + i * up, out + bx + i * out_len_stride, uw, resolution_m);
         }
       } else {
         esdt_detail::copy_rows(h + bx, len_stride, res, up, ulen, uw);
@@ -427,7 +438,7 @@ Expected<EsdtStage> EsdtStage::create(const EsdtConfig& config) {
   }
   auto scratch = std::make_unique<Scratch>();
   const std::size_t axis = static_cast<std::size_t>(m.longest_axis());
-  scratch->h = allocate<int32_t>(m.voxels() + static_cast<std::size_t>(kBlock));
+  scratch->h = allocate<int32_t>(static_cast<std::size_t>(m.nz) * slice_stride(m));
   scratch->lines = std::make_unique<LineScratch[]>(config.workers);
   bool ok = scratch->h != nullptr;
   const std::size_t lanes = static_cast<std::size_t>(kBlock);
@@ -483,6 +494,7 @@ void EsdtStage::run_chunk(int phase, int chunk, uint32_t worker) noexcept {
   int32_t* const h = scratch_->h.get();
   const std::size_t nx = static_cast<std::size_t>(sh.nx);
   const std::size_t slice = nx * static_cast<std::size_t>(sh.ny);
+  const std::size_t h_slice = slice_stride(sh);
   const Envelope env{l.v.get(), l.f.get(), l.t.get()};
   const bool do_y = sh.ny > 1;
   const bool do_z = sh.nz > 1;
@@ -492,13 +504,13 @@ void EsdtStage::run_chunk(int phase, int chunk, uint32_t worker) noexcept {
     const int32_t z0 = chunk * kSlicesPerChunk;
     const int32_t z1 = std::min(sh.nz, z0 + kSlicesPerChunk);
     for (std::size_t z = static_cast<std::size_t>(z0); z < static_cast<std::size_t>(z1); ++z) {
-      int32_t* const hz = h + z * slice;
+      int32_t* const hz = h + z * h_slice;
       float* const out = do_z ? nullptr : frame_.esdf_m.data + z * slice;
       const bool uniform =
           pass_x(frame_.occupied.data + z * slice, hz, sh.nx, static_cast<std::size_t>(sh.ny),
                  l.rows.get(), vector);
       if (do_y && !uniform) {
-        pass_axis(hz, sh.nx, 1, slice, sh.ny, nx, l, env, out, res, frame_.narrow, vector);
+        pass_axis(hz, sh.nx, 1, slice, sh.ny, nx, l, env, out, nx, res, frame_.narrow, vector);
       } else if (out != nullptr) {
         to_metres(hz, out, slice, res);
       }
@@ -508,8 +520,8 @@ void EsdtStage::run_chunk(int phase, int chunk, uint32_t worker) noexcept {
     const int32_t y0 = chunk * kRowsPerChunk;
     const int32_t y1 = std::min(sh.ny, y0 + kRowsPerChunk);
     const std::size_t offset = static_cast<std::size_t>(y0) * nx;
-    pass_axis(h + offset, sh.nx, y1 - y0, nx, sh.nz, slice, l, env, frame_.esdf_m.data + offset,
-              res, frame_.narrow, vector);
+    pass_axis(h + offset, sh.nx, y1 - y0, nx, sh.nz, h_slice, l, env, frame_.esdf_m.data + offset,
+              slice, res, frame_.narrow, vector);
   }
 }
 
