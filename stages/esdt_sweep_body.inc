@@ -129,16 +129,58 @@ void sweep(const int32_t* in, std::size_t in_stride, int32_t width, int32_t* out
 }
 
 
+// In place: r[j] lane l becomes r[l] lane j (an 8 x 8 block of int32; three rounds of
+// two-input shuffles, as unpacklo/hi, unpacklo/hi 64 and a 128-bit swap would do).
+static_assert(kSweepLanes == 8, "transpose8 is written for 8 lanes");
+inline void transpose8(V* r) {
+  const V lo32 = {0, 8, 1, 9, 4, 12, 5, 13};
+  const V hi32 = {2, 10, 3, 11, 6, 14, 7, 15};
+  const V lo64 = {0, 1, 8, 9, 4, 5, 12, 13};
+  const V hi64 = {2, 3, 10, 11, 6, 7, 14, 15};
+  const V lo128 = {0, 1, 2, 3, 8, 9, 10, 11};
+  const V hi128 = {4, 5, 6, 7, 12, 13, 14, 15};
+  V t[8], u[8];
+  for (int k = 0; k < 8; k += 2) {
+    t[k] = __builtin_shuffle(r[k], r[k + 1], lo32);
+    t[k + 1] = __builtin_shuffle(r[k], r[k + 1], hi32);
+  }
+  for (int k = 0; k < 8; k += 4) {
+    u[k] = __builtin_shuffle(t[k], t[k + 2], lo64);
+    u[k + 1] = __builtin_shuffle(t[k], t[k + 2], hi64);
+    u[k + 2] = __builtin_shuffle(t[k + 1], t[k + 3], lo64);
+    u[k + 3] = __builtin_shuffle(t[k + 1], t[k + 3], hi64);
+  }
+  for (int k = 0; k < 4; ++k) {
+    r[k] = __builtin_shuffle(u[k], u[k + 4], lo128);
+    r[k + 4] = __builtin_shuffle(u[k], u[k + 4], hi128);
+  }
+}
+
+typedef uint8_t B8 __attribute__((vector_size(kSweepLanes)));
+
 // The x pass of up to kSweepLanes rows at once, one lane a row (see rows_x in the header).
+// The rows go in and out through 8 x 8 register transposes, 8 voxels of every row a step.
 void rows_x(const uint8_t* const* rows, int32_t* const* outs, int32_t count, int32_t nx,
             int32_t* scratch) noexcept {
   const std::size_t n = static_cast<std::size_t>(nx);
   constexpr std::size_t kL = static_cast<std::size_t>(kSweepLanes);
   int32_t* const cls = scratch;          // (x, lane): -1 occupied, 0 free
   int32_t* const fwd = scratch + n * kL;  // (x, lane): distance to the other class on the left
+  const uint8_t* in[kL];
+  for (std::size_t l = 0; l < kL; ++l) in[l] = rows[l < static_cast<std::size_t>(count) ? l : 0];
+  std::size_t x0 = 0;
+  for (; x0 + kL <= n; x0 += kL) {
+    V r[kL];
+    for (std::size_t l = 0; l < kL; ++l) {
+      B8 b;
+      std::memcpy(&b, in[l] + x0, sizeof(B8));
+      r[l] = __builtin_convertvector(b, V) != 0;  // -1 where occupied
+    }
+    transpose8(r);
+    for (std::size_t j = 0; j < kL; ++j) store(cls + (x0 + j) * kL, r[j]);
+  }
   for (std::size_t l = 0; l < kL; ++l) {
-    const uint8_t* r = rows[l < static_cast<std::size_t>(count) ? l : 0];
-    for (std::size_t x = 0; x < n; ++x) cls[x * kL + l] = r[x] != 0 ? -1 : 0;
+    for (std::size_t x = x0; x < n; ++x) cls[x * kL + l] = in[l][x] != 0 ? -1 : 0;
   }
   const V zero = {};
   const V one = zero + 1;
@@ -159,9 +201,16 @@ void rows_x(const uint8_t* const* rows, int32_t* const* outs, int32_t count, int
     const V b = vmin(load(fwd + x * kL), g);
     store(fwd + x * kL, ((b * b) ^ s) - s);
   }
-  for (std::size_t l = 0; l < static_cast<std::size_t>(count); ++l) {
-    int32_t* o = outs[l];
-    for (std::size_t x = 0; x < n; ++x) o[x] = fwd[x * kL + l];
+  const std::size_t m = static_cast<std::size_t>(count);
+  x0 = 0;
+  for (; x0 + kL <= n; x0 += kL) {
+    V r[kL];
+    for (std::size_t j = 0; j < kL; ++j) r[j] = load(fwd + (x0 + j) * kL);
+    transpose8(r);
+    for (std::size_t l = 0; l < m; ++l) store(outs[l] + x0, r[l]);
+  }
+  for (std::size_t l = 0; l < m; ++l) {
+    for (std::size_t x = x0; x < n; ++x) outs[l][x] = fwd[x * kL + l];
   }
 }
 
