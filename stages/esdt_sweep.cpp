@@ -126,6 +126,11 @@ void rows_x(const uint8_t* const* rows, int32_t* const* outs, int32_t count, int
   kRowsX(rows, outs, count, nx, scratch);
 }
 
+void rows_x_baseline(const uint8_t* const* rows, int32_t* const* outs, int32_t count, int32_t nx,
+                     int32_t* scratch) noexcept {
+  generic::rows_x(rows, outs, count, nx, scratch);
+}
+
 const char* sweep_isa() noexcept {
 #if defined(ADIT_SWEEP_X86)
   return kAvx2 ? "avx2" : "sse2";

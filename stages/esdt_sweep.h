@@ -31,6 +31,9 @@ void sweep_columns(const int32_t* in, std::size_t in_stride, int32_t width, int3
 // scratch: 2 * nx * kSweepLanes int32 of the caller's. Rows need not be adjacent.
 void rows_x(const uint8_t* const* rows, int32_t* const* outs, int32_t count, int32_t nx,
             int32_t* scratch) noexcept;
+// rows_x on the baseline build whatever the CPU (for the tests: both builds agree).
+void rows_x_baseline(const uint8_t* const* rows, int32_t* const* outs, int32_t count, int32_t nx,
+                     int32_t* scratch) noexcept;
 
 // The same on 16-bit lanes (twice the columns a vector), exact when every finite squared
 // distance the pass can produce is below kSweepNarrowLimit, i.e. the grid's

@@ -184,6 +184,55 @@ TEST_P(EsdtSweep, BothBuildsMatchBruteForceOnRandomBlocks) {
   EXPECT_GT(handed_back, 0);
 }
 
+using RowsXFn = void (*)(const uint8_t* const*, int32_t* const*, int32_t, int32_t,
+                         int32_t*) noexcept;
+
+// The x pass of up to 8 rows at once, both builds, against the definition: sign (- occupied)
+// times the squared distance along the row to the nearest voxel of the other class, or
+// kSweepInf when the row has none. Rows need not be adjacent; widths not a multiple of 8.
+TEST(EsdtRowsX, BothBuildsMatchTheDefinition) {
+  std::mt19937 rng(8);
+  for (const RowsXFn fn : {esdt_detail::rows_x, esdt_detail::rows_x_baseline}) {
+    for (int t = 0; t < 300; ++t) {
+      const int32_t nx = std::uniform_int_distribution<int32_t>(1, 150)(rng);
+      const int32_t count =
+          std::uniform_int_distribution<int32_t>(1, esdt_detail::kSweepLanes)(rng);
+      const double p_occ = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
+      const std::size_t un = static_cast<std::size_t>(nx);
+      std::vector<std::vector<uint8_t>> rows(static_cast<std::size_t>(count),
+                                             std::vector<uint8_t>(un));
+      std::vector<std::vector<int32_t>> outs(rows.size(), std::vector<int32_t>(un, 12345));
+      std::vector<const uint8_t*> in;
+      std::vector<int32_t*> out;
+      for (std::size_t r = 0; r < rows.size(); ++r) {
+        for (uint8_t& v : rows[r]) {
+          const bool occupied = std::bernoulli_distribution(p_occ)(rng);
+          v = occupied ? static_cast<uint8_t>(1 + rng() % 255) : uint8_t{0};
+        }
+        in.push_back(rows[r].data());
+        out.push_back(outs[r].data());
+      }
+      std::vector<int32_t> scratch(2 * un * static_cast<std::size_t>(esdt_detail::kSweepLanes));
+      fn(in.data(), out.data(), count, nx, scratch.data());
+      for (std::size_t r = 0; r < rows.size(); ++r) {
+        for (std::size_t x = 0; x < un; ++x) {
+          const bool occ = rows[r][x] != 0;
+          int64_t best = esdt_detail::kSweepInf;
+          for (std::size_t q = 0; q < un; ++q) {
+            if ((rows[r][q] != 0) == occ) continue;
+            const int64_t d = static_cast<int64_t>(q) - static_cast<int64_t>(x);
+            best = std::min(best, d * d);
+          }
+          const int32_t want = static_cast<int32_t>(occ ? -best : best);
+          ASSERT_EQ(outs[r][x], want)
+              << "case " << t << " row " << r << " x " << x << " nx " << nx
+              << (fn == esdt_detail::rows_x_baseline ? " (baseline)" : "");
+        }
+      }
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Widths, EsdtSweep, ::testing::Values(false, true),
                          [](const ::testing::TestParamInfo<bool>& i) {
                            return i.param ? std::string("Narrow16") : std::string("Wide32");
