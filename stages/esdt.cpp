@@ -11,10 +11,11 @@
 // Passes: x by run lengths (exact for binary input: the nearest voxel of the other class
 // along a row is just past either end of the voxel's run); rows of three runs or more
 // (clutter) go through a branch-free vector form of the same, eight rows at once
-// (esdt_sweep.h rows_x). Then y and z: up to kBlock adjacent columns are copied as rows of
-// a row-major block and swept together, one SIMD lane a column, by increasing offset until
-// every voxel's minimum is proven (esdt_sweep.h; cost set by how far the answers are, not by
-// how the sites are arranged: issue 15). Columns not proven within kSweepRadius fall back to
+// (esdt_sweep.h rows_x). Then y and z: up to kBlock adjacent columns, read where they lie in
+// h (their voxels are adjacent rows of a row-major block), are swept together, one SIMD lane
+// a column, by increasing offset until every voxel's minimum is proven, into a block that is
+// then copied back (esdt_sweep.h; cost set by how far the answers are, not by how the sites
+// are arranged: issue 15). Columns not proven within kSweepRadius fall back to
 // the exact Felzenszwalb-Huttenlocher envelope below, which is cheap exactly there (few, far
 // sites). The envelope splits per run: for a voxel in a run [a, b] of one class, the voxels
 // at a-1 and b+1 are targets at distance 0 along this axis, so no site beyond them can win.
@@ -30,6 +31,13 @@
 // envelope (succeeded on ~0 % of cluttered columns, issue 15); a sweep reach of 16 voxels
 // (more columns fell to the envelope, slower on tunnels and forest than 64); scalar
 // branch-free x rows (3 ns a voxel; the compiler also turned their selects into branches).
+// On 18 Dec, CPU time per frame at 100^3 in alternating runs: a reach of 32 (shaft 4.4 ->
+// 6.2 ms, junction 3.6 -> 5.5, tunnel_x 2.6 -> 3.9) and of 96 (no change: few columns reach
+// past 64); proving voxels against the prefix / suffix minima of the magnitudes beyond the
+// offset as well as the class floor (10-15 % slower everywhere: those minima are nearly the
+// floor a few voxels out, and cost two loads a test); the first group of offsets taken
+// without a test (random20 5.1 -> 4.4 ms, but tunnels and shaft 5-20 % slower, blobs1 the
+// same).
 #include "stages/esdt.h"
 
 #include "stages/esdt_sweep.h"
