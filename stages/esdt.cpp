@@ -366,15 +366,15 @@ void to_metres(const int32_t* h, float* out, std::size_t n, float resolution_m) 
 
 // Folds one axis into every column along it. Columns are indexed by x (adjacent in memory)
 // and an outer index; element i of a column is at base + i * len_stride in h (and at
-// base + i * out_len_stride in `out`). Up to kBlock
-// adjacent columns are copied as rows into a row-major block, swept together
-// (stages/esdt_sweep.h), and the few columns the sweep could not prove get the exact
-// envelope. With `out` set this is the last pass and writes metres there instead of h.
-// sweep false: the envelope on every column (EsdtKernel::kReference).
+// base + i * out_len_stride in `out`). Up to kBlock adjacent columns are swept together
+// from h (stages/esdt_sweep.h) into a row-major block, the few columns the sweep could not
+// prove get the exact envelope, and the block goes back to h. With `out` set this is the
+// last pass and writes metres there instead of h. sweep false: the envelope on every column
+// (EsdtKernel::kReference).
 void pass_axis(int32_t* h, int32_t nx, int32_t n_outer, std::size_t outer_stride, int32_t len,
                std::size_t len_stride, LineScratch& l, const Envelope& s, float* out,
-               std::size_t out_len_stride,
-               float resolution_m, bool narrow, bool sweep) noexcept {
+               std::size_t out_len_stride, float resolution_m, bool narrow,
+               bool sweep) noexcept {
   const int32_t lanes = narrow ? 2 * esdt_detail::kSweepLanes : esdt_detail::kSweepLanes;
   const std::size_t ulen = static_cast<std::size_t>(len);
   int32_t* const res = l.block_out.get();
