@@ -11,10 +11,11 @@
 // Passes: x by run lengths (exact for binary input: the nearest voxel of the other class
 // along a row is just past either end of the voxel's run); rows of three runs or more
 // (clutter) go through a branch-free vector form of the same, eight rows at once
-// (esdt_sweep.h rows_x). Then y and z: up to kBlock adjacent columns are copied as rows of
-// a row-major block and swept together, one SIMD lane a column, by increasing offset until
-// every voxel's minimum is proven (esdt_sweep.h; cost set by how far the answers are, not by
-// how the sites are arranged: issue 15). Columns not proven within kSweepRadius fall back to
+// (esdt_sweep.h rows_x). Then y and z: up to kBlock adjacent columns, read where they lie in
+// h (their voxels are adjacent rows of a row-major block), are swept together, one SIMD lane
+// a column, by increasing offset until every voxel's minimum is proven, into a block that is
+// then copied back (esdt_sweep.h; cost set by how far the answers are, not by how the sites
+// are arranged: issue 15). Columns not proven within kSweepRadius fall back to
 // the exact Felzenszwalb-Huttenlocher envelope below, which is cheap exactly there (few, far
 // sites). The envelope splits per run: for a voxel in a run [a, b] of one class, the voxels
 // at a-1 and b+1 are targets at distance 0 along this axis, so no site beyond them can win.
@@ -30,6 +31,13 @@
 // envelope (succeeded on ~0 % of cluttered columns, issue 15); a sweep reach of 16 voxels
 // (more columns fell to the envelope, slower on tunnels and forest than 64); scalar
 // branch-free x rows (3 ns a voxel; the compiler also turned their selects into branches).
+// On 18 Dec, CPU time per frame at 100^3 in alternating runs: a reach of 32 (shaft 4.4 ->
+// 6.2 ms, junction 3.6 -> 5.5, tunnel_x 2.6 -> 3.9) and of 96 (no change: few columns reach
+// past 64); proving voxels against the prefix / suffix minima of the magnitudes beyond the
+// offset as well as the class floor (10-15 % slower everywhere: those minima are nearly the
+// floor a few voxels out, and cost two loads a test); the first group of offsets taken
+// without a test (random20 5.1 -> 4.4 ms, but tunnels and shaft 5-20 % slower, blobs1 the
+// same).
 #include "stages/esdt.h"
 
 #include "stages/esdt_sweep.h"
@@ -71,6 +79,15 @@ constexpr int32_t kSlicesPerChunk = 4;
 constexpr int32_t kRowsPerChunk = 4;
 constexpr uint32_t kMaxWorkers = 8;
 
+// int32 between two z slices of h: a slice and one vector of 16-bit lanes of slack (what a
+// block's pitch can exceed its width by), so that a sweep reading a slice's last row `pitch`
+// wide (stages/esdt_sweep.h; the lanes past the row are masked off) stays in memory nobody
+// writes, never in the next slice, which another worker may be writing (phase 0) then.
+constexpr std::size_t kSliceSlack = 2 * esdt_detail::kSweepLanes;
+std::size_t slice_stride(GridShape s) {
+  return static_cast<std::size_t>(s.nx) * static_cast<std::size_t>(s.ny) + kSliceSlack;
+}
+
 template <class T>
 std::unique_ptr<T[]> allocate(std::size_t n) {
   // Value-initialised so the pages are touched now, not on the first frame.
@@ -80,8 +97,7 @@ std::unique_ptr<T[]> allocate(std::size_t n) {
 // Per worker: the buffers of one thread's line passes.
 struct LineScratch {
   // kBlock columns of the longest axis as rows (element (i, x) at i * pitch + x): the pass's
-  // input, output, and the sweep's magnitudes.
-  std::unique_ptr<int32_t[]> block_in;
+  // output and the sweep's magnitudes (it reads its input from h in place).
   std::unique_ptr<int32_t[]> block_out;
   std::unique_ptr<int32_t[]> magnitudes;
   std::unique_ptr<uint8_t[]> needs_envelope;  // kBlock flags from the sweep
@@ -97,7 +113,7 @@ struct LineScratch {
 }  // namespace
 
 struct EsdtStage::Scratch {
-  std::unique_ptr<int32_t[]> h;          // signed squared distances, max_shape voxels
+  std::unique_ptr<int32_t[]> h;          // signed squared distances, z slices slice_stride() apart
   std::unique_ptr<LineScratch[]> lines;  // one per worker
 };
 
@@ -129,8 +145,9 @@ int32_t run_end(const uint8_t* p, int32_t i, int32_t n, bool occupied) noexcept 
 
 // Returns true when every voxel of these rows has the same class (then every value is
 // +-kInf, which the y pass would leave as it is: solid rock above and below a tunnel).
-bool pass_x(const uint8_t* occ, int32_t* h, int32_t nx, std::size_t rows,
-            int32_t* row_scratch) noexcept {
+// vector_rows false: every row by run lengths (EsdtKernel::kReference).
+bool pass_x(const uint8_t* occ, int32_t* h, int32_t nx, std::size_t rows, int32_t* row_scratch,
+            bool vector_rows) noexcept {
   bool uniform = true;
   // Cluttered rows wait here to go through rows_x kSweepLanes at a time.
   const uint8_t* group_in[esdt_detail::kSweepLanes];
@@ -144,7 +161,7 @@ bool pass_x(const uint8_t* occ, int32_t* h, int32_t nx, std::size_t rows,
     // loop below mispredicts once a run, which on i.i.d. clutter was most of the frame's
     // time, and a scalar branch-free row still cost 3 ns a voxel.
     const int32_t end0 = run_end(p, 1, nx, p[0] != 0);
-    if (end0 < nx && run_end(p, end0 + 1, nx, p[end0] != 0) < nx) {
+    if (vector_rows && end0 < nx && run_end(p, end0 + 1, nx, p[end0] != 0) < nx) {
       uniform = false;
       group_in[group] = p;
       group_out[group] = o;
@@ -348,16 +365,18 @@ void to_metres(const int32_t* h, float* out, std::size_t n, float resolution_m) 
 }
 
 // Folds one axis into every column along it. Columns are indexed by x (adjacent in memory)
-// and an outer index; element i of a column is at base + i * len_stride. Up to kBlock
-// adjacent columns are copied as rows into a row-major block, swept together
-// (stages/esdt_sweep.h), and the few columns the sweep could not prove get the exact
-// envelope. With `out` set this is the last pass and writes metres there instead of h.
+// and an outer index; element i of a column is at base + i * len_stride in h (and at
+// base + i * out_len_stride in `out`). Up to kBlock adjacent columns are swept together
+// from h (stages/esdt_sweep.h) into a row-major block, the few columns the sweep could not
+// prove get the exact envelope, and the block goes back to h. With `out` set this is the
+// last pass and writes metres there instead of h. sweep false: the envelope on every column
+// (EsdtKernel::kReference).
 void pass_axis(int32_t* h, int32_t nx, int32_t n_outer, std::size_t outer_stride, int32_t len,
                std::size_t len_stride, LineScratch& l, const Envelope& s, float* out,
-               float resolution_m, bool narrow) noexcept {
+               std::size_t out_len_stride, float resolution_m, bool narrow,
+               bool sweep) noexcept {
   const int32_t lanes = narrow ? 2 * esdt_detail::kSweepLanes : esdt_detail::kSweepLanes;
   const std::size_t ulen = static_cast<std::size_t>(len);
-  int32_t* const in = l.block_in.get();
   int32_t* const res = l.block_out.get();
   int32_t* const col = l.column.get();
   for (int32_t o = 0; o < n_outer; ++o) {
@@ -368,27 +387,27 @@ void pass_axis(int32_t* h, int32_t nx, int32_t n_outer, std::size_t outer_stride
       const std::size_t uw = static_cast<std::size_t>(w);
       const std::size_t up = static_cast<std::size_t>(pitch);
       const std::size_t bx = base + static_cast<std::size_t>(x0);
-      esdt_detail::copy_rows(in, up, h + bx, len_stride, ulen, uw);
-      // Padding lanes: a free voxel next to an obstacle, proven at once, never written.
-      for (std::size_t i = 0; i < ulen; ++i) {
-        for (std::size_t x = uw; x < up; ++x) in[i * up + x] = 1;
-      }
-      if (narrow) {
-        esdt_detail::sweep_columns_narrow(in, res, l.magnitudes.get(), len, pitch, kSweepRadius,
-                                          l.needs_envelope.get());
+      // The sweep reads the grid's rows where they are (lanes past w masked off; every
+      // slice of h has kSliceSlack int32 after it); only its results go through the block.
+      const int32_t* const in = h + bx;
+      if (!sweep) {
+        std::memset(l.needs_envelope.get(), 1, uw);
+      } else if (narrow) {
+        esdt_detail::sweep_columns_narrow(in, len_stride, w, res, l.magnitudes.get(), len, pitch,
+                                          kSweepRadius, l.needs_envelope.get());
       } else {
-        esdt_detail::sweep_columns(in, res, l.magnitudes.get(), len, pitch, kSweepRadius,
-                                   l.needs_envelope.get());
+        esdt_detail::sweep_columns(in, len_stride, w, res, l.magnitudes.get(), len, pitch,
+                                   kSweepRadius, l.needs_envelope.get());
       }
       for (std::size_t x = 0; x < uw; ++x) {
         if (l.needs_envelope[x] == 0) continue;
-        for (std::size_t i = 0; i < ulen; ++i) col[i] = in[i * up + x];
+        for (std::size_t i = 0; i < ulen; ++i) col[i] = in[i * len_stride + x];
         column_pass(col, len, s);
         for (std::size_t i = 0; i < ulen; ++i) res[i * up + x] = col[i];
       }
       if (out != nullptr) {
         for (std::size_t i = 0; i < ulen; ++i) {
-          to_metres(res + i * up, out + bx + i * len_stride, uw, resolution_m);
+          to_metres(res + i * up, out + bx + i * out_len_stride, uw, resolution_m);
         }
       } else {
         esdt_detail::copy_rows(h + bx, len_stride, res, up, ulen, uw);
@@ -417,20 +436,23 @@ Expected<EsdtStage> EsdtStage::create(const EsdtConfig& config) {
                       std::to_string(kMaxAxis) + " voxels per axis and " +
                       std::to_string(kMaxVoxels) + " voxels in all)");
   }
+  if (config.kernel != EsdtKernel::kVector && config.kernel != EsdtKernel::kReference) {
+    return make_error("esdt: kernel = " + std::to_string(static_cast<int>(config.kernel)) +
+                      " is not an EsdtKernel");
+  }
   if (config.workers < 1 || config.workers > kMaxWorkers) {
     return make_error("esdt: workers = " + std::to_string(config.workers) + ": must be in 1.." +
                       std::to_string(kMaxWorkers));
   }
   auto scratch = std::make_unique<Scratch>();
   const std::size_t axis = static_cast<std::size_t>(m.longest_axis());
-  scratch->h = allocate<int32_t>(m.voxels());
+  scratch->h = allocate<int32_t>(static_cast<std::size_t>(m.nz) * slice_stride(m));
   scratch->lines = std::make_unique<LineScratch[]>(config.workers);
   bool ok = scratch->h != nullptr;
   const std::size_t lanes = static_cast<std::size_t>(kBlock);
   const std::size_t block = axis * lanes;
   for (uint32_t w = 0; w < config.workers; ++w) {
     LineScratch& l = scratch->lines[w];
-    l.block_in = allocate<int32_t>(block);
     l.block_out = allocate<int32_t>(block);
     l.magnitudes = allocate<int32_t>(block);
     l.needs_envelope = allocate<uint8_t>(lanes);
@@ -440,7 +462,7 @@ Expected<EsdtStage> EsdtStage::create(const EsdtConfig& config) {
     l.v = allocate<int32_t>(axis + 3);
     l.f = allocate<int32_t>(axis + 3);
     l.t = allocate<int32_t>(axis + 3);
-    ok = ok && l.block_in && l.block_out && l.magnitudes && l.needs_envelope && l.column && l.rows && l.v &&
+    ok = ok && l.block_out && l.magnitudes && l.needs_envelope && l.column && l.rows && l.v &&
          l.f && l.t;
   }
   if (!ok) {
@@ -480,21 +502,23 @@ void EsdtStage::run_chunk(int phase, int chunk, uint32_t worker) noexcept {
   int32_t* const h = scratch_->h.get();
   const std::size_t nx = static_cast<std::size_t>(sh.nx);
   const std::size_t slice = nx * static_cast<std::size_t>(sh.ny);
+  const std::size_t h_slice = slice_stride(sh);
   const Envelope env{l.v.get(), l.f.get(), l.t.get()};
   const bool do_y = sh.ny > 1;
   const bool do_z = sh.nz > 1;
+  const bool vector = config_.kernel == EsdtKernel::kVector;
   if (phase == 0) {
     // x then y one slice at a time, so the y pass finds the slice still in cache.
     const int32_t z0 = chunk * kSlicesPerChunk;
     const int32_t z1 = std::min(sh.nz, z0 + kSlicesPerChunk);
     for (std::size_t z = static_cast<std::size_t>(z0); z < static_cast<std::size_t>(z1); ++z) {
-      int32_t* const hz = h + z * slice;
+      int32_t* const hz = h + z * h_slice;
       float* const out = do_z ? nullptr : frame_.esdf_m.data + z * slice;
       const bool uniform =
           pass_x(frame_.occupied.data + z * slice, hz, sh.nx, static_cast<std::size_t>(sh.ny),
-                 l.rows.get());
+                 l.rows.get(), vector);
       if (do_y && !uniform) {
-        pass_axis(hz, sh.nx, 1, slice, sh.ny, nx, l, env, out, res, frame_.narrow);
+        pass_axis(hz, sh.nx, 1, slice, sh.ny, nx, l, env, out, nx, res, frame_.narrow, vector);
       } else if (out != nullptr) {
         to_metres(hz, out, slice, res);
       }
@@ -504,8 +528,8 @@ void EsdtStage::run_chunk(int phase, int chunk, uint32_t worker) noexcept {
     const int32_t y0 = chunk * kRowsPerChunk;
     const int32_t y1 = std::min(sh.ny, y0 + kRowsPerChunk);
     const std::size_t offset = static_cast<std::size_t>(y0) * nx;
-    pass_axis(h + offset, sh.nx, y1 - y0, nx, sh.nz, slice, l, env, frame_.esdf_m.data + offset,
-              res, frame_.narrow);
+    pass_axis(h + offset, sh.nx, y1 - y0, nx, sh.nz, h_slice, l, env, frame_.esdf_m.data + offset,
+              slice, res, frame_.narrow, vector);
   }
 }
 

@@ -4,6 +4,7 @@
 // Not a header: it defines functions in the includer's namespace.
 
 constexpr int32_t kUnroll = 4;  // offsets between two tests of "all proven"
+static_assert(kUnroll == 4, "the sweeps reduce a group as a tree of four");
 
 inline V vmin(V a, V b) { return a < b ? a : b; }  // pminsd / vpminsd / smin
 inline bool any_lane(V v) {
@@ -26,9 +27,21 @@ inline V load(const int32_t* p) {
 inline void store(int32_t* p, V v) { std::memcpy(p, &v, sizeof(V)); }
 inline V select(V mask, V a, V b) { return (mask & a) | (~mask & b); }
 
-void sweep(const int32_t* in, int32_t* out, int32_t* mag, int32_t len,
-             int32_t pitch, int32_t max_radius, uint8_t* needs_envelope) noexcept {
+// Lanes c..c+kSweepLanes-1 of in's row i, lanes at or past `width` as +1 (see the header).
+inline V load_in(const int32_t* in, std::size_t stride, std::size_t i, std::size_t c, V valid) {
+  return select(valid, load(in + i * stride + c), valid - valid + 1);
+}
+// -1 on lanes c + l < width, 0 on the others.
+inline V lanes_below(std::size_t c, int32_t width) {
+  V lane;
+  for (int32_t l = 0; l < kSweepLanes; ++l) lane[l] = static_cast<int32_t>(c) + l;
+  return lane < width;
+}
+
+void sweep(const int32_t* in, std::size_t in_stride, int32_t width, int32_t* out, int32_t* mag,
+           int32_t len, int32_t pitch, int32_t max_radius, uint8_t* needs_envelope) noexcept {
   const std::size_t p = static_cast<std::size_t>(pitch);
+  const std::size_t is = in_stride;
   const std::size_t n = static_cast<std::size_t>(len);
   const V zero = {};
   const V one = zero + 1;
@@ -39,10 +52,11 @@ void sweep(const int32_t* in, int32_t* out, int32_t* mag, int32_t len,
     // each class's smallest magnitude in the lane (the floor of what its sites can add).
     V floor_free = inf;
     V floor_occupied = inf;
-    V prev = load(in + c) >> 31;
+    const V valid = lanes_below(c, width);
+    V prev = load_in(in, is, 0, c, valid) >> 31;
     V f = cap;
     for (std::size_t i = 0; i < n; ++i) {
-      const V a = load(in + i * p + c);
+      const V a = load_in(in, is, i, c, valid);
       const V s = a >> 31;
       const V m = (a ^ s) - s;
       store(mag + i * p + c, m);
@@ -56,7 +70,7 @@ void sweep(const int32_t* in, int32_t* out, int32_t* mag, int32_t len,
     // min(its own m, b^2).
     V g = cap;
     for (std::size_t i = n; i-- > 0;) {
-      const V s = load(in + i * p + c) >> 31;
+      const V s = load_in(in, is, i, c, valid) >> 31;
       g = select(s ^ prev, one, vmin(g + 1, cap));
       prev = s;
       const V b = vmin(load(out + i * p + c), g);
@@ -65,13 +79,17 @@ void sweep(const int32_t* in, int32_t* out, int32_t* mag, int32_t len,
     V envelope = zero;
     for (std::size_t i = 0; i < n; ++i) {
       V best = load(out + i * p + c);
-      const V s = load(in + i * p + c) >> 31;
+      const V s = load_in(in, is, i, c, valid) >> 31;
       // A site of the voxel's own class at offset >= d adds at least floor + d^2; one of the
       // other class at least d^2 >= b^2, already in best.
       const V floor = select(s, floor_occupied, floor_free);
       // Offsets kUnroll at a time, one test a group. Past an end of the column the row index
       // is clamped: the clamped row is a real site whose offset is smaller than d, so its
-      // candidate with d^2 is larger than one already seen and changes nothing.
+      // candidate with d^2 is larger than one already seen and changes nothing. Groups whose
+      // rows all lie inside the column (most) skip the clamps, and the group's candidates
+      // are reduced in a tree (min(a + e^2, b + e^2) = min(a, b) + e^2: nothing overflows,
+      // see kSweepInf) so that `best` waits on one minimum a group, not on 2 * kUnroll.
+      const int32_t* const mc = mag + c;
       for (int32_t d = 1;; d += kUnroll) {
         const V bad = (best > floor + d * d) & ~envelope;
         if (!any_lane(bad)) break;
@@ -80,13 +98,26 @@ void sweep(const int32_t* in, int32_t* out, int32_t* mag, int32_t len,
           envelope |= bad;
           break;
         }
-        for (int32_t k = 0; k < kUnroll; ++k) {
-          const int32_t e = d + k;
-          const std::size_t ue = static_cast<std::size_t>(e);
-          const std::size_t lo = i >= ue ? i - ue : 0;
-          const std::size_t hi = i + ue < n ? i + ue : n - 1;
-          best = vmin(best, load(mag + lo * p + c) + e * e);
-          best = vmin(best, load(mag + hi * p + c) + e * e);
+        const std::size_t ud = static_cast<std::size_t>(d);
+        if (i >= ud + kUnroll - 1 && i + ud + kUnroll - 1 < n) {
+          const int32_t* lo = mc + (i - ud) * p;
+          const int32_t* hi = mc + (i + ud) * p;
+          V t[kUnroll];
+          for (int32_t k = 0; k < kUnroll; ++k) {
+            const int32_t e = d + k;
+            t[k] = vmin(load(lo), load(hi)) + e * e;
+            lo -= p;
+            hi += p;
+          }
+          best = vmin(best, vmin(vmin(t[0], t[1]), vmin(t[2], t[3])));
+        } else {
+          for (int32_t k = 0; k < kUnroll; ++k) {
+            const int32_t e = d + k;
+            const std::size_t ue = static_cast<std::size_t>(e);
+            const std::size_t lo = i >= ue ? i - ue : 0;
+            const std::size_t hi = i + ue < n ? i + ue : n - 1;
+            best = vmin(best, vmin(load(mc + lo * p), load(mc + hi * p)) + e * e);
+          }
         }
       }
       store(out + i * p + c, (best ^ s) - s);
@@ -98,16 +129,58 @@ void sweep(const int32_t* in, int32_t* out, int32_t* mag, int32_t len,
 }
 
 
+// In place: r[j] lane l becomes r[l] lane j (an 8 x 8 block of int32; three rounds of
+// two-input shuffles, as unpacklo/hi, unpacklo/hi 64 and a 128-bit swap would do).
+static_assert(kSweepLanes == 8, "transpose8 is written for 8 lanes");
+inline void transpose8(V* r) {
+  const V lo32 = {0, 8, 1, 9, 4, 12, 5, 13};
+  const V hi32 = {2, 10, 3, 11, 6, 14, 7, 15};
+  const V lo64 = {0, 1, 8, 9, 4, 5, 12, 13};
+  const V hi64 = {2, 3, 10, 11, 6, 7, 14, 15};
+  const V lo128 = {0, 1, 2, 3, 8, 9, 10, 11};
+  const V hi128 = {4, 5, 6, 7, 12, 13, 14, 15};
+  V t[8], u[8];
+  for (int k = 0; k < 8; k += 2) {
+    t[k] = __builtin_shuffle(r[k], r[k + 1], lo32);
+    t[k + 1] = __builtin_shuffle(r[k], r[k + 1], hi32);
+  }
+  for (int k = 0; k < 8; k += 4) {
+    u[k] = __builtin_shuffle(t[k], t[k + 2], lo64);
+    u[k + 1] = __builtin_shuffle(t[k], t[k + 2], hi64);
+    u[k + 2] = __builtin_shuffle(t[k + 1], t[k + 3], lo64);
+    u[k + 3] = __builtin_shuffle(t[k + 1], t[k + 3], hi64);
+  }
+  for (int k = 0; k < 4; ++k) {
+    r[k] = __builtin_shuffle(u[k], u[k + 4], lo128);
+    r[k + 4] = __builtin_shuffle(u[k], u[k + 4], hi128);
+  }
+}
+
+typedef uint8_t B8 __attribute__((vector_size(kSweepLanes)));
+
 // The x pass of up to kSweepLanes rows at once, one lane a row (see rows_x in the header).
+// The rows go in and out through 8 x 8 register transposes, 8 voxels of every row a step.
 void rows_x(const uint8_t* const* rows, int32_t* const* outs, int32_t count, int32_t nx,
             int32_t* scratch) noexcept {
   const std::size_t n = static_cast<std::size_t>(nx);
   constexpr std::size_t kL = static_cast<std::size_t>(kSweepLanes);
   int32_t* const cls = scratch;          // (x, lane): -1 occupied, 0 free
   int32_t* const fwd = scratch + n * kL;  // (x, lane): distance to the other class on the left
+  const uint8_t* in[kL];
+  for (std::size_t l = 0; l < kL; ++l) in[l] = rows[l < static_cast<std::size_t>(count) ? l : 0];
+  std::size_t x0 = 0;
+  for (; x0 + kL <= n; x0 += kL) {
+    V r[kL];
+    for (std::size_t l = 0; l < kL; ++l) {
+      B8 b;
+      std::memcpy(&b, in[l] + x0, sizeof(B8));
+      r[l] = __builtin_convertvector(b, V) != 0;  // -1 where occupied
+    }
+    transpose8(r);
+    for (std::size_t j = 0; j < kL; ++j) store(cls + (x0 + j) * kL, r[j]);
+  }
   for (std::size_t l = 0; l < kL; ++l) {
-    const uint8_t* r = rows[l < static_cast<std::size_t>(count) ? l : 0];
-    for (std::size_t x = 0; x < n; ++x) cls[x * kL + l] = r[x] != 0 ? -1 : 0;
+    for (std::size_t x = x0; x < n; ++x) cls[x * kL + l] = in[l][x] != 0 ? -1 : 0;
   }
   const V zero = {};
   const V one = zero + 1;
@@ -128,9 +201,16 @@ void rows_x(const uint8_t* const* rows, int32_t* const* outs, int32_t count, int
     const V b = vmin(load(fwd + x * kL), g);
     store(fwd + x * kL, ((b * b) ^ s) - s);
   }
-  for (std::size_t l = 0; l < static_cast<std::size_t>(count); ++l) {
-    int32_t* o = outs[l];
-    for (std::size_t x = 0; x < n; ++x) o[x] = fwd[x * kL + l];
+  const std::size_t m = static_cast<std::size_t>(count);
+  x0 = 0;
+  for (; x0 + kL <= n; x0 += kL) {
+    V r[kL];
+    for (std::size_t j = 0; j < kL; ++j) r[j] = load(fwd + (x0 + j) * kL);
+    transpose8(r);
+    for (std::size_t l = 0; l < m; ++l) store(outs[l] + x0, r[l]);
+  }
+  for (std::size_t l = 0; l < m; ++l) {
+    for (std::size_t x = x0; x < n; ++x) outs[l][x] = fwd[x * kL + l];
   }
 }
 
@@ -190,9 +270,16 @@ inline bool any_lane_w(W v) {
   return any_lane(x);
 }
 
-void sweep_narrow(const int32_t* in, int32_t* out, int32_t* scratch, int32_t len, int32_t pitch,
-                  int32_t max_radius, uint8_t* needs_envelope) noexcept {
+inline Pair load2_in(const int32_t* in, std::size_t stride, std::size_t i, std::size_t c,
+                     const Pair& valid) {
+  return {load_in(in, stride, i, c, valid.lo), load_in(in, stride, i, c + kSweepLanes, valid.hi)};
+}
+
+void sweep_narrow(const int32_t* in, std::size_t in_stride, int32_t width, int32_t* out,
+                  int32_t* scratch, int32_t len, int32_t pitch, int32_t max_radius,
+                  uint8_t* needs_envelope) noexcept {
   const std::size_t p = static_cast<std::size_t>(pitch);
+  const std::size_t is = in_stride;
   const std::size_t n = static_cast<std::size_t>(len);
   uint16_t* const mag = reinterpret_cast<uint16_t*>(scratch);
   uint16_t* const tmp = mag + n * p;
@@ -204,10 +291,11 @@ void sweep_narrow(const int32_t* in, int32_t* out, int32_t* scratch, int32_t len
   for (std::size_t c = 0; c < p; c += kNarrowLanes) {
     W floor_free = inf;
     W floor_occupied = inf;
-    W prev = narrow(sign_of(load2(in + c)));
+    const Pair valid = {lanes_below(c, width), lanes_below(c + kSweepLanes, width)};
+    W prev = narrow(sign_of(load2_in(in, is, 0, c, valid)));
     W f = cap;
     for (std::size_t i = 0; i < n; ++i) {
-      const Pair a = load2(in + i * p + c);
+      const Pair a = load2_in(in, is, i, c, valid);
       const W m = narrow({narrow_magnitude(a.lo), narrow_magnitude(a.hi)});
       const W cls = narrow(sign_of(a));
       wstore(mag + i * p + c, m);
@@ -219,7 +307,7 @@ void sweep_narrow(const int32_t* in, int32_t* out, int32_t* scratch, int32_t len
     }
     W g = cap;
     for (std::size_t i = n; i-- > 0;) {
-      const W cls = narrow(sign_of(load2(in + i * p + c)));
+      const W cls = narrow(sign_of(load2_in(in, is, i, c, valid)));
       g = wselect(cls ^ prev, one, wmin(g + 1, cap));
       prev = cls;
       const W b = wmin(wload(tmp + i * p + c), g);
@@ -228,9 +316,10 @@ void sweep_narrow(const int32_t* in, int32_t* out, int32_t* scratch, int32_t len
     W envelope = wz;
     for (std::size_t i = 0; i < n; ++i) {
       W best = wload(tmp + i * p + c);
-      const Pair s = sign_of(load2(in + i * p + c));
+      const Pair s = sign_of(load2_in(in, is, i, c, valid));
       const W cls = narrow(s);
       const W floor = wselect(cls, floor_occupied, floor_free);
+      const uint16_t* const mc = mag + c;
       for (int32_t d = 1;; d += kUnroll) {
         const W bad = reinterpret_cast<W>(best > floor + static_cast<uint16_t>(d * d)) & ~envelope;
         if (!any_lane_w(bad)) break;
@@ -239,14 +328,28 @@ void sweep_narrow(const int32_t* in, int32_t* out, int32_t* scratch, int32_t len
           envelope |= bad;
           break;
         }
-        for (int32_t k = 0; k < kUnroll; ++k) {
-          const int32_t e = d + k;
-          const std::size_t ue = static_cast<std::size_t>(e);
-          const std::size_t lo = i >= ue ? i - ue : 0;
-          const std::size_t hi = i + ue < n ? i + ue : n - 1;
-          const uint16_t ee = static_cast<uint16_t>(e * e);
-          best = wmin(best, wload(mag + lo * p + c) + ee);
-          best = wmin(best, wload(mag + hi * p + c) + ee);
+        // As in sweep(): unclamped groups inside the column, one tree minimum a group.
+        const std::size_t ud = static_cast<std::size_t>(d);
+        if (i >= ud + kUnroll - 1 && i + ud + kUnroll - 1 < n) {
+          const uint16_t* lo = mc + (i - ud) * p;
+          const uint16_t* hi = mc + (i + ud) * p;
+          W t[kUnroll];
+          for (int32_t k = 0; k < kUnroll; ++k) {
+            const int32_t e = d + k;
+            t[k] = wmin(wload(lo), wload(hi)) + static_cast<uint16_t>(e * e);
+            lo -= p;
+            hi += p;
+          }
+          best = wmin(best, wmin(wmin(t[0], t[1]), wmin(t[2], t[3])));
+        } else {
+          for (int32_t k = 0; k < kUnroll; ++k) {
+            const int32_t e = d + k;
+            const std::size_t ue = static_cast<std::size_t>(e);
+            const std::size_t lo = i >= ue ? i - ue : 0;
+            const std::size_t hi = i + ue < n ? i + ue : n - 1;
+            best = wmin(best, wmin(wload(mc + lo * p), wload(mc + hi * p)) +
+                                  static_cast<uint16_t>(e * e));
+          }
         }
       }
       const Pair b32 = widen(best);
