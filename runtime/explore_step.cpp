@@ -44,16 +44,7 @@ Expected<ExploreStep> ExploreStep::create(const PipelineConfig& config) {
   ec.frontier.map_resolution_m = config.map.resolution_m;
   ec.frontier.map_lattice_m = config.map.origin_m;
   if (config.explorer_kind == ExplorerKind::kNearestFrontier) {
-    NearestFrontierConfig nc;
-    nc.frontier = ec.frontier;
-    nc.frontier_max_cells = ec.frontier_max_cells;
-    nc.frontier_margin_m = ec.frontier_margin_m;
-    nc.arrive_m = ec.arrive_m;
-    nc.no_progress_time_s = ec.no_progress_time_s;
-    nc.no_progress_m = ec.no_progress_m;
-    nc.check_every = ec.route_refresh_every;
-    nc.route_ahead_m = ec.route_ahead_m;
-    nc.max_path_points = ec.max_path_points;
+    ExplorerConfig nc = ec;  // the search, arrival, progress and route parameters
     // "Reachable" as the planner means it: cells of the frame's voxel edge (a whole
     // number of map cells), kept clear by A*'s radius (the nearest wall cell's centre at
     // least robot_radius_m from the cell's, Chebyshev). The Explorer's coarser 0.2 m cells

@@ -1,5 +1,7 @@
 #include "stages/exploration.h"
 
+#include "stages/route_progress.h"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -367,34 +369,16 @@ uint32_t Explorer::fill_path() noexcept {
 void Explorer::follow_route(const ExplorerInput& in, ExplorerDecision& d) noexcept {
   const double t = in.time_s;
   const Eigen::Vector2d p = in.pose.position_m.head<2>();
-  // Progress: the nearest of the next few route points, then past every one reached.
-  uint32_t best = route_next_;
-  double best_d2 = 1e300;
-  for (uint32_t i = route_next_; i < std::min(route_count_, route_next_ + 8); ++i) {
-    const double d2 = (path_[i].head<2>() - p).squaredNorm();
-    if (d2 < best_d2) {
-      best_d2 = d2;
-      best = i;
-    }
-  }
-  route_next_ = best;
-  const double arrive2 = config_.arrive_m * config_.arrive_m;
-  while (route_next_ + 1 < route_count_ && (path_[route_next_].head<2>() - p).squaredNorm() < arrive2) {
-    ++route_next_;
-  }
-  const Eigen::Vector2d target = path_[route_count_ - 1].head<2>();
-  const bool arrived = route_next_ + 1 == route_count_ && (target - p).squaredNorm() < arrive2;
   // Progress is along the route: the distance to go along it no_progress_m shorter than at
-  // the last progress. Moving about does not count: a
-  // vehicle swinging back and forth between two ways round a wall has made none. A new
-  // route (a refresh, or another target) measures afresh from its first step; only another
-  // target, reached by moving, restarts the clock, so a refresh is never progress by itself.
-  // Distance to go: to the next route point, then along the route (not straight to a
-  // later point: that line may cross rock).
-  double remaining_m = (path_[route_next_].head<2>() - p).norm();
-  for (uint32_t i = route_next_; i + 1 < route_count_; ++i) {
-    remaining_m += (path_[i + 1].head<2>() - path_[i].head<2>()).norm();
-  }
+  // the last progress. Moving about does not count: a vehicle swinging back and forth
+  // between two ways round a wall has made none. A new route (a refresh, or another target)
+  // measures afresh from its first step; only another target, reached by moving, restarts
+  // the clock, so a refresh is never progress by itself.
+  const RouteProgress progress = advance_route(path_.data(), route_count_, route_next_, p, config_.arrive_m);
+  route_next_ = progress.next;
+  const Eigen::Vector2d target = path_[route_count_ - 1].head<2>();
+  const bool arrived = progress.arrived;
+  const double remaining_m = progress.remaining_m;
   if (progress_rebase_steps_ > 0) {
     // A new route: route_next_ settles over its first two steps, so the reference is
     // taken from them, without credit.
@@ -616,19 +600,7 @@ ExplorerDecision Explorer::step(const ExplorerInput& in) noexcept {
     // clearance), the route itself is the fallback path when planning fails.
     d.path_m = path_.data() + route_next_;
     d.path_count = route_count_ - route_next_;
-    Eigen::Vector2d from = p;
-    double left = config_.route_ahead_m;
-    d.goal_m = path_[route_count_ - 1].head<2>();
-    for (uint32_t i = route_next_; i < route_count_; ++i) {
-      const Eigen::Vector2d to = path_[i].head<2>();
-      const double len = (to - from).norm();
-      if (len >= left) {
-        d.goal_m = from + (left / len) * (to - from);
-        break;
-      }
-      left -= len;
-      from = to;
-    }
+    d.goal_m = route_point_ahead(path_.data(), route_count_, route_next_, p, config_.route_ahead_m);
     d.goal_override = true;
   } else {
     // RETURN/HOME: plan to the trail a few metres ahead (A* keeps the clearance the

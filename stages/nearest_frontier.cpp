@@ -1,5 +1,7 @@
 #include "stages/nearest_frontier.h"
 
+#include "stages/route_progress.h"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -14,7 +16,7 @@ Error field_error(const char* field, double value, const char* rule) {
 
 }  // namespace
 
-Expected<NearestFrontierExplorer> NearestFrontierExplorer::create(const NearestFrontierConfig& c) {
+Expected<NearestFrontierExplorer> NearestFrontierExplorer::create(const ExplorerConfig& c) {
   struct Positive {
     const char* name;
     double value;
@@ -28,7 +30,7 @@ Expected<NearestFrontierExplorer> NearestFrontierExplorer::create(const NearestF
   }
   if (!(std::isfinite(c.frontier_margin_m) && c.frontier_margin_m >= 0.0))
     return field_error("frontier_margin_m", c.frontier_margin_m, "must be finite and >= 0");
-  if (c.check_every < 1) return field_error("check_every", c.check_every, "must be >= 1");
+  if (c.route_refresh_every < 1) return field_error("route_refresh_every", c.route_refresh_every, "must be >= 1");
   if (c.max_path_points < 2) return field_error("max_path_points", c.max_path_points, "must be >= 2");
   if (c.frontier_max_cells == 0 && !(c.frontier.map_size_x_m > 0.0)) {
     return field_error("frontier_max_cells", 0,
@@ -111,30 +113,17 @@ void NearestFrontierExplorer::choose(const ExplorerInput& in, ExplorerDecision& 
     return;
   }
   mode_ = ExplorerMode::kHome;
-  route_home(in);  // else hold here and search again after check_every steps
+  route_home(in);  // else hold here and search again after route_refresh_every steps
 }
 
 void NearestFrontierExplorer::follow(const ExplorerInput& in, ExplorerDecision& d) noexcept {
   const double t = in.time_s;
   const Eigen::Vector2d p = in.pose.position_m.head<2>();
-  // Progress along the route: the nearest of the next few points, then past every one
-  // reached.
-  uint32_t best = route_next_;
-  double best_d2 = 1e300;
-  for (uint32_t i = route_next_; i < std::min(route_count_, route_next_ + 8); ++i) {
-    const double d2 = (route_[i] - p).squaredNorm();
-    if (d2 < best_d2) {
-      best_d2 = d2;
-      best = i;
-    }
-  }
-  route_next_ = best;
-  const double arrive2 = config_.arrive_m * config_.arrive_m;
-  while (route_next_ + 1 < route_count_ && (route_[route_next_] - p).squaredNorm() < arrive2) ++route_next_;
+  const RouteProgress progress = advance_route(route_.data(), route_count_, route_next_, p, config_.arrive_m);
+  route_next_ = progress.next;
   const Eigen::Vector2d target = route_[route_count_ - 1];
-  const bool arrived = route_next_ + 1 == route_count_ && (target - p).squaredNorm() < arrive2;
-  double remaining_m = (route_[route_next_] - p).norm();
-  for (uint32_t i = route_next_; i + 1 < route_count_; ++i) remaining_m += (route_[i + 1] - route_[i]).norm();
+  const bool arrived = progress.arrived;
+  const double remaining_m = progress.remaining_m;
   if (remaining_m < progress_remaining_m_ - config_.no_progress_m || progress_remaining_m_ >= 1e300) {
     progress_remaining_m_ = remaining_m;
     progress_time_s_ = t;
@@ -149,7 +138,7 @@ void NearestFrontierExplorer::follow(const ExplorerInput& in, ExplorerDecision& 
       d.dead_end = true;
     }
     choose(in, d);
-  } else if (mode_ == ExplorerMode::kExplore && (++tick_ % config_.check_every) == 0 &&
+  } else if (mode_ == ExplorerMode::kExplore && (++tick_ % config_.route_refresh_every) == 0 &&
              !search_.is_frontier_near(in.map.context, in.map.value_at, target)) {
     choose(in, d);  // seen on the way: no frontier any more, the nearest one now
   }
@@ -172,7 +161,7 @@ ExplorerDecision NearestFrontierExplorer::step(const ExplorerInput& in) noexcept
   if (mode_ != ExplorerMode::kDone) {
     if (route_count_ > 0) {
       follow(in, d);
-    } else if ((tick_++ % config_.check_every) == 0) {
+    } else if ((tick_++ % config_.route_refresh_every) == 0) {
       choose(in, d);  // no route (none found last time): search again now and then
     }
   }
@@ -202,19 +191,7 @@ ExplorerDecision NearestFrontierExplorer::step(const ExplorerInput& in) noexcept
   d.path_m = out_.data();
   d.path_count = n;
   d.path_is_trail = false;
-  Eigen::Vector2d from = p;
-  double left = config_.route_ahead_m;
-  d.goal_m = route_[route_count_ - 1];
-  for (uint32_t i = route_next_; i < route_count_; ++i) {
-    const Eigen::Vector2d to = route_[i];
-    const double len = (to - from).norm();
-    if (len >= left) {
-      d.goal_m = from + (left / len) * (to - from);
-      break;
-    }
-    left -= len;
-    from = to;
-  }
+  d.goal_m = route_point_ahead(route_.data(), route_count_, route_next_, p, config_.route_ahead_m);
   return d;
 }
 

@@ -11,7 +11,7 @@
 // that A* plans the metres ahead with its own clearance. The target is
 //  - reached when the vehicle is within arrive_m of it (given up, never chosen again), or
 //    when the scans on the way have seen it (FrontierSearch::is_frontier_near false,
-//    checked every check_every steps): choose again;
+//    checked every route_refresh_every steps): choose again;
 //  - unreachable when the route's remaining length has not shrunk by no_progress_m in
 //    no_progress_time_s (given up, counted as a dead end): choose again.
 // No frontier left: HOME, a search_goal route to the first pose; DONE there (hover at
@@ -32,26 +32,21 @@
 
 namespace adit {
 
-struct NearestFrontierConfig {
-  // The search, as ExplorerConfig::frontier (its max_path_points capped at max_path_points).
-  FrontierSearchConfig frontier{};
-  // > 0: the searched area is the map's known part (ExplorerMap::known_bounds) plus
-  // frontier_margin_m, in at most this many coarse cells; 0: frontier's area as given.
-  uint32_t frontier_max_cells = 0;
-  double frontier_margin_m = 2.0;
-  double arrive_m = 0.7;             // a target (frontier, home) is reached within this
-  double no_progress_time_s = 8.0;   // route not shortened by no_progress_m in this long:
-  double no_progress_m = 1.0;        //   the target is unreachable
-  uint32_t check_every = 10;         // steps between "target still a frontier?" checks
-  double route_ahead_m = 3.0;        // goal override this far along the route
-  uint32_t max_path_points = 1024;   // route scratch
-};
+// The baseline's configuration is the Explorer's (ExplorerConfig), of which it reads: the
+// search (frontier: the area, cell and clearance; frontier_max_cells > 0: the searched
+// area is the map's known part (ExplorerMap::known_bounds) plus frontier_margin_m, in at
+// most that many coarse cells; 0: frontier's area as given), arrive_m (a target, frontier
+// or home, is reached within this), no_progress_time_s / no_progress_m (route not
+// shortened by no_progress_m in that long: the target is unreachable),
+// route_refresh_every (steps between "target still a frontier?" checks), route_ahead_m
+// (the goal override this far along the route) and max_path_points (route scratch; the
+// search's max_path_points is capped at it). The rest is the Explorer's own.
 
 class NearestFrontierExplorer {
  public:
   // Errors name the field and value (non-finite or non-positive distances and times, zero
   // counts, a search config FrontierSearch::create refuses, no searched area at all).
-  static Expected<NearestFrontierExplorer> create(const NearestFrontierConfig& config);
+  static Expected<NearestFrontierExplorer> create(const ExplorerConfig& config);
 
   // One decision per frame. Without a map (in.map not valid) or with a non-finite pose or
   // time: the mode kept, no override, no path.
@@ -65,10 +60,10 @@ class NearestFrontierExplorer {
   Eigen::Vector2d target_m() const noexcept {
     return route_count_ > 0 ? route_[route_count_ - 1] : Eigen::Vector2d::Zero();
   }
-  const NearestFrontierConfig& config() const noexcept { return config_; }
+  const ExplorerConfig& config() const noexcept { return config_; }
 
  private:
-  NearestFrontierExplorer(const NearestFrontierConfig& c, FrontierSearch s)
+  NearestFrontierExplorer(const ExplorerConfig& c, FrontierSearch s)
       : config_(c), search_(std::move(s)) {}
   void set_area(const ExplorerInput& in) noexcept;
   bool choose_frontier(const ExplorerInput& in) noexcept;
@@ -77,7 +72,7 @@ class NearestFrontierExplorer {
   void choose(const ExplorerInput& in, ExplorerDecision& d) noexcept;
   void follow(const ExplorerInput& in, ExplorerDecision& d) noexcept;
 
-  NearestFrontierConfig config_;
+  ExplorerConfig config_;
   FrontierSearch search_;
   std::vector<Eigen::Vector2d> route_;
   std::vector<Eigen::Vector3d> out_;   // the decision's path (world points at flight height)

@@ -46,8 +46,8 @@ uint8_t corridor_value(const void* context, double x_m, double y_m) noexcept {
   return m->cells[static_cast<std::size_t>(iy * Corridor::kNx + ix)];
 }
 
-NearestFrontierConfig corridor_config() {
-  NearestFrontierConfig c;
+ExplorerConfig corridor_config() {
+  ExplorerConfig c;
   c.frontier.map_origin_m = {0.0, -2.0};
   c.frontier.map_size_x_m = Corridor::kNx * Corridor::kRes;
   c.frontier.map_size_y_m = Corridor::kNy * Corridor::kRes;
@@ -83,7 +83,7 @@ struct Flight {
   }
 };
 
-Flight make_flight(const Corridor& m, NearestFrontierConfig c = corridor_config()) {
+Flight make_flight(const Corridor& m, ExplorerConfig c = corridor_config()) {
   auto e = NearestFrontierExplorer::create(c);
   EXPECT_TRUE(e) << e.error().message;
   return Flight{std::move(*e), &m};
@@ -134,7 +134,7 @@ TEST(NearestFrontier, ATargetSeenOnTheWayIsDroppedAndNothingLeftMeansHomeThenDon
   m.set(16.0, 20.0, 100);
   ExplorerDecision d;
   for (int i = 0; i < 20 && f.explorer.mode() == ExplorerMode::kExplore; ++i) d = f.step(x += 0.1);
-  // Noticed within check_every steps, without flying on to the old target.
+  // Noticed within route_refresh_every steps, without flying on to the old target.
   EXPECT_EQ(d.mode, ExplorerMode::kHome);
   EXPECT_LT(x, 10.0);
   ASSERT_TRUE(f.explorer.has_target());
@@ -177,7 +177,7 @@ TEST(NearestFrontier, WithoutAnyFrontierAtHomeItIsDoneAtOnce) {
 }
 
 TEST(NearestFrontier, BadConfigNamesTheField) {
-  NearestFrontierConfig c = corridor_config();
+  ExplorerConfig c = corridor_config();
   c.arrive_m = 0.0;
   auto e = NearestFrontierExplorer::create(c);
   ASSERT_FALSE(e);
@@ -188,9 +188,9 @@ TEST(NearestFrontier, BadConfigNamesTheField) {
   ASSERT_FALSE(e);
   EXPECT_NE(e.error().message.find("no_progress_time_s"), std::string::npos) << e.error().message;
   c = corridor_config();
-  c.check_every = 0;
+  c.route_refresh_every = 0;
   EXPECT_FALSE(NearestFrontierExplorer::create(c));
-  c = NearestFrontierConfig{};  // no area and no frontier_max_cells: nothing to search
+  c = ExplorerConfig{};  // no area and no frontier_max_cells: nothing to search
   e = NearestFrontierExplorer::create(c);
   ASSERT_FALSE(e);
   EXPECT_NE(e.error().message.find("frontier_max_cells"), std::string::npos) << e.error().message;
