@@ -62,6 +62,24 @@ void bind_pipeline_config(ConfigBinder& b, PipelineConfig& c, PolicyNames& polic
 
   b.add_bool("explore.enabled", &c.explore_enabled);
   b.add("explore.frontier_max_cells", &c.explorer.frontier_max_cells, uint32_t{0}, uint32_t{1} << 26);
+  // The explorer's dead-end timers and route following (ExplorerConfig; the baseline takes
+  // arrive_m, no_progress_*, route_* from here too).
+  b.add("explore.dead_end_time_s", &c.explorer.dead_end_time_s, 0.01, 600.0);
+  b.add("explore.no_frontier_time_s", &c.explorer.no_frontier_time_s, 0.01, 600.0);
+  b.add("explore.no_progress_time_s", &c.explorer.no_progress_time_s, 0.01, 600.0);
+  b.add("explore.no_progress_m", &c.explorer.no_progress_m, 0.01, 100.0);
+  b.add("explore.commit_time_s", &c.explorer.commit_time_s, 0.01, 600.0);
+  b.add("explore.frontier_every", &c.explorer.frontier_every, uint32_t{1}, uint32_t{1000});
+  b.add("explore.frontier_radius_m", &c.explorer.frontier_radius_m, 0.1, 1000.0);
+  b.add("explore.branch_goal_m", &c.explorer.branch_goal_m, 0.1, 100.0);
+  b.add("explore.arrive_m", &c.explorer.arrive_m, 0.05, 100.0);
+  b.add("explore.revisit_m", &c.explorer.revisit_m, 0.1, 10000.0);
+  b.add("explore.route_refresh_every", &c.explorer.route_refresh_every, uint32_t{1}, uint32_t{1000});
+  b.add("explore.route_ahead_m", &c.explorer.route_ahead_m, 0.1, 100.0);
+  // The Explorer's frontier search: coarse cell edge (a whole number of map cells) and the
+  // cells kept off the walls.
+  b.add("explore.frontier_cell_m", &c.explorer.frontier.cell_m, 0.005, 10.0);
+  b.add("explore.frontier_clearance_cells", &c.explorer.frontier.clearance_cells, uint32_t{0}, uint32_t{8});
 
   b.add_string("vehicle.odom_frame", &c.vehicle.odom_frame, {});
   b.add_string("vehicle.base_frame", &c.vehicle.base_frame, {});
