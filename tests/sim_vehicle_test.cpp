@@ -95,6 +95,37 @@ TEST(SimVehicle, TheStopEnvelopeCapsTheSpeedTowardsAWallSoThatAPlanTurningBackSt
   }
 }
 
+TEST(SimVehicle, BrakingForTheEnvelopeIsNotSharedWithATurn) {
+  // At cruise speed along +x with a wall 1.0 m ahead, the braking distance at 2 m/s and
+  // 2 m/s^2; the plan turns off 63 degrees towards +y (free). The envelope's cap assumes
+  // the whole acceleration brakes: the vehicle must stop short of the wall even though it
+  // wants to speed up across at the same time (pro rata it ran 1.43 m).
+  VehicleConfig c;
+  auto v = Vehicle::create(c, Pose{});
+  ASSERT_TRUE(v);
+  const std::vector<Eigen::Vector3d> path = {{0, 0, 0}, {50, 0, 0}};
+  v->set_path(path.data(), 2);
+  for (int i = 0; i < 300; ++i) v->step(0.01);
+  ASSERT_GT(v->state().velocity_mps.x(), 1.99);
+  const Eigen::Vector3d p0 = v->state().position_m;
+  StopEnvelope e;  // a wall across x = 1.0 m in every direction that meets it
+  e.valid = true;
+  e.origin_m = p0.head<2>();
+  for (uint32_t k = 0; k < kStopDirections; ++k) {
+    const double cos_a = std::cos(2.0 * 3.14159265358979323846 * k / kStopDirections);
+    e.free_m[k] = cos_a > 0.02 ? static_cast<float>(std::min(50.0, 1.0 / cos_a)) : 50.0F;
+  }
+  v->set_stop_envelope(e);
+  const std::vector<Eigen::Vector3d> turn = {p0, p0 + Eigen::Vector3d(10, 20, 0)};
+  v->set_path(turn.data(), 2);
+  double farthest = 0.0;
+  for (int i = 0; i < 300; ++i) {
+    v->step(0.01);
+    farthest = std::max(farthest, v->state().position_m.x() - p0.x());
+  }
+  EXPECT_LE(farthest, 1.0 + 0.03) << farthest;
+}
+
 TEST(SimVehicle, TheStopEnvelopeLeavesOtherDirectionsFree) {
   VehicleConfig c;
   auto v = Vehicle::create(c, Pose{});

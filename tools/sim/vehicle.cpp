@@ -164,16 +164,32 @@ void Vehicle::step(double dt) noexcept {
   // within the envelope that way (a turn sweeps the velocity through directions nearer
   // the walls than the path's own).
   const Eigen::Vector2d v2 = state_.velocity_mps.head<2>();
+  Eigen::Vector2d brake_dir = Eigen::Vector2d::Zero();  // non-zero: braking for the envelope
   if (envelope_.valid && v2.norm() > 0.05) {
     const Eigen::Vector2d u = v2.normalized();
     const double cap_u = stop_speed_cap(u);
     const double along = desired.head<2>().dot(u);
     if (along > cap_u) desired.head<2>() -= (along - cap_u) * u;
+    if (v2.norm() > cap_u) brake_dir = u;  // too fast this way: slowing it goes first
   }
-  // Acceleration-limited velocity change, then integrate.
+  // Acceleration-limited velocity change, then integrate. Braking for the envelope comes
+  // first: its cap assumes the whole max_accel_mps2 stops the vehicle, so a turn flown at
+  // the same time gets only what braking leaves. (Shared pro rata, a vehicle at 2 m/s
+  // turning off 60 degrees ran 1.43 m towards a wall 1.0 m ahead.)
   Eigen::Vector3d dv = desired - state_.velocity_mps;
   const double max_dv = config_.max_accel_mps2 * dt;
-  if (dv.norm() > max_dv) dv *= max_dv / dv.norm();
+  const double dv_brake = brake_dir.dot(dv.head<2>());  // < 0: slowing along brake_dir
+  if (dv.norm() > max_dv && dv_brake < 0.0) {
+    const double brake = std::max(dv_brake, -max_dv);
+    Eigen::Vector3d rest = dv;
+    rest.head<2>() -= dv_brake * brake_dir;
+    const double left = std::sqrt(std::max(0.0, max_dv * max_dv - brake * brake));
+    if (rest.norm() > left) rest *= left / rest.norm();
+    dv = rest;
+    dv.head<2>() += brake * brake_dir;
+  } else if (dv.norm() > max_dv) {
+    dv *= max_dv / dv.norm();
+  }
   const Eigen::Vector3d v0 = state_.velocity_mps;
   state_.velocity_mps += dv;
   const double speed = state_.velocity_mps.norm();
