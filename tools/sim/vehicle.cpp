@@ -175,7 +175,7 @@ void Vehicle::step(double dt) noexcept {
   // Acceleration-limited velocity change, then integrate. Braking for the envelope comes
   // first: its cap assumes the whole max_accel_mps2 stops the vehicle, so a turn flown at
   // the same time gets only what braking leaves. (Shared pro rata, a vehicle at 2 m/s
-  // turning off 60 degrees ran 1.43 m towards a wall 1.0 m ahead.)
+  // whose plan turned off 63 degrees ran 1.23 m towards a wall 1.0 m ahead.)
   Eigen::Vector3d dv = desired - state_.velocity_mps;
   const double max_dv = config_.max_accel_mps2 * dt;
   const double dv_brake = brake_dir.dot(dv.head<2>());  // < 0: slowing along brake_dir
