@@ -71,7 +71,11 @@ struct ExplorerConfig {
   double flip_window_s = 4.0;
   double no_progress_time_s = 8.0;
   double no_progress_m = 1.0;
-  double no_frontier_time_s = 3.0;       // with a map only
+  // With a map only. 1 s, not 3 s: with the map the dead end's RETURN is the search to the
+  // nearest frontier, so turning back as soon as nothing is left ahead costs nothing, and
+  // each of the 3 s went on into a mapped room or arm (office 168.6 -> 131.5 s over 5
+  // seeds, subt 718.7 -> 705.8 s, depot 77.7 -> 58.2 s; forest 77.0 -> 80.0 s).
+  double no_frontier_time_s = 1.0;
   double frontier_ray_m = 25.0;          // with a map: how far branch rays look for unknown
   double frontier_radius_m = 24.0;       // with a map: frontier search ahead (> scanner range)
   uint32_t min_frontier_cells = 6;       // lattice hits that make a frontier

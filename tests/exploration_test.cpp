@@ -514,7 +514,11 @@ TEST(Explorer, NoFrontierFromACutOffPocketIsNotTheEndTheSearchRunsAgainOnTheWay)
   TMap m;
   m.set(19.0, 6.0, 21.0, 10.0, 255);  // the bar's north end is still unknown
   m.set(10.0, -4.0, 10.3, -1.0, 0);   // the niche
-  Driver d = make_driver(map_config());
+  // The dead end at the niche's bottom: the 1.8 s down it, facing its end, see no frontier
+  // ahead either, so the timer must outlast them.
+  ExplorerConfig c = map_config();
+  c.no_frontier_time_s = 3.0;
+  Driver d = make_driver(c);
   for (double x = 1.0; x <= 10.15; x += 0.2) map_step(d, m, {x, 0.0}, 0.0, EndpointStatus::kOk);
   for (double y = 0.0; y >= -3.5; y -= 0.2) map_step(d, m, {10.15, y}, -90.0 * kDeg, EndpointStatus::kOk);
   ExplorerDecision dec;
