@@ -106,6 +106,7 @@ struct Executor::Impl {
   std::atomic<bool> astar_done{false}; // the A* thread has left: nothing more for the explorer
 
   std::array<LatencyHistogram, kStages> stage_hist;
+  std::array<LatencyHistogram, kStages> deferred_hist;  // work after the hand-off (frame_step.h)
   LatencyHistogram explore_hist;
   LatencyHistogram frame_hist;
   LatencyHistogram jitter_hist;
@@ -316,6 +317,9 @@ void Executor::Impl::stage_loop(std::size_t i) noexcept {
       }
     }
     ring.publish(cursor, seq);
+    // Off the frame's path: the slot is downstream's now; the next frame waits for this.
+    const int64_t deferred_start = rt::now_ns();
+    if (run_deferred_stage_work(i, stages)) deferred_hist[i].record(rt::now_ns() - deferred_start);
   }
   ring.close(cursor);
   if (i == kAstarPosition) astar_done.store(true, std::memory_order_release);
@@ -498,6 +502,7 @@ RunSummary Executor::summary() const {
     s.misses_by_stage[i] = m.misses_by_stage[i].get();
     s.overruns[i] = m.overruns[i].get();
     s.stage_latency_ms[i] = summarize(m.stage_hist[i], 1e6);
+    s.deferred_ms[i] = summarize(m.deferred_hist[i], 1e6);
   }
   s.explore_latency_ms = summarize(m.explore_hist, 1e6);
   s.explore_steps = m.explore_hist.count();

@@ -91,8 +91,19 @@ void run_frame_stage(std::size_t position, PipelineStages& stages, FrameSlot& sl
   }
 }
 
+bool run_deferred_stage_work(std::size_t position, PipelineStages& stages) noexcept {
+  if (position >= kFrameStageCount) return false;
+  switch (kFrameStages[position].id) {
+    case StageId::kMap: return stages.map.finish_scan();
+    default: return false;
+  }
+}
+
 void run_frame(PipelineStages& stages, FrameSlot& slot, FrameStepState& state) noexcept {
-  for (std::size_t i = 0; i < kFrameStageCount; ++i) run_frame_stage(i, stages, slot, state);
+  for (std::size_t i = 0; i < kFrameStageCount; ++i) {
+    run_frame_stage(i, stages, slot, state);
+    (void)run_deferred_stage_work(i, stages);
+  }
 }
 
 }  // namespace adit

@@ -50,7 +50,13 @@ struct FrameStepState {
 void run_frame_stage(std::size_t position, PipelineStages& stages, FrameSlot& slot,
                      FrameStepState& state) noexcept;
 
-// Every frame stage in pipeline order, on one thread.
+// The work of the stage at `position` that its frame does not wait for, run once the slot
+// has been handed on (the executor: after publishing it; it must not touch the slot):
+// the mapping stage's far cells of the scan (MappingStage::finish_scan). True when there
+// was any (the executor times it: RunSummary::deferred_ms).
+bool run_deferred_stage_work(std::size_t position, PipelineStages& stages) noexcept;
+
+// Every frame stage in pipeline order, each followed by its deferred work, on one thread.
 void run_frame(PipelineStages& stages, FrameSlot& slot, FrameStepState& state) noexcept;
 
 }  // namespace adit

@@ -96,7 +96,14 @@ struct PipelineThreads {
   // makes GCC 12 warn -Wmaybe-uninitialized wherever a config is destroyed).
   template <std::size_t... I>
   static std::array<rt::ThreadConfig, kFrameStageCount> stage_threads_of(std::index_sequence<I...>) {
-    return {{rt::ThreadConfig{kFrameStages[I].thread_name, 1, rt::SchedPolicy::kFifo, 70}...}};
+    return {{rt::ThreadConfig{kFrameStages[I].thread_name, 1, rt::SchedPolicy::kFifo,
+                              default_stage_priority(I)}...}};
+  }
+  // SCHED_FIFO 70 on core 1, but the map's thread one below: after it hands a frame on it
+  // integrates the scan's far cells (frame_step.h), and at equal priority FIFO would make
+  // the frame's later stages wait for that (a woken thread does not preempt its equal).
+  static constexpr int default_stage_priority(std::size_t position) noexcept {
+    return kFrameStages[position].id == StageId::kMap ? 65 : 70;
   }
 
  public:

@@ -82,6 +82,11 @@ std::string to_json(const RunSummary& s) {
   latency[kExploreStage.name] = percentiles(s.explore_latency_ms);
   latency["frame"] = percentiles(s.frame_latency_ms);
   j["latency_ms"] = latency;
+  Json deferred = Json::object();  // only the stages that have work after the hand-off
+  for (std::size_t i = 0; i < kFrameStageCount; ++i) {
+    if (s.deferred_ms[i].count > 0) deferred[kFrameStages[i].name] = percentiles(s.deferred_ms[i]);
+  }
+  j["deferred_ms"] = deferred;
   j["jitter_us"] = percentiles(s.jitter_us);
   return j.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
 }

@@ -45,6 +45,9 @@ struct RunSummary {
   double deadline_ms = 0.0;
   double resolution_m = 0.0;
   std::array<Percentiles, kFrameStageCount> stage_latency_ms{};  // index = pipeline position
+  // A stage's work after it handed the frame on (runtime/frame_step.h: the map's far cells),
+  // which delays no frame; count 0 for stages that have none.
+  std::array<Percentiles, kFrameStageCount> deferred_ms{};
   Percentiles explore_latency_ms{};  // one explorer step (adit-explore)
   uint64_t explore_steps = 0;
   uint64_t explore_overruns = 0;     // explorer steps over budgets.explore_ms

@@ -30,7 +30,7 @@ MappingResult MappingStage::step(const LaserScan& scan, const Pose& pose,
     return r;
   }
   if (integrate_scan) {
-    r.integrated = map_.integrate(scan, pose);
+    r.integrated = map_.integrate_near(scan, pose);
   } else {
     r.integrated.bad_pose = !pose.position_m.allFinite() || !std::isfinite(pose.yaw_rad);
   }
@@ -46,6 +46,12 @@ MappingResult MappingStage::step(const LaserScan& scan, const Pose& pose,
     r.status = MappingStatus::kMapFull;
   }
   return r;
+}
+
+bool MappingStage::finish_scan() noexcept {
+  if (!map_.has_pending_rest()) return false;
+  cells_dropped_ += map_.integrate_rest().cells_dropped;
+  return true;
 }
 
 bool MappingStage::integrate(const LaserScan& scan, const Pose& pose) noexcept {

@@ -1,7 +1,10 @@
 #pragma once
 // MappingStage: the first stage of every frame. Integrates the frame's scan at its pose
 // into the vehicle's own OccupancyMap (stages/occupancy_map.h) and cuts the local-map
-// frame around the vehicle from that map. The map lives here, in the stage, for the whole
+// frame around the vehicle from that map. step() writes only the part of the scan the
+// frame shows (OccupancyMap::integrate_near) before the cut; finish_scan(), called once the
+// frame has been handed on, writes the rest (most of a 20 m beam lies outside the 5 m
+// frame), so the frame does not wait for far cells it never reads. The map lives here, in the stage, for the whole
 // run; other threads may read it (map(): the explorer's frontier search) while step() runs.
 // Thread-safety: step() on one thread; noexcept, allocation-free.
 #include <cstdint>
@@ -33,11 +36,15 @@ class MappingStage {
   // Errors: the map's (naming the field and value).
   static Expected<MappingStage> create(const OccupancyMapConfig& config);
 
-  // Integrates `scan` at `pose` (unless integrate_scan is false: a scan already in the
-  // map), then cuts the frame around pose.position_m into `occupancy` (0-100, 255 unknown;
-  // outside the height band 100) and sets `frame`.
+  // Integrates the part of `scan` at `pose` within the frame (unless integrate_scan is
+  // false: a scan already in the map), then cuts the frame around pose.position_m into
+  // `occupancy` (0-100, 255 unknown; outside the height band 100) and sets `frame`.
   MappingResult step(const LaserScan& scan, const Pose& pose, GridView<uint8_t> occupancy,
                      VoxelFrame& frame, bool integrate_scan = true) noexcept;
+
+  // Integrates the rest of the last scan step() took; true when there was any. Any later
+  // step() or integrate() does it first if this was not called, so no update is ever lost.
+  bool finish_scan() noexcept;
 
   // Integrates a scan into the map without cutting a frame (a scan no frame takes: see
   // FrameSource::take_unmapped). False when the pose or scan is not usable.

@@ -94,6 +94,10 @@ Expected<OccupancyMap> OccupancyMap::create(const OccupancyMapConfig& c) {
   m.pool_ = std::make_unique<PoolCounters>();
   m.n_ = static_cast<int32_t>(std::round(q));
   m.filler_ = detail::ColumnFiller(m.n_);
+  m.pending_.walk.reset(new BeamWalk[kMaxScanBeams]);
+  m.pending_.hit_x.reset(new int32_t[kMaxScanBeams]);
+  m.pending_.hit_y.reset(new int32_t[kMaxScanBeams]);
+  m.pending_.hit_range_m.reset(new float[kMaxScanBeams]);
   m.value_thresholds_.reset(new double[100]);
   for (int v = 1; v <= 100; ++v) m.value_thresholds_[static_cast<std::size_t>(v - 1)] = logit((v - 0.5) / 100.0);
   // Frame voxel i covers [i res, (i + 1) res) from the frame origin, which lies on a map
@@ -216,54 +220,76 @@ void OccupancyMap::update(int32_t ix, int32_t iy, float delta, IntegrateResult& 
   update_cell(static_cast<std::size_t>(c), delta);
 }
 
-void OccupancyMap::clear_along(double x, double y, double dx, double dy, double length,
-                               IntegrateResult& result) noexcept {
+OccupancyMap::BeamWalk OccupancyMap::start_walk(double x, double y, double dx, double dy,
+                                                double length) const noexcept {
   const double res = config_.resolution_m;
-  int32_t ix = cell_x(x);
-  int32_t iy = cell_y(y);
+  BeamWalk w;
+  w.ix = cell_x(x);
+  w.iy = cell_y(y);
   const double gx = (x - config_.origin_m.x()) / res;
   const double gy = (y - config_.origin_m.y()) / res;
-  const int32_t step_x = dx > 0.0 ? 1 : -1;
-  const int32_t step_y = dy > 0.0 ? 1 : -1;
-  const double t_delta_x = dx != 0.0 ? res / std::abs(dx) : kInf;
-  const double t_delta_y = dy != 0.0 ? res / std::abs(dy) : kInf;
-  double t_max_x = dx != 0.0 ? ((dx > 0.0 ? ix + 1.0 - gx : gx - ix) * res) / std::abs(dx) : kInf;
-  double t_max_y = dy != 0.0 ? ((dy > 0.0 ? iy + 1.0 - gy : gy - iy) * res) / std::abs(dy) : kInf;
-  double t_enter = 0.0;
+  w.step_x = dx > 0.0 ? 1 : -1;
+  w.step_y = dy > 0.0 ? 1 : -1;
+  w.t_delta_x = dx != 0.0 ? res / std::abs(dx) : kInf;
+  w.t_delta_y = dy != 0.0 ? res / std::abs(dy) : kInf;
+  w.t_max_x = dx != 0.0 ? ((dx > 0.0 ? w.ix + 1.0 - gx : gx - w.ix) * res) / std::abs(dx) : kInf;
+  w.t_max_y = dy != 0.0 ? ((dy > 0.0 ? w.iy + 1.0 - gy : gy - w.iy) * res) / std::abs(dy) : kInf;
+  w.t_enter = 0.0;
+  w.length = length;
+  return w;
+}
+
+bool OccupancyMap::walk(BeamWalk& w, const BlockRect* near, IntegrateResult& result) noexcept {
   // The block under the ray is looked up once per block crossed, not once per cell.
   int32_t block_x = 0;
   int32_t block_y = 0;
   int64_t base = -2;  // -2: none looked up yet; -1: no block to be had there
-  while (t_enter < length) {
-    const int32_t bx = block_of(ix);
-    const int32_t by = block_of(iy);
+  while (w.t_enter < w.length) {
+    const int32_t bx = block_of(w.ix);
+    const int32_t by = block_of(w.iy);
     if (base == -2 || bx != block_x || by != block_y) {
+      if (near != nullptr && !near->contains(bx, by)) return true;
       block_x = bx;
       block_y = by;
-      const int32_t b = in_range(ix) && in_range(iy) ? find_or_take_block(bx, by) : -1;
+      const int32_t b = in_range(w.ix) && in_range(w.iy) ? find_or_take_block(bx, by) : -1;
       base = b < 0 ? -1 : static_cast<int64_t>(b) * static_cast<int64_t>(kCellsPerBlock);
     }
     if (base < 0) {
       ++result.cells_dropped;
-      result.nearest_dropped_m = std::min(result.nearest_dropped_m, t_enter);
+      result.nearest_dropped_m = std::min(result.nearest_dropped_m, w.t_enter);
     } else {
-      update_cell(static_cast<std::size_t>(base + local_of(iy) * kBlockCells + local_of(ix)), miss_logodds_);
+      update_cell(static_cast<std::size_t>(base + local_of(w.iy) * kBlockCells + local_of(w.ix)),
+                  miss_logodds_);
     }
-    if (t_max_x < t_max_y) {
-      t_enter = t_max_x;
-      t_max_x += t_delta_x;
-      ix += step_x;
+    if (w.t_max_x < w.t_max_y) {
+      w.t_enter = w.t_max_x;
+      w.t_max_x += w.t_delta_x;
+      w.ix += w.step_x;
     } else {
-      t_enter = t_max_y;
-      t_max_y += t_delta_y;
-      iy += step_y;
+      w.t_enter = w.t_max_y;
+      w.t_max_y += w.t_delta_y;
+      w.iy += w.step_y;
     }
   }
+  return false;
 }
 
 IntegrateResult OccupancyMap::integrate(const LaserScan& scan, const Pose& pose) noexcept {
+  return integrate_within(scan, pose, false);
+}
+
+IntegrateResult OccupancyMap::integrate_near(const LaserScan& scan, const Pose& pose) noexcept {
+  return integrate_within(scan, pose, true);
+}
+
+IntegrateResult OccupancyMap::integrate_within(const LaserScan& scan, const Pose& pose,
+                                               bool split) noexcept {
   IntegrateResult result;
   result.nearest_dropped_m = kInf;
+  if (pending_.active) {  // the previous scan's far cells first: the map never skips a part
+    const IntegrateResult rest = integrate_rest();
+    result.cells_dropped += rest.cells_dropped;
+  }
   const double x = pose.position_m.x();
   const double y = pose.position_m.y();
   if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(pose.yaw_rad) ||
@@ -278,6 +304,17 @@ IntegrateResult OccupancyMap::integrate(const LaserScan& scan, const Pose& pose)
     scan_stamp_ = 1;
   }
   take_blocks_around(x, y);
+  // The near blocks: those under the frame cut() takes around (x, y), whatever its snapping
+  // (half its size plus a frame voxel and a map cell), so the cut reads only final cells.
+  BlockRect near;
+  const double half = 0.5 * config_.frame_size_m + config_.frame_resolution_m + config_.resolution_m;
+  near.bx0 = block_of(cell_x(x - half));
+  near.bx1 = block_of(cell_x(x + half));
+  near.by0 = block_of(cell_y(y - half));
+  near.by1 = block_of(cell_y(y + half));
+  const BlockRect* bound = split ? &near : nullptr;
+  pending_.walks = 0;
+  pending_.hits = 0;
   const uint32_t count = std::min(scan.count, kMaxScanBeams);
   // Hits first, so that the misses of other beams of this scan do not clear them.
   for (uint32_t i = 0; i < count; ++i) {
@@ -285,8 +322,17 @@ IntegrateResult OccupancyMap::integrate(const LaserScan& scan, const Pose& pose)
     if (!(r > 0.0) || !(r <= config_.max_range_m)) continue;
     const double a = pose.yaw_rad + scan.angle_min_rad + i * scan.angle_increment_rad;
     const double e = r + kEndpointNudgeM;
+    const int32_t hx = cell_x(x + e * std::cos(a));
+    const int32_t hy = cell_y(y + e * std::sin(a));
+    if (bound != nullptr && !bound->contains(block_of(hx), block_of(hy))) {
+      pending_.hit_x[pending_.hits] = hx;
+      pending_.hit_y[pending_.hits] = hy;
+      pending_.hit_range_m[pending_.hits] = static_cast<float>(r);
+      ++pending_.hits;
+      continue;
+    }
     const uint32_t dropped = result.cells_dropped;
-    update(cell_x(x + e * std::cos(a)), cell_y(y + e * std::sin(a)), hit_logodds_, result);
+    update(hx, hy, hit_logodds_, result);
     if (result.cells_dropped != dropped) result.nearest_dropped_m = std::min(result.nearest_dropped_m, r);
   }
   for (uint32_t i = 0; i < count; ++i) {
@@ -297,9 +343,30 @@ IntegrateResult OccupancyMap::integrate(const LaserScan& scan, const Pose& pose)
     }
     const double length = r <= config_.max_range_m ? r : config_.no_return_free_m;
     const double a = pose.yaw_rad + scan.angle_min_rad + i * scan.angle_increment_rad;
-    clear_along(x, y, std::cos(a), std::sin(a), length, result);
+    BeamWalk w = start_walk(x, y, std::cos(a), std::sin(a), length);
+    if (walk(w, bound, result)) pending_.walk[pending_.walks++] = w;
     ++result.beams_used;
   }
+  pending_.active = pending_.walks > 0 || pending_.hits > 0;
+  return result;
+}
+
+IntegrateResult OccupancyMap::integrate_rest() noexcept {
+  IntegrateResult result;
+  result.nearest_dropped_m = kInf;
+  if (!pending_.active) return result;
+  // The same scan: its stamp still marks the cells the near part updated (none of these).
+  for (uint32_t i = 0; i < pending_.hits; ++i) {
+    const uint32_t dropped = result.cells_dropped;
+    update(pending_.hit_x[i], pending_.hit_y[i], hit_logodds_, result);
+    if (result.cells_dropped != dropped) {
+      result.nearest_dropped_m = std::min(result.nearest_dropped_m, static_cast<double>(pending_.hit_range_m[i]));
+    }
+  }
+  for (uint32_t i = 0; i < pending_.walks; ++i) (void)walk(pending_.walk[i], nullptr, result);
+  pending_.active = false;
+  pending_.walks = 0;
+  pending_.hits = 0;
   return result;
 }
 

@@ -83,6 +83,18 @@ class OccupancyMap {
   // Integrates one scan taken at `pose` (the scan's (x, y) origin and yaw; z ignored).
   IntegrateResult integrate(const LaserScan& scan, const Pose& pose) noexcept;
 
+  // The same integration in two parts, so that the mapping stage hands its frame on before
+  // the far cells of 20 m beams are written. integrate_near() updates only the cells of the
+  // blocks under the local frame around the pose (every cell cut() reads there) and keeps
+  // where each beam leaves them; integrate_rest() then updates every other cell of that
+  // scan. Together they update exactly the cells integrate() does, to the same values:
+  // each cell once per scan, hits first, and the two cell sets are disjoint (a beam that
+  // leaves a rectangle of blocks from inside never comes back). A scan still pending is
+  // finished before any other is integrated, so the map never skips a part.
+  IntegrateResult integrate_near(const LaserScan& scan, const Pose& pose) noexcept;
+  IntegrateResult integrate_rest() noexcept;
+  bool has_pending_rest() const noexcept { return pending_.active; }
+
   // Cell value 0-100 (round(100 p)) or kMapUnknown (never observed, or no block there).
   uint8_t value(int32_t ix, int32_t iy) const noexcept;
   uint8_t value_at(double x_m, double y_m) const noexcept { return value(cell_x(x_m), cell_y(y_m)); }
@@ -134,8 +146,29 @@ class OccupancyMap {
   float logodds(int32_t ix, int32_t iy) const noexcept;
   void update(int32_t ix, int32_t iy, float delta, IntegrateResult& result) noexcept;
   void update_cell(std::size_t i, float delta) noexcept;  // at most once per scan
-  void clear_along(double x, double y, double dx, double dy, double length,
-                   IntegrateResult& result) noexcept;
+  // A beam's cell walk (exact ray casting, Amanatides-Woo), resumable where it stopped.
+  struct BeamWalk {
+    int32_t ix = 0, iy = 0;        // the cell entered at t_enter
+    int32_t step_x = 0, step_y = 0;
+    double t_max_x = 0.0, t_max_y = 0.0;      // distance (m) to the next x / y cell edge
+    double t_delta_x = 0.0, t_delta_y = 0.0;  // distance (m) across a cell in x / y
+    double t_enter = 0.0;                     // distance (m) at which cell (ix, iy) is entered
+    double length = 0.0;                      // the beam clears [0, length)
+  };
+  // Cells [bx0, bx1] x [by0, by1] in block coordinates (inclusive).
+  struct BlockRect {
+    int32_t bx0 = 0, by0 = 0, bx1 = -1, by1 = -1;
+    bool contains(int32_t bx, int32_t by) const noexcept {
+      return bx >= bx0 && bx <= bx1 && by >= by0 && by <= by1;
+    }
+  };
+  BeamWalk start_walk(double x, double y, double dx, double dy, double length) const noexcept;
+  // Clears the beam's cells from where it stands to its length; with `near`, stops at the
+  // first cell of a block outside it and returns true (the walk then resumes from there).
+  bool walk(BeamWalk& w, const BlockRect* near, IntegrateResult& result) noexcept;
+  // integrate() and integrate_near(): hits and misses within `near` (nullptr: everywhere);
+  // the rest kept in pending_.
+  IntegrateResult integrate_within(const LaserScan& scan, const Pose& pose, bool split) noexcept;
   uint8_t value_of_logodds(float l) const noexcept;
 
   OccupancyMapConfig config_;
@@ -169,6 +202,18 @@ class OccupancyMap {
   // first cell of the frame (the frame origin is snapped on the map lattice).
   std::unique_ptr<int32_t[]> footprint_lo_;
   std::unique_ptr<int32_t[]> footprint_hi_;
+  // What integrate_near() left for integrate_rest(): the walks that left the near blocks
+  // and the hits outside them (kMaxScanBeams each, allocated at create()).
+  struct PendingRest {
+    bool active = false;
+    uint32_t walks = 0;
+    uint32_t hits = 0;
+    std::unique_ptr<BeamWalk[]> walk;
+    std::unique_ptr<int32_t[]> hit_x;
+    std::unique_ptr<int32_t[]> hit_y;
+    std::unique_ptr<float[]> hit_range_m;
+  };
+  PendingRest pending_;
   uint16_t scan_stamp_ = 0;
   int32_t n_ = 0;
   detail::ColumnFiller filler_;

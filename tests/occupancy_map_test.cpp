@@ -358,6 +358,84 @@ TEST(OccupancyMap, AnExhaustedPoolIsCountedAndTheFrameRefusedNeverAllocated) {
   EXPECT_NE(stage->map().value_at(0.01, 0.01), kMapUnknown);
 }
 
+// The mapping stage's split (OccupancyMap::integrate_near, then the frame cut, then
+// integrate_rest after the hand-off) against integrate() of the whole scan: the cut after
+// the near part is bit-identical to the cut of the whole scan, and the maps agree on every
+// cell after the rest, also when the rest is left to the next scan's integration.
+TEST(OccupancyMap, NearPartThenRestEqualsTheWholeScan) {
+  // A 30 m square hall with random pillars, scanned with 20 m beams from random poses.
+  auto world = World::create({0.0, 0.0}, 600, 600, 0.05);
+  ASSERT_TRUE(world);
+  for (int32_t y = 2; y < 598; ++y)
+    for (int32_t x = 2; x < 598; ++x) world->set_free(x, y, 0.0F, 2.0F);
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int32_t> pos(10, 590);
+  for (int p = 0; p < 80; ++p) {
+    const int32_t cx = pos(rng), cy = pos(rng);
+    for (int32_t y = cy - 3; y <= cy + 3; ++y)
+      for (int32_t x = cx - 3; x <= cx + 3; ++x) world->set_rock(x, y);
+  }
+  ScannerConfig sc;
+  sc.beams = 1440;
+  sc.fov_deg = 240.0;
+  sc.max_range_m = 20.0;
+  auto scanner = Scanner::create(sc);
+  ASSERT_TRUE(scanner);
+  for (const double frame_res : {0.1, 0.05, 0.25}) {
+    OccupancyMapConfig c = map_config();
+    c.pool_blocks = 512;
+    c.frame_resolution_m = frame_res;
+    auto whole = OccupancyMap::create(c);
+    auto split = OccupancyMap::create(c);
+    ASSERT_TRUE(whole && split);
+    Grid<uint8_t> cut_whole(whole->frame_shape()), cut_split(split->frame_shape());
+    VoxelFrame frame_whole, frame_split;
+    std::uniform_real_distribution<double> u(1.0, 29.0), yaw(-3.2, 3.2), off(-0.049, 0.049);
+    for (int scans = 0; scans < 12;) {
+      Pose p;
+      p.position_m = {u(rng), u(rng), 0.5};
+      p.yaw_rad = yaw(rng);
+      if (world->is_occupied(p.position_m.x(), p.position_m.y(), 0.5)) continue;
+      ++scans;
+      LaserScan scan;
+      scanner->scan(*world, p, scan);
+      const IntegrateResult a = whole->integrate(scan, p);
+      const IntegrateResult b = split->integrate_near(scan, p);
+      EXPECT_EQ(a.beams_used, b.beams_used);
+      EXPECT_TRUE(split->has_pending_rest());  // 20 m beams leave the 5 m frame
+      // The cut off the frame's centre too: any snapping of the frame origin.
+      Eigen::Vector3d at = p.position_m;
+      at.x() += off(rng);
+      at.y() += off(rng);
+      ASSERT_TRUE(whole->cut(at, cut_whole.view(), frame_whole));
+      ASSERT_TRUE(split->cut(at, cut_split.view(), frame_split));
+      ASSERT_EQ(frame_whole.origin_m, frame_split.origin_m);
+      ASSERT_TRUE(std::equal(cut_whole.data(), cut_whole.data() + cut_whole.size(),
+                             cut_split.data()))
+          << "frame resolution " << frame_res << ", scan " << scans;
+      // Every other scan leaves its rest to the next integration, which does it first.
+      if (scans % 2 == 0) {
+        EXPECT_EQ(split->integrate_rest().cells_dropped, 0U);
+        EXPECT_FALSE(split->has_pending_rest());
+      }
+    }
+    (void)split->integrate_rest();
+    ASSERT_EQ(whole->blocks_used(), split->blocks_used());
+    int32_t lo_x = 0, lo_y = 0, hi_x = 0, hi_y = 0;
+    ASSERT_TRUE(whole->known_bounds(lo_x, lo_y, hi_x, hi_y));
+    std::size_t differing = 0, known = 0;
+    for (int32_t y = lo_y; y <= hi_y; ++y) {
+      for (int32_t x = lo_x; x <= hi_x; ++x) {
+        const double pw = whole->probability(x, y);
+        differing += pw != split->probability(x, y);
+        known += pw >= 0.0;
+      }
+    }
+    EXPECT_EQ(differing, 0U) << "frame resolution " << frame_res;
+    EXPECT_GT(known, 100000U);
+  }
+}
+
 TEST(OccupancyMap, TheMappingStageRefusesBadInputAndWrongShapes) {
   auto stage = MappingStage::create(map_config());
   ASSERT_TRUE(stage);

@@ -347,6 +347,13 @@ void print_table(const RunSummary& s) {
     const Percentiles& p = s.stage_latency_ms[i];
     std::printf("%-10s %10.3f %10.3f %10.3f %10.3f\n", kFrameStages[i].name, p.p50, p.p99, p.p999, p.max);
   }
+  for (std::size_t i = 0; i < kFrameStageCount; ++i) {
+    const Percentiles& d = s.deferred_ms[i];
+    if (d.count == 0) continue;
+    const std::string name = std::string(kFrameStages[i].name) + "+";
+    std::printf("%-10s %10.3f %10.3f %10.3f %10.3f   (after the hand-off)\n", name.c_str(), d.p50,
+                d.p99, d.p999, d.max);
+  }
   if (s.explore_steps > 0) {
     const Percentiles& e = s.explore_latency_ms;
     std::printf("%-10s %10.3f %10.3f %10.3f %10.3f   (off the frame path)\n", kExploreStage.name,
