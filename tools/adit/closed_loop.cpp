@@ -370,9 +370,12 @@ Expected<ClosedLoopResult> run_fast(const FastRunOptions& o) {
     }
     // The frame step, stage by stage, each timed in this thread's CPU time
     // (ClosedLoopResult::stage_ms): on a busy machine the wall time would measure the load.
+    // A stage's deferred work (the map's far cells) counts with it, as its cost, and runs
+    // before the explorer reads the map, which so holds the whole scan (run_frame's order).
     for (std::size_t i = 0; i < kFrameStageCount; ++i) {
       const int64_t t0 = rt::thread_cpu_ns();
       run_frame_stage(i, *stages, slot, state);
+      (void)run_deferred_stage_work(i, *stages);
       const int64_t t1 = rt::thread_cpu_ns();
       if (!slot.bad()) stage_ms[i].push_back(static_cast<double>(t1 - t0) * 1e-6);
     }
