@@ -42,7 +42,9 @@ struct StageInfo {
 // --frames 600 --summary F`, latency_ms.NAME.max), and fast mode on every world and
 // occmaps map at both resolutions (`tools/scripts/stage_costs.py`, CPU ms, max). The margin
 // over that worst frame is written beside each:
-//   map 10: worst 5.06 ms real time (forest, 0.05 m), 5.14 ms CPU (warehouse): x1.9;
+//   map 10: worst 5.06 ms real time (forest, 0.05 m) with the whole scan before the cut,
+//     1.96 ms since its far cells follow the hand-off (25 Dec, the same runs), 5.14 ms CPU
+//     for both parts (warehouse): x1.9, kept for sources whose scans come in bursts;
 //   threshold 3: worst 0.43 ms real time (scripted, 0.05 m), 1.55 ms CPU (forest): x1.9;
 //   esdt 15: worst 7.55 ms real time (small, 0.05 m, the frame shared with the helper
 //     thread), 10.1 ms CPU on one thread (willow-full, 0.05 m): x1.5;
