@@ -64,7 +64,10 @@ struct VehicleLinkConfig {
   bool px4 = false;                // odometry from PX4, setpoints to PX4 as well
   vehicle::VehicleInterfaceConfig vehicle{};
   uint32_t max_path_points = 4096; // longest path published / flown
-  uint32_t backlog_capacity = 32;  // scans queued for the map (3.2 s at 10 Hz frames)
+  // Scans queued for the map: 3.2 s of a 40 Hz scanner (5.8 KiB each). Scans are accepted
+  // from the first odometry on, while `adit run` is still creating its pipeline (the map's
+  // 48 MiB pool, locked memory): 32 overflowed there once on a loaded 2-core machine.
+  uint32_t backlog_capacity = 128;
   uint32_t latency_capacity = 1u << 20;  // setpoint latencies / scan ages kept
   int cpu_core = 0;                // adit-dds-in / adit-dds-out affinity; -1 unpinned
 };
