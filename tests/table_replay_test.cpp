@@ -40,6 +40,18 @@ TEST(TableCommand, BadOptionsExit2) {
   EXPECT_EQ(test::run_command(adit + " table --bogus 2>&1").exit_code, 2);
   EXPECT_EQ(test::run_command(adit + " table --seeds 1 --max-time 5 --worlds /nonexistent.yaml 2>&1").exit_code, 2);
   EXPECT_EQ(test::run_command(adit + " table --markdown /nonexistent/dir/t.md 2>&1").exit_code, 2);
+  // A config file is read (and refused: missing, or an unknown key) before any run.
+  const test::CommandResult missing = test::run_command(adit + " table --config /nonexistent/c.toml 2>&1");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.output.find("/nonexistent/c.toml"), std::string::npos) << missing.output;
+  const std::string dir = test::make_temp_dir();
+  std::ofstream(dir + "/bad.toml") << "[explore]\nno_such_key = 1\n";
+  const test::CommandResult unknown =
+      test::run_command(adit + " table --seeds 1 --worlds office --config " + dir + "/bad.toml 2>&1");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.output.find("no_such_key"), std::string::npos) << unknown.output;
+  EXPECT_EQ(unknown.output.find("table: office seed 1:"), std::string::npos) << unknown.output;
+  std::system(("rm -rf '" + dir + "'").c_str());
 }
 
 TEST(ReplayCommand, AcesFirstScansGiveAPictureAndASummary) {

@@ -23,6 +23,7 @@
 #include "tools/adit/cli_args.h"
 #include "tools/adit/closed_loop.h"
 #include "tools/adit/commands.h"
+#include "tools/adit/pipeline_config_file.h"
 #include "tools/adit/world_names.h"
 #include "tools/sim/sim_world.h"
 
@@ -36,7 +37,7 @@ void print_help(std::FILE* out) {
   std::fputs(
       "usage: adit table [--seeds N] [--worlds subt,office,forest] [--maps DIR] [--cell-size M]\n"
       "                  [--explorers adit,frontier] [--markdown PATH] [--resolution R]\n"
-      "                  [--max-time S] [--jobs J] [--pictures DIR]\n"
+      "                  [--max-time S] [--jobs J] [--pictures DIR] [--config FILE]\n"
       "  Runs each world with seeds 1..N in fast mode (simulated time) and prints the\n"
       "  paper's exploration table beside the paper's figures.\n"
       "  --seeds N        seeds per world, 1..100 (default 5)\n"
@@ -54,6 +55,8 @@ void print_help(std::FILE* out) {
       "  --jobs J         runs in parallel, 1..2 (default 1)\n"
       "  --pictures DIR   also write DIR/<world>_<seed>.png for every run (the baseline's:\n"
       "                   DIR/<world>_frontier_<seed>.png; a map file's world is its file name)\n"
+      "  --config FILE    pipeline config for every run, over the closed loop's defaults (the\n"
+      "                   keys of adit run --print-config; checked before any run)\n"
       "  Worlds: small, subt, office, forest, or a map file (.yaml, .map). A map on which the\n"
       "  vehicle cannot fly from its start is refused before any run (exit 2).\n"
       "  SIGINT/SIGTERM: the runs in flight stop, the table of the runs done is printed and\n"
@@ -147,6 +150,7 @@ int table_main(int argc, char** argv) {
   std::string maps_dir;
   double cell_size = 0.1;
   std::vector<ExplorerKind> explorers = {ExplorerKind::kAdit};
+  std::string config_path;
   while (args.next()) {
     if (args.is("--help") || args.is("-h")) {
       print_help(stdout);
@@ -207,6 +211,10 @@ int table_main(int argc, char** argv) {
       auto v = args.string_value();
       if (!v) return std::fprintf(stderr, "%s\n", v.error().message.c_str()), 2;
       pictures = *v;
+    } else if (args.is("--config")) {
+      auto v = args.string_value();
+      if (!v) return std::fprintf(stderr, "%s\n", v.error().message.c_str()), 2;
+      config_path = *v;
     } else if (args.is("--jobs")) {
       auto v = args.uint_value(1, 2);
       if (!v) return std::fprintf(stderr, "%s\n", v.error().message.c_str()), 2;
@@ -225,9 +233,21 @@ int table_main(int argc, char** argv) {
     if (!worlds_given) worlds.clear();
     worlds.insert(worlds.end(), maps->begin(), maps->end());
   }
+  // Every run's pipeline: the closed loop's defaults, the config file over them.
+  PipelineConfig base = closed_loop_pipeline_config();
+  if (!config_path.empty()) {
+    if (Status loaded = load_pipeline_config(config_path, base); !loaded) {
+      std::fprintf(stderr, "adit table: %s\n", loaded.error().message.c_str());
+      return 2;
+    }
+  }
   {
-    PipelineConfig pipeline = closed_loop_pipeline_config();
+    PipelineConfig pipeline = base;
     pipeline.resolution_m = resolution;
+    if (Status valid = pipeline.validate(); !valid) {
+      std::fprintf(stderr, "adit table: %s\n", valid.error().message.c_str());
+      return 2;
+    }
     for (const std::string& w : worlds) {
       if (Status ok = check_world(w, "--worlds"); !ok) {
         std::fprintf(stderr, "adit table: %s\n", ok.error().message.c_str());
@@ -286,6 +306,7 @@ int table_main(int argc, char** argv) {
       o.resolution_m = resolution;
       o.max_time_s = max_time;
       o.movingai_cell_m = cell_size;
+      o.pipeline = base;
       o.pipeline.explorer_kind = j.explorer;
       const std::string label = world_label(j.world);
       const std::string tag = j.explorer == ExplorerKind::kAdit ? "" : std::string("_") + explorer_kind_name(j.explorer);
