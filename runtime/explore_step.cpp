@@ -43,18 +43,23 @@ Expected<ExploreStep> ExploreStep::create(const PipelineConfig& config) {
   ec.max_range_m = config.endpoint.max_range_m;
   ec.frontier.map_resolution_m = config.map.resolution_m;
   ec.frontier.map_lattice_m = config.map.origin_m;
+  // "Reachable" as the planner means it: cells of the frame's voxel edge (a whole number of
+  // map cells), kept clear by A*'s radius (the nearest wall cell's centre at least
+  // robot_radius_m from the cell's, Chebyshev). The Explorer's coarser 0.2 m cells kept one
+  // cell (0.3 m) off the walls: routes through gaps A* cannot pass, which the baseline,
+  // with no end-point rule to carry on, chose again and again.
+  const double planner_cell = std::max(
+      config.map.resolution_m, config.map.resolution_m * std::round(config.resolution_m / config.map.resolution_m));
+  const auto planner_clearance = static_cast<uint32_t>(
+      std::max(1.0, std::ceil(config.astar.robot_radius_m / planner_cell - 1e-9) - 1.0));
+  if (ec.frontier_as_planner) {
+    ec.frontier.cell_m = planner_cell;
+    ec.frontier.clearance_cells = planner_clearance;
+  }
   if (config.explorer_kind == ExplorerKind::kNearestFrontier) {
     ExplorerConfig nc = ec;  // the search, arrival, progress and route parameters
-    // "Reachable" as the planner means it: cells of the frame's voxel edge (a whole
-    // number of map cells), kept clear by A*'s radius (the nearest wall cell's centre at
-    // least robot_radius_m from the cell's, Chebyshev). The Explorer's coarser 0.2 m cells
-    // kept one cell (0.3 m) off the walls: routes through gaps A* cannot pass, which the
-    // baseline, with no end-point rule to carry on, chose again and again.
-    const double cell = std::max(config.map.resolution_m,
-                                 config.map.resolution_m * std::round(config.resolution_m / config.map.resolution_m));
-    nc.frontier.cell_m = cell;
-    nc.frontier.clearance_cells =
-        static_cast<uint32_t>(std::max(1.0, std::ceil(config.astar.robot_radius_m / cell - 1e-9) - 1.0));
+    nc.frontier.cell_m = planner_cell;
+    nc.frontier.clearance_cells = planner_clearance;
     if (nc.frontier_max_cells == 0 && !(nc.frontier.map_size_x_m > 0.0)) {
       return make_error("--explorer frontier needs the explorer's frontier search "
                         "(explore.frontier_max_cells > 0, as in the closed loop)");

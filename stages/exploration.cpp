@@ -70,11 +70,21 @@ Expected<Explorer> Explorer::create(const ExplorerConfig& c) {
   if (!(std::isfinite(c.route_ahead_m) && c.route_ahead_m > 0.0))
     return field_error("route_ahead_m", c.route_ahead_m, "must be finite and > 0");
   if (c.route_refresh_every < 1) return field_error("route_refresh_every", c.route_refresh_every, "must be >= 1");
+  if (!(std::isfinite(c.frontier_window_half_m) && c.frontier_window_half_m > 0.0))
+    return field_error("frontier_window_half_m", c.frontier_window_half_m, "must be finite and > 0");
+  if (!(std::isfinite(c.frontier_min_length_m) && c.frontier_min_length_m > 0.0))
+    return field_error("frontier_min_length_m", c.frontier_min_length_m, "must be finite and > 0");
   Explorer e(c);
   if (!(std::isfinite(c.frontier_margin_m) && c.frontier_margin_m >= 0.0))
     return field_error("frontier_margin_m", c.frontier_margin_m, "must be finite and >= 0");
   if (c.frontier.map_size_x_m > 0.0 || c.frontier_max_cells > 0) {
     FrontierSearchConfig fc = c.frontier;
+    if (std::isfinite(fc.cell_m) && fc.cell_m > 0.0) {
+      // The frontier's size in metres, as cells of this search (FrontierSearch::create
+      // checks the window and the count).
+      fc.window_cells = static_cast<uint32_t>(std::max(1L, std::lround(c.frontier_window_half_m / fc.cell_m)));
+      fc.min_frontier_cells = static_cast<uint32_t>(std::max(1L, std::lround(c.frontier_min_length_m / fc.cell_m)));
+    }
     if (c.frontier_max_cells > 0) {
       // The area is set before each search; until then one cell's worth.
       fc.map_size_x_m = fc.cell_m;

@@ -93,6 +93,25 @@ struct ExplorerConfig {
   double frontier_margin_m = 2.0;
   uint32_t route_refresh_every = 10;     // steps between searches while returning
   double route_ahead_m = 3.0;            // goal override this far along the route
+  // What the search counts as a frontier, in metres whatever its cell: at least
+  // frontier_min_length_m of edge cells (lround(length / cell) of them) within
+  // frontier_window_half_m (lround(half / cell) cells) each side of the frontier cell.
+  // They set frontier.min_frontier_cells and frontier.window_cells: on the default 0.2 m
+  // cells 4 in 7 x 7. On the planner's 0.1 m cells (frontier_as_planner) 0.3 m / 0.4 m is
+  // the baseline's frontier (4 in 7 x 7); 0.6 m / 0.8 m there left willow-full 0.783
+  // explored with 1 collision.
+  double frontier_window_half_m = 0.6;
+  double frontier_min_length_m = 0.8;
+  // The frontier search on the planner's own cells: ExploreStep sets frontier.cell_m to the
+  // frame's voxel edge and frontier.clearance_cells from A*'s robot_radius_m, as for the
+  // baseline, so that a frontier the search reaches is one A* can fly to. The default
+  // 0.2 m cells keep 0.3 m off the walls and pass doors A* does not: on willow-full the
+  // vehicle chooses such frontiers and gives them up one after another (70 dead ends, 0.879
+  // explored at the 900 s limit; on the planner's cells with frontier_window_half_m 0.3,
+  // frontier_min_length_m 0.4 and frontier_max_cells 8 M: 510 s, home, 0.901, 20 dead
+  // ends). Not the default: subt seed 5 then flew from one far small frontier to the next
+  // (240 m, 150 m, 400 m apart) and was not home at 900 s.
+  bool frontier_as_planner = false;
 };
 
 enum class ExplorerMode : uint8_t { kExplore, kReturn, kHome, kDone };

@@ -44,8 +44,12 @@ Expected<FrontierSearch> FrontierSearch::create(const FrontierSearchConfig& c) {
   if (c.occupied_value < 1 || c.occupied_value > 100)
     return field_error("occupied_value", c.occupied_value, "must be in 1..100");
   if (c.clearance_cells > 8) return field_error("clearance_cells", c.clearance_cells, "must be <= 8");
-  if (c.min_frontier_cells < 1 || c.min_frontier_cells > 49)
-    return field_error("min_frontier_cells", c.min_frontier_cells, "must be in 1..49");
+  if (c.window_cells < 1 || c.window_cells > 16)
+    return field_error("window_cells", c.window_cells, "must be in 1..16");
+  const uint32_t window_area = (2 * c.window_cells + 1) * (2 * c.window_cells + 1);
+  if (c.min_frontier_cells < 1 || c.min_frontier_cells > window_area)
+    return field_error("min_frontier_cells", c.min_frontier_cells,
+                       "must be in 1..(2 window_cells + 1)^2");
   if (!(std::isfinite(c.given_up_radius_m) && c.given_up_radius_m >= 0.0))
     return field_error("given_up_radius_m", c.given_up_radius_m, "must be finite and >= 0");
   if (c.max_path_points < 2) return field_error("max_path_points", c.max_path_points, "must be >= 2");
@@ -177,8 +181,9 @@ bool FrontierSearch::frontier(int32_t cx, int32_t cy, Eigen::Vector2d& unknown_d
   // wall seen at a grazing angle has holes; the rock behind them is unknown too).
   uint32_t edges = 0;
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-  for (int32_t dy = -3; dy <= 3; ++dy) {
-    for (int32_t dx = -3; dx <= 3; ++dx) {
+  const auto w = static_cast<int32_t>(config_.window_cells);
+  for (int32_t dy = -w; dy <= w; ++dy) {
+    for (int32_t dx = -w; dx <= w; ++dx) {
       if (!contains(cx + dx, cy + dy)) continue;
       if (state(cx + dx, cy + dy) == kUnknown) {
         sum += Eigen::Vector2d(dx, dy);

@@ -12,7 +12,8 @@
 // within clearance_cells (Chebyshev), so the path keeps the vehicle off the walls; moves
 // are 8-connected without corner cutting. An edge cell is a free cell with an unknown
 // 4-neighbour; a frontier cell is a traversable edge cell with at least
-// min_frontier_cells edge cells in its 7 x 7 neighbourhood (a stretch of the boundary of
+// min_frontier_cells edge cells in its window (window_cells each side, 7 x 7 by default:
+// a stretch of the boundary of
 // the known space, not the cell in front of a hole in a wall seen at grazing angle), farther than
 // given_up_radius_m from every point passed to give_up() (frontiers that could not be
 // explored: shadows behind pillars, pockets too narrow to enter). The path is the BFS
@@ -40,7 +41,9 @@ struct FrontierSearchConfig {
   double cell_m = 0.2;                // coarse cell edge: a whole number of map cells
   uint8_t occupied_value = 50;        // a map value (0-100) this high is a wall
   uint32_t clearance_cells = 1;       // occupied cells this close make a cell untraversable
-  uint32_t min_frontier_cells = 4;    // edge cells in the 7 x 7 around a frontier cell
+  uint32_t min_frontier_cells = 4;    // edge cells in the window around a frontier cell
+  // Half edge of that window in cells: (2 window_cells + 1)^2 cells, 1..16 (3: 7 x 7).
+  uint32_t window_cells = 3;
   double given_up_radius_m = 1.5;
   uint32_t max_given_up = 256;
   uint32_t max_path_points = 1024;

@@ -159,6 +159,24 @@ TEST(FrontierSearch, GoalPathGoesRoundAWallAndKeepsOffIt) {
   EXPECT_EQ(f->search_frontier(&m, &char_value, {std::nan(""), 1.0}).status, FrontierStatus::kNone);
 }
 
+TEST(FrontierSearch, TheWindowBoundsTheStretchOfEdgeThatCounts) {
+  // The corridor's known end on 0.1 m cells: ten edge cells, 1 m. A 7 x 7 window holds
+  // seven of them, fewer than eight; a 13 x 13 window holds all ten.
+  const CharMap m = corridor_map();
+  FrontierSearchConfig c = config_for(m);
+  c.cell_m = 0.1;
+  c.min_frontier_cells = 8;
+  auto f = FrontierSearch::create(c);
+  ASSERT_TRUE(f) << f.error().message;
+  EXPECT_EQ(f->search_frontier(&m, &char_value, {1.0, 0.6}).status, FrontierStatus::kNone);
+  c.window_cells = 6;
+  f = FrontierSearch::create(c);
+  ASSERT_TRUE(f);
+  const FrontierResult r = f->search_frontier(&m, &char_value, {1.0, 0.6});
+  ASSERT_EQ(r.status, FrontierStatus::kFound);
+  EXPECT_NEAR(r.target_m.x(), 6.0, 0.2);
+}
+
 TEST(FrontierSearch, BadConfigNamesTheField) {
   FrontierSearchConfig c = config_for(corridor_map());
   c.cell_m = 0.07;  // not a whole number of 0.05 m cells
@@ -173,6 +191,16 @@ TEST(FrontierSearch, BadConfigNamesTheField) {
   c = config_for(corridor_map());
   c.min_frontier_cells = 0;
   EXPECT_FALSE(FrontierSearch::create(c));
+  c = config_for(corridor_map());
+  c.min_frontier_cells = 50;  // more than the 7 x 7 window holds
+  f = FrontierSearch::create(c);
+  ASSERT_FALSE(f);
+  EXPECT_NE(f.error().message.find("min_frontier_cells"), std::string::npos) << f.error().message;
+  c = config_for(corridor_map());
+  c.window_cells = 0;
+  f = FrontierSearch::create(c);
+  ASSERT_FALSE(f);
+  EXPECT_NE(f.error().message.find("window_cells"), std::string::npos) << f.error().message;
 }
 
 TEST(FrontierSearch, SearchesDoNotAllocate) {

@@ -80,6 +80,13 @@ void bind_pipeline_config(ConfigBinder& b, PipelineConfig& c, PolicyNames& polic
   // cells kept off the walls.
   b.add("explore.frontier_cell_m", &c.explorer.frontier.cell_m, 0.005, 10.0);
   b.add("explore.frontier_clearance_cells", &c.explorer.frontier.clearance_cells, uint32_t{0}, uint32_t{8});
+  // The Explorer's frontier in metres (its edge cells' length within the half window), the
+  // search on the planner's cells (overrides the two above), and the frontier cells (of
+  // every second map cell) the half disc ahead needs to go on.
+  b.add("explore.frontier_window_half_m", &c.explorer.frontier_window_half_m, 0.01, 10.0);
+  b.add("explore.frontier_min_length_m", &c.explorer.frontier_min_length_m, 0.01, 100.0);
+  b.add_bool("explore.frontier_as_planner", &c.explorer.frontier_as_planner);
+  b.add("explore.frontier_ahead_cells", &c.explorer.min_frontier_cells, uint32_t{1}, uint32_t{100000});
 
   b.add_string("vehicle.odom_frame", &c.vehicle.odom_frame, {});
   b.add_string("vehicle.base_frame", &c.vehicle.base_frame, {});
