@@ -74,12 +74,16 @@ struct ExplorerConfig {
   // With a map only. 1 s, not 3 s: with the map the dead end's RETURN is the search to the
   // nearest frontier, so turning back as soon as nothing is left ahead costs nothing, and
   // each of the 3 s went on into a mapped room or arm (office 168.6 -> 131.5 s over 5
-  // seeds, subt 718.7 -> 705.8 s, depot 77.7 -> 58.2 s; forest 77.0 -> 80.0 s).
-  double no_frontier_time_s = 1.0;
+  // seeds, subt 718.7 -> 705.8 s, depot 77.7 -> 58.2 s; forest 77.0 -> 80.0 s). 0.5 s,
+  // checked every 2nd step, and 30 lattice cells of frontier to go on (issue 16): in small
+  // rooms and open halls a shadow behind a pillar kept the end-point rule flying on where
+  // the search to the nearest frontier was quicker (small 100.3 -> 85.8 s, stage_cave
+  // 58.8 -> 36.8 s, depot 117.8 -> 63.1 s, with the search on the planner's cells).
+  double no_frontier_time_s = 0.5;
   double frontier_ray_m = 25.0;          // with a map: how far branch rays look for unknown
   double frontier_radius_m = 24.0;       // with a map: frontier search ahead (> scanner range)
-  uint32_t min_frontier_cells = 6;       // lattice hits that make a frontier
-  uint32_t frontier_every = 5;           // steps between frontier searches
+  uint32_t min_frontier_cells = 30;      // lattice hits (every 2nd map cell) that make a frontier
+  uint32_t frontier_every = 2;           // steps between frontier searches
   double revisit_m = 15.0;               // flown over old trail this far: a loop closed
   uint32_t max_path_points = 1024;       // direct path scratch (512 m at 0.5 m)
   // The frontier search over the map (used when frontier.map_size_x_m > 0 and the input

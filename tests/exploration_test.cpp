@@ -308,8 +308,19 @@ uint8_t tmap_value(const void* context, double x_m, double y_m) noexcept {
   return m->cells[static_cast<std::size_t>(iy * TMap::kNx + ix)];
 }
 
+// The dead-end rule of the tests below: a frontier ahead is 6 lattice cells (the 2 m wide
+// ends of the T's arms have 10), checked every 5th step, none for 1 s is a dead end. The
+// closed loop's defaults (30 cells, every 2nd step, 0.5 s) end a narrow arm's exploration
+// by the end-point rule at once; these tests are about where the dead ends lead.
+void old_dead_end_rule(ExplorerConfig& c) {
+  c.min_frontier_cells = 6;
+  c.frontier_every = 5;
+  c.no_frontier_time_s = 1.0;
+}
+
 ExplorerConfig map_config() {
   ExplorerConfig c;
+  old_dead_end_rule(c);
   c.frontier.map_origin_m = {0.0, -12.5};
   c.frontier.map_size_x_m = TMap::kNx * TMap::kRes;
   c.frontier.map_size_y_m = TMap::kNy * TMap::kRes;
@@ -488,6 +499,7 @@ TEST(Explorer, WithoutAMapExtentTheSearchCoversTheKnownMap) {
   TMap m;
   m.set(19.0, 6.0, 21.0, 10.0, 255);  // the bar's north end is still unknown
   ExplorerConfig c;
+  old_dead_end_rule(c);
   c.frontier.map_resolution_m = TMap::kRes;
   c.frontier.map_lattice_m = {0.0, -12.5};
   c.frontier_max_cells = 1U << 16;  // 65536 cells of 0.2 m: the 21 m x 20 m known map fits
