@@ -77,8 +77,9 @@ struct ExplorerConfig {
   // seeds, subt 718.7 -> 705.8 s, depot 77.7 -> 58.2 s; forest 77.0 -> 80.0 s). 0.5 s,
   // checked every 2nd step, and 30 lattice cells of frontier to go on (issue 16): in small
   // rooms and open halls a shadow behind a pillar kept the end-point rule flying on where
-  // the search to the nearest frontier was quicker (small 100.3 -> 85.8 s, stage_cave
-  // 58.8 -> 36.8 s, depot 117.8 -> 63.1 s, with the search on the planner's cells).
+  // the search to the nearest frontier was quicker. 25 Dec, seed 1: small 100.4 -> 85.8 s,
+  // stage_cave 44.2 -> 36.4 s, ca_cave 57.0 -> 43.0 s, office 113.3 -> 122.8 s; 5 seeds:
+  // office 131.5 -> 120.2, small 90.5 -> 86.3, subt 705.8 -> 717.8, forest 80.0 -> 90.6 s.
   double no_frontier_time_s = 0.5;
   double frontier_ray_m = 25.0;          // with a map: how far branch rays look for unknown
   double frontier_radius_m = 24.0;       // with a map: frontier search ahead (> scanner range)
