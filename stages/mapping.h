@@ -4,8 +4,9 @@
 // frame around the vehicle from that map. step() writes only the part of the scan the
 // frame shows (OccupancyMap::integrate_near) before the cut; finish_scan(), called once the
 // frame has been handed on, writes the rest (most of a 20 m beam lies outside the 5 m
-// frame), so the frame does not wait for far cells it never reads. The map lives here, in the stage, for the whole
-// run; other threads may read it (map(): the explorer's frontier search) while step() runs.
+// frame), so the frame does not wait for far cells it never reads. The map lives here, in
+// the stage, for the whole run; other threads may read it (map(): the explorer's frontier
+// search) while step() runs.
 // Thread-safety: step() on one thread; noexcept, allocation-free.
 #include <cstdint>
 

@@ -18,11 +18,11 @@
 // band is occupied (100) so the planner stays in the band. Exported values: round(100 p),
 // 255 unknown.
 //
-// Thread-safety: one writer thread (integrate(), cut()). Any number of other threads may
-// read value() / value_at() / probability() at the same time (the explorer's frontier
-// search): cells and the block table are relaxed atomics, a block is published with a
-// release store after it is initialised, so a reader sees each cell either before or after
-// an update, never torn. integrate() and cut() are noexcept and allocation-free.
+// Thread-safety: one writer thread (integrate(), integrate_near(), integrate_rest(), cut()).
+// Any number of other threads may read value() / value_at() / probability() at the same
+// time (the explorer's frontier search): cells and the block table are relaxed atomics, a
+// block is published with a release store after it is initialised, so a reader sees each
+// cell either before or after an update, never torn. The writer's calls are noexcept and allocation-free.
 #include <atomic>
 #include <cstdint>
 #include <memory>

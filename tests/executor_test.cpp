@@ -125,6 +125,14 @@ TEST(Executor, CountsAddUpOverAFixedNumberOfFrames) {
   EXPECT_EQ(s.frame_latency_ms.count, s.completed + s.misses);
   EXPECT_EQ(s.jitter_us.count, s.frames);
   for (const Percentiles& p : s.stage_latency_ms) EXPECT_EQ(p.count, s.frames - s.drops);
+  // Work after the hand-off: the map's far cells, at most once a frame; no other stage has any.
+  for (std::size_t i = 0; i < kFrameStageCount; ++i) {
+    if (kFrameStages[i].id == StageId::kMap) {
+      EXPECT_LE(s.deferred_ms[i].count, s.frames - s.drops);
+    } else {
+      EXPECT_EQ(s.deferred_ms[i].count, 0u) << kFrameStages[i].name;
+    }
+  }
   EXPECT_FALSE(s.realtime);
   // release, the frame stages in pipeline order, the explorer, telemetry.
   ASSERT_EQ(s.threads.size(), kFrameStageCount + 3);
