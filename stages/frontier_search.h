@@ -13,10 +13,10 @@
 // are 8-connected without corner cutting. An edge cell is a free cell with an unknown
 // 4-neighbour; a frontier cell is a traversable edge cell with at least
 // min_frontier_cells edge cells in its window (window_cells each side, 7 x 7 by default:
-// a stretch of the boundary of
-// the known space, not the cell in front of a hole in a wall seen at grazing angle), farther than
-// given_up_radius_m from every point passed to give_up() (frontiers that could not be
-// explored: shadows behind pillars, pockets too narrow to enter). The path is the BFS
+// a stretch of the boundary of the known space, not the cell in front of a hole in a wall
+// seen at grazing angle), farther than given_up_radius_m from every point passed to
+// give_up() (frontiers that could not be explored: shadows behind pillars, pockets too
+// narrow to enter). The path is the BFS
 // path shortened by line-of-sight over traversable cells, as world points (cell centres).
 //
 // Thread-safety: one thread. search_*() are noexcept and allocation-free: create() sizes

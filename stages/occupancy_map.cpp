@@ -169,14 +169,22 @@ int32_t OccupancyMap::find_or_take_block(int32_t bx, int32_t by) noexcept {
   return block;
 }
 
+OccupancyMap::BlockRect OccupancyMap::blocks_around(double x_m, double y_m, double half_m) const noexcept {
+  BlockRect rect;
+  rect.bx0 = block_of(cell_x(x_m - half_m));
+  rect.bx1 = block_of(cell_x(x_m + half_m));
+  rect.by0 = block_of(cell_y(y_m - half_m));
+  rect.by1 = block_of(cell_y(y_m + half_m));
+  return rect;
+}
+
 void OccupancyMap::take_blocks_around(double x_m, double y_m) noexcept {
   // Rings of blocks around the vehicle's, nearest first (Chebyshev), out to the frame's
   // half size plus a cell: with a nearly full pool the vehicle's own block goes first.
-  const double half = 0.5 * config_.frame_size_m + config_.resolution_m;
+  const BlockRect rect = blocks_around(x_m, y_m, 0.5 * config_.frame_size_m + config_.resolution_m);
   const int32_t cx = block_of(cell_x(x_m));
   const int32_t cy = block_of(cell_y(y_m));
-  const int32_t reach = std::max({cx - block_of(cell_x(x_m - half)), block_of(cell_x(x_m + half)) - cx,
-                                  cy - block_of(cell_y(y_m - half)), block_of(cell_y(y_m + half)) - cy});
+  const int32_t reach = std::max({cx - rect.bx0, rect.bx1 - cx, cy - rect.by0, rect.by1 - cy});
   for (int32_t r = 0; r <= reach; ++r) {
     for (int32_t dy = -r; dy <= r; ++dy) {
       for (int32_t dx = -r; dx <= r; ++dx) {
@@ -286,7 +294,7 @@ IntegrateResult OccupancyMap::integrate_within(const LaserScan& scan, const Pose
                                                bool split) noexcept {
   IntegrateResult result;
   result.nearest_dropped_m = kInf;
-  if (pending_.active) {  // the previous scan's far cells first: the map never skips a part
+  if (has_pending_rest()) {  // the previous scan's far cells first: the map never skips a part
     const IntegrateResult rest = integrate_rest();
     result.cells_dropped += rest.cells_dropped;
   }
@@ -306,12 +314,8 @@ IntegrateResult OccupancyMap::integrate_within(const LaserScan& scan, const Pose
   take_blocks_around(x, y);
   // The near blocks: those under the frame cut() takes around (x, y), whatever its snapping
   // (half its size plus a frame voxel and a map cell), so the cut reads only final cells.
-  BlockRect near;
-  const double half = 0.5 * config_.frame_size_m + config_.frame_resolution_m + config_.resolution_m;
-  near.bx0 = block_of(cell_x(x - half));
-  near.bx1 = block_of(cell_x(x + half));
-  near.by0 = block_of(cell_y(y - half));
-  near.by1 = block_of(cell_y(y + half));
+  const BlockRect near = blocks_around(
+      x, y, 0.5 * config_.frame_size_m + config_.frame_resolution_m + config_.resolution_m);
   const BlockRect* bound = split ? &near : nullptr;
   pending_.walks = 0;
   pending_.hits = 0;
@@ -347,14 +351,13 @@ IntegrateResult OccupancyMap::integrate_within(const LaserScan& scan, const Pose
     if (walk(w, bound, result)) pending_.walk[pending_.walks++] = w;
     ++result.beams_used;
   }
-  pending_.active = pending_.walks > 0 || pending_.hits > 0;
   return result;
 }
 
 IntegrateResult OccupancyMap::integrate_rest() noexcept {
   IntegrateResult result;
   result.nearest_dropped_m = kInf;
-  if (!pending_.active) return result;
+  if (!has_pending_rest()) return result;
   // The same scan: its stamp still marks the cells the near part updated (none of these).
   for (uint32_t i = 0; i < pending_.hits; ++i) {
     const uint32_t dropped = result.cells_dropped;
@@ -364,7 +367,6 @@ IntegrateResult OccupancyMap::integrate_rest() noexcept {
     }
   }
   for (uint32_t i = 0; i < pending_.walks; ++i) (void)walk(pending_.walk[i], nullptr, result);
-  pending_.active = false;
   pending_.walks = 0;
   pending_.hits = 0;
   return result;

@@ -22,7 +22,8 @@
 // Any number of other threads may read value() / value_at() / probability() at the same
 // time (the explorer's frontier search): cells and the block table are relaxed atomics, a
 // block is published with a release store after it is initialised, so a reader sees each
-// cell either before or after an update, never torn. The writer's calls are noexcept and allocation-free.
+// cell either before or after an update, never torn. The writer's calls are noexcept and
+// allocation-free.
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -93,7 +94,7 @@ class OccupancyMap {
   // finished before any other is integrated, so the map never skips a part.
   IntegrateResult integrate_near(const LaserScan& scan, const Pose& pose) noexcept;
   IntegrateResult integrate_rest() noexcept;
-  bool has_pending_rest() const noexcept { return pending_.active; }
+  bool has_pending_rest() const noexcept { return pending_.walks > 0 || pending_.hits > 0; }
 
   // Cell value 0-100 (round(100 p)) or kMapUnknown (never observed, or no block there).
   uint8_t value(int32_t ix, int32_t iy) const noexcept;
@@ -162,6 +163,8 @@ class OccupancyMap {
       return bx >= bx0 && bx <= bx1 && by >= by0 && by <= by1;
     }
   };
+  // The blocks holding the cells within half_m (Chebyshev) of (x, y).
+  BlockRect blocks_around(double x_m, double y_m, double half_m) const noexcept;
   BeamWalk start_walk(double x, double y, double dx, double dy, double length) const noexcept;
   // Clears the beam's cells from where it stands to its length; with `near`, stops at the
   // first cell of a block outside it and returns true (the walk then resumes from there).
@@ -205,7 +208,6 @@ class OccupancyMap {
   // What integrate_near() left for integrate_rest(): the walks that left the near blocks
   // and the hits outside them (kMaxScanBeams each, allocated at create()).
   struct PendingRest {
-    bool active = false;
     uint32_t walks = 0;
     uint32_t hits = 0;
     std::unique_ptr<BeamWalk[]> walk;
