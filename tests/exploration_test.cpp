@@ -262,6 +262,24 @@ TEST(Explorer, BadConfigNamesTheField) {
   c = ExplorerConfig{};
   c.horizon_m = std::nan("");
   EXPECT_FALSE(Explorer::create(c));
+  // The frontier in metres: not finite or not positive, or a window wider than the search
+  // takes (5 m on 0.2 m cells: 25 cells each side, at most 16), named.
+  c = ExplorerConfig{};
+  c.frontier_window_half_m = std::nan("");
+  e = Explorer::create(c);
+  ASSERT_FALSE(e);
+  EXPECT_NE(e.error().message.find("frontier_window_half_m"), std::string::npos) << e.error().message;
+  c = ExplorerConfig{};
+  c.frontier_min_length_m = 0.0;
+  e = Explorer::create(c);
+  ASSERT_FALSE(e);
+  EXPECT_NE(e.error().message.find("frontier_min_length_m"), std::string::npos) << e.error().message;
+  c = ExplorerConfig{};
+  c.frontier_max_cells = 1U << 16;
+  c.frontier_window_half_m = 5.0;
+  e = Explorer::create(c);
+  ASSERT_FALSE(e);
+  EXPECT_NE(e.error().message.find("window_cells"), std::string::npos) << e.error().message;
 }
 
 TEST(Explorer, StepDoesNotAllocateAndIgnoresBadPoses) {
