@@ -97,7 +97,8 @@ std::unique_ptr<T[]> allocate(std::size_t n) {
 // Per worker: the buffers of one thread's line passes.
 struct LineScratch {
   // kBlock columns of the longest axis as rows (element (i, x) at i * pitch + x): the pass's
-  // output and the sweep's magnitudes (it reads its input from h in place).
+  // output; the sweep's scratch (magnitudes and what it proves them with; it reads its
+  // input from h in place).
   std::unique_ptr<int32_t[]> block_out;
   std::unique_ptr<int32_t[]> magnitudes;
   std::unique_ptr<uint8_t[]> needs_envelope;  // kBlock flags from the sweep
@@ -454,7 +455,8 @@ Expected<EsdtStage> EsdtStage::create(const EsdtConfig& config) {
   for (uint32_t w = 0; w < config.workers; ++w) {
     LineScratch& l = scratch->lines[w];
     l.block_out = allocate<int32_t>(block);
-    l.magnitudes = allocate<int32_t>(block);
+    l.magnitudes = allocate<int32_t>(
+        esdt_detail::sweep_scratch_int32(static_cast<int32_t>(axis), kBlock));
     l.needs_envelope = allocate<uint8_t>(lanes);
     l.column = allocate<int32_t>(axis);
     l.rows = allocate<int32_t>(2 * static_cast<std::size_t>(m.nx) *

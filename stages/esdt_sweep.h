@@ -11,8 +11,8 @@
 // with this axis folded in, exactly as the lower envelope computes it, for every lane < width
 // whose `needs_envelope[lane]` is 0 on return; lanes set to 1 could not be proven within
 // max_radius voxels and must be solved by the caller (the exact envelope).
-// Thread-safety: pure; `out` and `mag` (len * pitch int32 scratch) are the caller's. No
-// allocation. Runs an AVX2 build on x86-64 CPUs that have it (sweep_isa()).
+// Thread-safety: pure; `out` and `mag` (sweep_scratch_int32(len, pitch) int32 of scratch)
+// are the caller's. No allocation. Runs an AVX2 build on x86-64 CPUs that have it (sweep_isa()).
 #include <cstddef>
 #include <cstdint>
 
@@ -20,6 +20,11 @@ namespace adit::esdt_detail {
 
 constexpr int32_t kSweepLanes = 8;
 constexpr int32_t kSweepInf = int32_t{1} << 30;
+
+// int32 of scratch (`mag`) a sweep of `len` rows `pitch` lanes wide needs, either width.
+constexpr std::size_t sweep_scratch_int32(int32_t len, int32_t pitch) {
+  return static_cast<std::size_t>(len) * static_cast<std::size_t>(pitch + kSweepLanes + 1);
+}
 
 void sweep_columns(const int32_t* in, std::size_t in_stride, int32_t width, int32_t* out,
                    int32_t* mag, int32_t len, int32_t pitch, int32_t max_radius,

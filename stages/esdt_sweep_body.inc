@@ -43,6 +43,7 @@ void sweep(const int32_t* in, std::size_t in_stride, int32_t width, int32_t* out
   const std::size_t p = static_cast<std::size_t>(pitch);
   const std::size_t is = in_stride;
   const std::size_t n = static_cast<std::size_t>(len);
+  const std::size_t ur = static_cast<std::size_t>(max_radius < 0 ? 0 : max_radius);
   const V zero = {};
   const V one = zero + 1;
   const V cap = zero + kNoBoundary;
@@ -83,23 +84,27 @@ void sweep(const int32_t* in, std::size_t in_stride, int32_t width, int32_t* out
       // A site of the voxel's own class at offset >= d adds at least floor + d^2; one of the
       // other class at least d^2 >= b^2, already in best.
       const V floor = select(s, floor_occupied, floor_free);
-      // Offsets kUnroll at a time, one test a group. Past an end of the column the row index
-      // is clamped: the clamped row is a real site whose offset is smaller than d, so its
-      // candidate with d^2 is larger than one already seen and changes nothing. Groups whose
-      // rows all lie inside the column (most) skip the clamps, and the group's candidates
-      // are reduced in a tree (min(a + e^2, b + e^2) = min(a, b) + e^2: nothing overflows,
-      // see kSweepInf) so that `best` waits on one minimum a group, not on 2 * kUnroll.
       const int32_t* const mc = mag + c;
+      // Sites past an end of the column are not there: a group reads only the offsets that
+      // lie inside, and once both ends are passed every site has been seen (exact).
+      const std::size_t room_lo = i;          // offsets <= room_lo lie inside, below
+      const std::size_t room_hi = n - 1 - i;  // and above
+      const std::size_t room = room_lo > room_hi ? room_lo : room_hi;
+      const std::size_t both = room_lo < room_hi ? room_lo : room_hi;
+      const std::size_t reach = room < ur ? room : ur;  // past it: exact, or the envelope's
       for (int32_t d = 1;; d += kUnroll) {
         const V bad = (best > floor + d * d) & ~envelope;
         if (!any_lane(bad)) break;
-        if (d >= len) break;  // every site seen: exact
-        if (d > max_radius) {
-          envelope |= bad;
+        const std::size_t ud = static_cast<std::size_t>(d);
+        if (ud > reach) {
+          if (ud <= room) envelope |= bad;  // else exact
           break;
         }
-        const std::size_t ud = static_cast<std::size_t>(d);
-        if (i >= ud + kUnroll - 1 && i + ud + kUnroll - 1 < n) {
+        // Offsets kUnroll at a time, one test a group; inside the column (most rows) the
+        // group's candidates are reduced in a tree (min(a + e^2, b + e^2) = min(a, b) + e^2:
+        // nothing overflows, see kSweepInf) so that `best` waits on one minimum a group, not
+        // on 2 * kUnroll.
+        if (ud + kUnroll - 1 <= both) {
           const int32_t* lo = mc + (i - ud) * p;
           const int32_t* hi = mc + (i + ud) * p;
           V t[kUnroll];
@@ -114,9 +119,8 @@ void sweep(const int32_t* in, std::size_t in_stride, int32_t width, int32_t* out
           for (int32_t k = 0; k < kUnroll; ++k) {
             const int32_t e = d + k;
             const std::size_t ue = static_cast<std::size_t>(e);
-            const std::size_t lo = i >= ue ? i - ue : 0;
-            const std::size_t hi = i + ue < n ? i + ue : n - 1;
-            best = vmin(best, vmin(load(mc + lo * p), load(mc + hi * p)) + e * e);
+            if (ue <= room_lo) best = vmin(best, load(mc + (i - ue) * p) + e * e);
+            if (ue <= room_hi) best = vmin(best, load(mc + (i + ue) * p) + e * e);
           }
         }
       }
@@ -243,7 +247,9 @@ inline W narrow(Pair v) {
   std::memcpy(reinterpret_cast<char*>(&t) + sizeof(V), &v.hi, sizeof(V));
   return __builtin_convertvector(t, W);
 }
-inline Pair widen(W w) {
+// Each 16-bit lane to 32 bits, zero- or sign-extended as Narrow's lanes are unsigned or not.
+template <class Narrow>
+inline Pair widen(Narrow w) {
   const V2 t = __builtin_convertvector(w, V2);
   Pair v;
   std::memcpy(&v.lo, &t, sizeof(V));
@@ -251,13 +257,12 @@ inline Pair widen(W w) {
   return v;
 }
 inline Pair sign_of(Pair a) { return {a.lo >> 31, a.hi >> 31}; }
-// |a| with kSweepInf mapped to kNarrowInf.
-inline V narrow_magnitude(V a) {
-  const V s = a >> 31;
-  const V m = (a ^ s) - s;
-  const V none = m >= kSweepInf;
-  return (none & kNarrowInf) | (~none & m);
-}
+// min(|a|, kNarrowInf), s = a's sign: kSweepInf becomes kNarrowInf, and every finite
+// magnitude is below it (the narrow sweep's precondition), so it is kept.
+inline V narrow_magnitude(V a, V s) { return vmin((a ^ s) - s, a - a + kNarrowInf); }
+// The 16-bit classes (0xFFFF occupied) back to 32-bit signs (-1 occupied).
+typedef int16_t WS __attribute__((vector_size(kSweepLanes * sizeof(int32_t))));
+inline Pair wide_sign(W cls) { return widen(reinterpret_cast<WS>(cls)); }
 // sign * b with kNarrowInf mapped back to kSweepInf.
 inline V wide_signed(V b, V s) {
   const V none = b == kNarrowInf;
@@ -275,16 +280,38 @@ inline Pair load2_in(const int32_t* in, std::size_t stride, std::size_t i, std::
   return {load_in(in, stride, i, c, valid.lo), load_in(in, stride, i, c + kSweepLanes, valid.hi)};
 }
 
+// min over k < kUnroll of row[k * step] + sq[k]: a group of offsets on one side of the voxel
+// only, the other side's lying past the column's end (step < 0: the rows above).
+inline W one_side_group(const uint16_t* row, std::ptrdiff_t step, const W* sq) {
+  W t[kUnroll];
+  for (int32_t k = 0; k < kUnroll; ++k) {
+    t[k] = wload(row) + sq[k];
+    row += step;
+  }
+  return wmin(wmin(t[0], t[1]), wmin(t[2], t[3]));
+}
+
 void sweep_narrow(const int32_t* in, std::size_t in_stride, int32_t width, int32_t* out,
                   int32_t* scratch, int32_t len, int32_t pitch, int32_t max_radius,
                   uint8_t* needs_envelope) noexcept {
   const std::size_t p = static_cast<std::size_t>(pitch);
   const std::size_t is = in_stride;
   const std::size_t n = static_cast<std::size_t>(len);
+  // Scratch (sweep_scratch_int32): magnitudes and best values, (row, lane) rows p apart,
+  // then the lane group's classes, so that the input is read and converted once.
   uint16_t* const mag = reinterpret_cast<uint16_t*>(scratch);
   uint16_t* const tmp = mag + n * p;
+  uint16_t* const classes = tmp + n * p;
+  constexpr std::size_t kL = static_cast<std::size_t>(kNarrowLanes);
   const int32_t radius = max_radius < kNarrowMaxRadius ? max_radius : kNarrowMaxRadius;
+  const std::size_t ur = static_cast<std::size_t>(radius < 0 ? 0 : radius);
   const W wz = {};
+  // e^2 in every lane, for every offset a group reads or tests (table loads fold into the
+  // adds; a multiply and a broadcast each did not).
+  W squares[kNarrowMaxRadius + 2 * kUnroll];
+  for (int32_t e = 0; e < kNarrowMaxRadius + 2 * kUnroll; ++e) {
+    squares[e] = wz + static_cast<uint16_t>(e * e);
+  }
   const W one = wz + 1;
   const W cap = wz + kNarrowCap;
   const W inf = wz + kNarrowInf;
@@ -296,9 +323,11 @@ void sweep_narrow(const int32_t* in, std::size_t in_stride, int32_t width, int32
     W f = cap;
     for (std::size_t i = 0; i < n; ++i) {
       const Pair a = load2_in(in, is, i, c, valid);
-      const W m = narrow({narrow_magnitude(a.lo), narrow_magnitude(a.hi)});
-      const W cls = narrow(sign_of(a));
+      const Pair sign = sign_of(a);
+      const W m = narrow({narrow_magnitude(a.lo, sign.lo), narrow_magnitude(a.hi, sign.hi)});
+      const W cls = narrow(sign);
       wstore(mag + i * p + c, m);
+      wstore(classes + i * kL, cls);
       floor_free = wmin(floor_free, wselect(cls, inf, m));
       floor_occupied = wmin(floor_occupied, wselect(cls, m, inf));
       f = wselect(cls ^ prev, one, wmin(f + 1, cap));
@@ -307,7 +336,7 @@ void sweep_narrow(const int32_t* in, std::size_t in_stride, int32_t width, int32
     }
     W g = cap;
     for (std::size_t i = n; i-- > 0;) {
-      const W cls = narrow(sign_of(load2_in(in, is, i, c, valid)));
+      const W cls = wload(classes + i * kL);
       g = wselect(cls ^ prev, one, wmin(g + 1, cap));
       prev = cls;
       const W b = wmin(wload(tmp + i * p + c), g);
@@ -316,43 +345,55 @@ void sweep_narrow(const int32_t* in, std::size_t in_stride, int32_t width, int32
     W envelope = wz;
     for (std::size_t i = 0; i < n; ++i) {
       W best = wload(tmp + i * p + c);
-      const Pair s = sign_of(load2_in(in, is, i, c, valid));
-      const W cls = narrow(s);
+      const W cls = wload(classes + i * kL);
       const W floor = wselect(cls, floor_occupied, floor_free);
       const uint16_t* const mc = mag + c;
+      // Sites past an end of the column are not there: a group only reads the offsets that
+      // lie inside, and once both ends are passed every site has been seen (exact).
+      const std::size_t room_lo = i;          // offsets <= room_lo lie inside, below
+      const std::size_t room_hi = n - 1 - i;  // and above
+      const std::size_t room = room_lo > room_hi ? room_lo : room_hi;
+      const std::size_t both = room_lo < room_hi ? room_lo : room_hi;
+      const std::size_t reach = room < ur ? room : ur;  // past it: exact, or the envelope's
       for (int32_t d = 1;; d += kUnroll) {
-        const W bad = reinterpret_cast<W>(best > floor + static_cast<uint16_t>(d * d)) & ~envelope;
-        if (!any_lane_w(bad)) break;
-        if (d >= len) break;
-        if (d > radius) {
-          envelope |= bad;
+        const W bound = floor + squares[d];
+        // best - min(best, bound) is best > bound's saturating difference: AVX2 has no
+        // unsigned 16-bit compare.
+        if (!any_lane_w((best - wmin(best, bound)) & ~envelope)) break;
+        const std::size_t ud = static_cast<std::size_t>(d);
+        if (ud > reach) {
+          if (ud <= room) envelope |= reinterpret_cast<W>(best > bound);  // else exact
           break;
         }
-        // As in sweep(): unclamped groups inside the column, one tree minimum a group.
-        const std::size_t ud = static_cast<std::size_t>(d);
-        if (i >= ud + kUnroll - 1 && i + ud + kUnroll - 1 < n) {
+        if (ud + kUnroll - 1 <= both) {
+          // Inside the column (most rows): one tree minimum a group, so that `best` waits on
+          // one minimum, not on 2 * kUnroll (min(a + e^2, b + e^2) = min(a, b) + e^2: nothing
+          // wraps).
           const uint16_t* lo = mc + (i - ud) * p;
           const uint16_t* hi = mc + (i + ud) * p;
           W t[kUnroll];
           for (int32_t k = 0; k < kUnroll; ++k) {
-            const int32_t e = d + k;
-            t[k] = wmin(wload(lo), wload(hi)) + static_cast<uint16_t>(e * e);
+            t[k] = wmin(wload(lo), wload(hi)) + squares[d + k];
             lo -= p;
             hi += p;
           }
           best = wmin(best, wmin(wmin(t[0], t[1]), wmin(t[2], t[3])));
+        } else if (ud > room_lo && ud + kUnroll - 1 <= room_hi) {  // the bottom passed
+          best = wmin(best, one_side_group(mc + (i + ud) * p, static_cast<std::ptrdiff_t>(p),
+                                           squares + d));
+        } else if (ud > room_hi && ud + kUnroll - 1 <= room_lo) {  // the top passed
+          best = wmin(best, one_side_group(mc + (i - ud) * p, -static_cast<std::ptrdiff_t>(p),
+                                           squares + d));
         } else {
           for (int32_t k = 0; k < kUnroll; ++k) {
-            const int32_t e = d + k;
-            const std::size_t ue = static_cast<std::size_t>(e);
-            const std::size_t lo = i >= ue ? i - ue : 0;
-            const std::size_t hi = i + ue < n ? i + ue : n - 1;
-            best = wmin(best, wmin(wload(mc + lo * p), wload(mc + hi * p)) +
-                                  static_cast<uint16_t>(e * e));
+            const std::size_t ue = ud + static_cast<std::size_t>(k);
+            if (ue <= room_lo) best = wmin(best, wload(mc + (i - ue) * p) + squares[d + k]);
+            if (ue <= room_hi) best = wmin(best, wload(mc + (i + ue) * p) + squares[d + k]);
           }
         }
       }
       const Pair b32 = widen(best);
+      const Pair s = wide_sign(cls);
       store2(out + i * p + c, {wide_signed(b32.lo, s.lo), wide_signed(b32.hi, s.hi)});
     }
     for (int32_t l = 0; l < kNarrowLanes; ++l) {

@@ -154,7 +154,7 @@ TEST_P(EsdtSweep, BothBuildsMatchBruteForceOnRandomBlocks) {
     }
     const std::size_t block = static_cast<std::size_t>(len * pitch);
     std::vector<int32_t> out_a(block), out_b(block);
-    std::vector<int32_t> mag(block);
+    std::vector<int32_t> mag(esdt_detail::sweep_scratch_int32(len, pitch));
     std::vector<uint8_t> needs_a(static_cast<std::size_t>(pitch)), needs_b(needs_a.size());
     const std::size_t us = static_cast<std::size_t>(stride);
     dispatched(in.data(), us, width, out_a.data(), mag.data(), len, pitch, radius, needs_a.data());
