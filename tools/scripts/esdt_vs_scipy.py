@@ -10,6 +10,11 @@ adit defines it: edt(free) on free voxels, minus edt(occupied) on occupied voxel
 sampling = resolution. Both timings are medians over --repeat runs of the transform alone
 (adit's `--repeat` line times threshold + signed EDT, no file I/O). The outputs are compared
 once (max abs difference, metres). Exit code 0 when every size ran and agreed, 1 otherwise.
+
+With --rounds R (default 3) each frame is timed R times, adit and scipy in turn (A B, B A, ...),
+and the ratio is the median of the R paired ratios; the worst round's ratio is printed beside
+it. Why: on a shared machine a burst of load over one program's back-to-back repeats moved a
+single ratio by 1.5x either way; pairs taken close in time see the same machine.
 With --json PATH the rows are also written to PATH as a JSON list (for tools/scripts/ratios.sh).
 
 With --kinds K... (or --kinds all) the frames are instead adit's synthetic frame kinds
@@ -95,12 +100,16 @@ def main():
     ap.add_argument("--adit", required=True, help="path of the adit program")
     ap.add_argument("--sizes", type=int, nargs="+", default=[50, 100], help="frame edge in voxels")
     ap.add_argument("--repeat", type=int, default=11, help="runs per timing (median)")
+    ap.add_argument("--rounds", type=int, default=3,
+                    help="paired timings of each frame, adit and scipy in turn (median ratio)")
     ap.add_argument("--json", metavar="PATH", help="also write the rows to PATH as JSON")
     ap.add_argument("--kinds", nargs="+", metavar="KIND",
                     help="adit's synthetic frame kinds instead of the tunnel ('all': every kind)")
     args = ap.parse_args()
     if args.repeat < 1:
         ap.error(f"--repeat must be >= 1, got {args.repeat}")
+    if args.rounds < 1:
+        ap.error(f"--rounds must be >= 1, got {args.rounds}")
     if any(n < 1 for n in args.sizes):
         ap.error(f"--sizes must be >= 1, got {args.sizes}")
     if not os.access(args.adit, os.X_OK):
@@ -137,9 +146,29 @@ def main():
                 if frame is None:
                     print(f"{kind} {n}: {err}", file=sys.stderr)
                     ok = False
-                    rows.append((n, kind, n ** 3, float("nan"), float("nan"), None, None))
+                    rows.append((n, kind, n ** 3, float("nan"), float("nan"), None, None,
+                                 None, None))
                     continue
             scipy_ms, reference = time_scipy(frame, res, args.repeat)
+            # Further rounds, the order swapped each time: (scipy, adit) pairs close in time.
+            scipy_times, adit_times = [scipy_ms], [adit_ms]
+            for r in range(1, args.rounds if err is None else 1):
+                def time_adit():
+                    if kind is None:
+                        return run_adit(args.adit, path_in, path_out, res, args.repeat)
+                    return run_adit_cmd([args.adit, "esdt", "--kind", kind, "--size", str(n),
+                                         path_out, "--repeat", str(args.repeat)])
+                if r % 2 == 1:
+                    scipy_r, _ = time_scipy(frame, res, args.repeat)
+                    adit_r, err_r = time_adit()
+                else:
+                    adit_r, err_r = time_adit()
+                    scipy_r, _ = time_scipy(frame, res, args.repeat)
+                if err_r is not None:
+                    err = err_r
+                    break
+                scipy_times.append(scipy_r)
+                adit_times.append(adit_r)
             diff = None
             if err is None:
                 try:
@@ -161,24 +190,32 @@ def main():
             elif diff > 1e-5 * FRAME_SIZE_M:
                 print(f"size {n}: outputs disagree, max abs diff {diff:.3g} m", file=sys.stderr)
                 ok = False
-            rows.append((n, kind, frame.size, float(np.mean(frame > 70)), scipy_ms, adit_ms, diff))
+            ratio = worst = None
+            if err is None and all(a > 0 for a in adit_times):
+                ratios = [sc / a for sc, a in zip(scipy_times, adit_times)]
+                ratio, worst = float(np.median(ratios)), min(ratios)
+                scipy_ms, adit_ms = float(np.median(scipy_times)), float(np.median(adit_times))
+            rows.append((n, kind, frame.size, float(np.mean(frame > 70)), scipy_ms, adit_ms, diff,
+                         ratio, worst))
 
     print(f"{'kind':>12} {'size':>6} {'voxels':>9} {'occ':>5} {'scipy ms':>10} {'adit ms':>9} "
-          f"{'ratio':>7} {'max|diff| m':>12}")
-    for n, kind, voxels, occ, scipy_ms, adit_ms, diff in rows:
+          f"{'ratio':>7} {'worst':>7} {'max|diff| m':>12}")
+    for n, kind, voxels, occ, scipy_ms, adit_ms, diff, ratio, worst in rows:
         adit_text = f"{adit_ms:9.3f}" if adit_ms is not None else f"{'failed':>9}"
-        ratio_text = f"{scipy_ms / adit_ms:6.1f}x" if adit_ms else f"{'-':>7}"
+        ratio_text = f"{ratio:6.1f}x" if ratio else f"{'-':>7}"
+        worst_text = f"{worst:6.1f}x" if worst else f"{'-':>7}"
         diff_text = f"{diff:12.3g}" if diff is not None else f"{'-':>12}"
         print(f"{kind or 'tunnel':>12} {n:>6} {voxels:>9} {occ:5.2f} {scipy_ms:10.2f} {adit_text} "
-              f"{ratio_text} {diff_text}")
+              f"{ratio_text} {worst_text} {diff_text}")
     if args.json:
         doc = [{"size": n, "kind": kind, "voxels": voxels, "occupied_fraction": occ,
-                "scipy_ms": scipy_ms, "adit_ms": adit_ms,
-                "ratio": (scipy_ms / adit_ms) if adit_ms else None,
-                "max_abs_diff_m": diff} for n, kind, voxels, occ, scipy_ms, adit_ms, diff in rows]
+                "scipy_ms": scipy_ms, "adit_ms": adit_ms, "ratio": ratio,
+                "worst_round_ratio": worst, "max_abs_diff_m": diff}
+               for n, kind, voxels, occ, scipy_ms, adit_ms, diff, ratio, worst in rows]
         try:
             with open(args.json, "w") as f:
-                json.dump({"ok": ok, "repeat": args.repeat, "rows": doc}, f, indent=1)
+                json.dump({"ok": ok, "repeat": args.repeat, "rounds": args.rounds, "rows": doc},
+                          f, indent=1)
         except OSError as e:
             print(f"esdt_vs_scipy: --json {args.json}: {e}", file=sys.stderr)
             return 1

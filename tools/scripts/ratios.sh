@@ -155,7 +155,7 @@ def edt_row(label, r):
 
 esdt = load("esdt.json")
 for r in (esdt or {}).get("rows", []):
-    edt_row(f"signed EDT {r['size']}^3 vs scipy edt (median of {esdt['repeat']})", r)
+    edt_row(f"signed EDT {r['size']}^3 vs scipy edt (median of {esdt.get('rounds', 1)} paired rounds of {esdt['repeat']})", r)
 
 # 1b. every frame kind: each held to >= 25x, and the worst kind of a size to the time bound.
 kinds = load("esdt_kinds.json")
