@@ -37,7 +37,10 @@
 // offset as well as the class floor (10-15 % slower everywhere: those minima are nearly the
 // floor a few voxels out, and cost two loads a test); the first group of offsets taken
 // without a test (random20 5.1 -> 4.4 ms, but tunnels and shaft 5-20 % slower, blobs1 the
-// same).
+// same). On 25 Dec, paired whole-process runs: the offsets swept over a list of the rows
+// still unproven, offset-major (no row's exit a branch to predict: 1.04x the time); a
+// software prefetch of the z pass's rows, a slice apart (no change); the envelope on every
+// y column (blobs1 5.2 -> 8.2 ms, though its slices hold few sites).
 #include "stages/esdt.h"
 
 #include "stages/esdt_sweep.h"
