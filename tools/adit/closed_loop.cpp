@@ -8,6 +8,7 @@
 #include "platform/rt/clock.h"
 #include "runtime/frame_step.h"
 #include "tools/adit/run_records.h"
+#include "tools/adit/stop_envelope.h"
 #include "platform/vehicle/flight_choice.h"
 #include "runtime/hold_point.h"
 #include "runtime/pipeline_stages.h"
@@ -19,43 +20,6 @@ namespace {
 
 // Three decimals, as the summaries have always shown them.
 double rounded(double v) { return std::round(v * 1000.0) / 1000.0; }
-
-// How close to a wall of its own map (ESDF, metres) the vehicle must be able to stop: its
-// radius and 0.125 m for what a 0.1 m voxel ESDF misjudges of the true distance (the wall
-// surface half a voxel nearer than its centre, the vehicle anywhere in its own voxel).
-constexpr double kStopClearanceM = 0.3;
-constexpr double kStopLookM = 2.4;
-
-// How far the frame's free space reaches from the vehicle in each direction before the
-// ESDF drops below kStopClearanceM (or below the vehicle's own value, if it is already
-// nearer a wall): sphere tracing through the ESDF in the vehicle's layer. noexcept, no
-// allocation (the A* thread, per frame).
-sim::StopEnvelope stop_envelope(const FrameSlot& slot) noexcept {
-  sim::StopEnvelope e;
-  const VoxelFrame& f = slot.frame;
-  const Eigen::Vector3d p0 = slot.pose.position_m;
-  const Index3 v0 = f.voxel_of(p0);
-  if (!p0.allFinite() || !slot.esdf_m.shape().contains(v0)) return e;
-  const double limit = std::min(kStopClearanceM, static_cast<double>(slot.esdf_m.at(v0)) - 0.02);
-  const double min_step = 0.5 * f.resolution_m;
-  for (uint32_t k = 0; k < sim::kStopDirections; ++k) {
-    const double a = 2.0 * 3.14159265358979323846 * k / sim::kStopDirections;
-    const Eigen::Vector3d dir(std::cos(a), std::sin(a), 0.0);
-    double s = 0.0;
-    while (s < kStopLookM) {
-      const Index3 v = f.voxel_of(p0 + s * dir);
-      if (!slot.esdf_m.shape().contains(v)) break;
-      const double d = static_cast<double>(slot.esdf_m.at(v));
-      if (d < limit) break;
-      s += std::max(min_step, d - limit);
-    }
-    e.free_m[k] = static_cast<float>(std::min(s, kStopLookM));
-  }
-  e.origin_m = p0.head<2>();
-  e.valid = true;
-  return e;
-}
-
 
 }  // namespace
 
@@ -262,7 +226,8 @@ void ClosedLoopDriver::on_plan(const FrameSlot& slot) noexcept {
   r.status = slot.bad() ? AstarStatus::kBadInput : slot.astar.status;
   r.endpoint = slot.endpoint;
   r.count = 0;
-  r.envelope = slot.bad() ? sim::StopEnvelope{} : stop_envelope(slot);
+  r.envelope =
+      slot.bad() ? sim::StopEnvelope{} : stop_envelope(slot, sim_.vehicle().config().radius_m);
   r.has_hold = !slot.bad() && clearest_hold(slot, r.hold_m);
   const bool usable = !slot.bad() && (r.status == AstarStatus::kFound ||
                                       r.status == AstarStatus::kGoalMoved ||

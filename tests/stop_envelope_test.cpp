@@ -1,0 +1,124 @@
+// The closed loop's stopping envelope (tools/adit/stop_envelope.h): its clearance bound
+// never exceeds the true distance to the walls the ESDF was made of, and a vehicle that
+// stops where the envelope ends keeps its disc off them, a wall corner met diagonally
+// included (the baseline's 3 mm contact on willow-full, 25 Dec).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "runtime/frame_slot.h"
+#include "tools/adit/stop_envelope.h"
+
+namespace adit::cli {
+namespace {
+
+constexpr int32_t kN = 40;          // voxels a side, one layer
+constexpr double kResM = 0.1;
+constexpr double kRadiusM = 0.175;  // the simulated vehicle's
+
+// A 4 m x 4 m one-layer frame at 0.1 m whose occupied voxels are `rock`, with the ESDF of
+// the transform's definition (centre to the nearest occupied centre, metres; 0 on rock).
+struct Room {
+  FrameSlot slot{GridShape{kN, kN, 1}, 16};
+  std::vector<Index3> rock;
+
+  explicit Room(std::vector<Index3> occupied) : rock(std::move(occupied)) {
+    EXPECT_TRUE(slot.set_shape(GridShape{kN, kN, 1}));
+    slot.frame.resolution_m = kResM;
+    for (int32_t y = 0; y < kN; ++y) {
+      for (int32_t x = 0; x < kN; ++x) {
+        const Index3 v{x, y, 0};
+        double best = std::numeric_limits<double>::infinity();
+        for (const Index3& o : rock) {
+          best = std::min(best, (slot.frame.center_of(v) - slot.frame.center_of(o)).norm());
+        }
+        slot.esdf_m.at(v) = static_cast<float>(best);
+      }
+    }
+  }
+  // The true planar distance from q to the nearest rock voxel's square.
+  double truth(const Eigen::Vector3d& q) const {
+    double best = std::numeric_limits<double>::infinity();
+    for (const Index3& o : rock) {
+      const Eigen::Vector3d c = slot.frame.center_of(o);
+      const double dx = std::max(0.0, std::abs(q.x() - c.x()) - 0.5 * kResM);
+      const double dy = std::max(0.0, std::abs(q.y() - c.y()) - 0.5 * kResM);
+      best = std::min(best, std::hypot(dx, dy));
+    }
+    return best;
+  }
+};
+
+// Rock where x >= 20 and y >= 20: a convex wall corner at (2.0 m, 2.0 m).
+Room corner_room() {
+  std::vector<Index3> rock;
+  for (int32_t y = 20; y < kN; ++y) {
+    for (int32_t x = 20; x < kN; ++x) rock.push_back(Index3{x, y, 0});
+  }
+  return Room(rock);
+}
+
+TEST(StopEnvelope, TheClearanceBoundNeverExceedsTheTrueDistance) {
+  const Room room = corner_room();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> xy(0.0, 2.0);
+  int old_allowance_over = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Eigen::Vector3d q(xy(rng), xy(rng), 0.05);
+    const std::optional<double> bound = clearance_bound(room.slot, q);
+    ASSERT_TRUE(bound.has_value());
+    const double truth = room.truth(q);
+    ASSERT_LE(*bound, truth + 1e-9) << "at (" << q.x() << ", " << q.y() << ")";
+    const double esdf = room.slot.esdf_m.at(room.slot.frame.voxel_of(q));
+    if (esdf - 0.125 > truth + 1e-9) ++old_allowance_over;
+  }
+  // The fixed 0.125 m allowance it replaced is over the truth somewhere near the corner.
+  EXPECT_GT(old_allowance_over, 0);
+  EXPECT_FALSE(clearance_bound(room.slot, Eigen::Vector3d(-0.05, 1.0, 0.05)).has_value());
+}
+
+TEST(StopEnvelope, StoppingWhereItEndsKeepsTheDiscOffTheWallsInEveryDirection) {
+  Room room = corner_room();
+  FrameSlot& slot = room.slot;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> xy(0.6, 1.95);
+  for (int i = 0; i < 120; ++i) {
+    slot.pose.position_m = Eigen::Vector3d(xy(rng), xy(rng), 0.05);
+    if (room.truth(slot.pose.position_m) < kRadiusM + 0.1) continue;
+    const sim::StopEnvelope e = stop_envelope(slot, kRadiusM);
+    ASSERT_TRUE(e.valid);
+    for (uint32_t k = 0; k < sim::kStopDirections; ++k) {
+      const double a = 2.0 * 3.14159265358979323846 * k / sim::kStopDirections;
+      const Eigen::Vector3d dir(std::cos(a), std::sin(a), 0.0);
+      // Every point up to where the envelope ends, not only its end.
+      for (double s = 0.0; s <= static_cast<double>(e.free_m[k]); s += 0.01) {
+        const Eigen::Vector3d q = slot.pose.position_m + s * dir;
+        if (q.x() < 0.0 || q.y() < 0.0) break;  // off the frame: the envelope ends there too
+        ASSERT_GE(room.truth(q), kRadiusM) << "direction " << k << " at " << s << " m";
+      }
+    }
+  }
+}
+
+TEST(StopEnvelope, OpenSpaceIsFreeAsFarAsItLooksAndOutsideTheFrameIsInvalid) {
+  Room room = corner_room();
+  FrameSlot& slot = room.slot;
+  slot.pose.position_m = Eigen::Vector3d(1.5, 1.5, 0.05);
+  const sim::StopEnvelope e = stop_envelope(slot, kRadiusM);
+  ASSERT_TRUE(e.valid);
+  // Towards -x, -y (direction 20 of 32, 225 degrees) nothing but the frame's edge, 2.1 m off.
+  EXPECT_GT(e.free_m[20], 1.9F);
+  // Towards the corner (45 degrees) it ends before the disc reaches it: the corner is
+  // 0.71 m off, so at most 0.71 - 0.175 m.
+  EXPECT_LT(e.free_m[4], 0.71F - static_cast<float>(kRadiusM));
+  EXPECT_GT(e.free_m[4], 0.2F);
+  slot.pose.position_m = Eigen::Vector3d(5.0, 1.0, 0.05);
+  EXPECT_FALSE(stop_envelope(slot, kRadiusM).valid);
+}
+
+}  // namespace
+}  // namespace adit::cli
