@@ -111,32 +111,38 @@ Eigen::Vector2d FrontierSearch::centre_of(int32_t cx, int32_t cy) const noexcept
   return config_.map_origin_m + config_.cell_m * Eigen::Vector2d(cx + 0.5, cy + 0.5);
 }
 
+uint8_t FrontierSearch::read_state(int32_t cx, int32_t cy) const noexcept {
+  const double r = config_.map_resolution_m;
+  const double x0 = config_.map_origin_m.x() + (cx * sub_ + 0.5) * r;
+  const double y0 = config_.map_origin_m.y() + (cy * sub_ + 0.5) * r;
+  bool known = false;
+  for (int32_t b = 0; b < sub_; ++b) {
+    for (int32_t a = 0; a < sub_; ++a) {
+      const uint8_t v = value_at_(map_, x0 + a * r, y0 + b * r);
+      if (v == 255) continue;
+      known = true;
+      if (v >= config_.occupied_value) return kOccupied;
+    }
+  }
+  return known ? kFree : kUnknown;
+}
+
 uint8_t FrontierSearch::state(int32_t cx, int32_t cy) noexcept {
-  if (!contains(cx, cy)) return kUnknown;
+  // Outside the searched area the map itself (not cached): the border of an area cut to a
+  // window is no frontier where the map goes on known beyond it. Read as unknown, the free
+  // cells along it were frontiers that moved with the window, and the vehicle chased them:
+  // subt seed 5 with the search on the planner's cells (8 M cells of 0.1 m for 500 m x
+  // 180 m known, so a window round the vehicle) flew to and fro between the window's two
+  // ends, 240 m away, for its last 160 s, not home at 900 s; with the map read there, home
+  // at 706.3 s.
+  if (!contains(cx, cy)) return read_state(cx, cy);
   const std::size_t i = linear(cx, cy);
   if (stamp_[i] != search_stamp_) {
     stamp_[i] = search_stamp_;
     flags_[i] = 0;
   }
   if ((flags_[i] & kStateKnown) == 0) {
-    const double r = config_.map_resolution_m;
-    const double x0 = config_.map_origin_m.x() + (cx * sub_ + 0.5) * r;
-    const double y0 = config_.map_origin_m.y() + (cy * sub_ + 0.5) * r;
-    bool known = false;
-    uint8_t s = kFree;
-    for (int32_t b = 0; b < sub_ && s != kOccupied; ++b) {
-      for (int32_t a = 0; a < sub_; ++a) {
-        const uint8_t v = value_at_(map_, x0 + a * r, y0 + b * r);
-        if (v == 255) continue;
-        known = true;
-        if (v >= config_.occupied_value) {
-          s = kOccupied;
-          break;
-        }
-      }
-    }
-    if (!known) s = kUnknown;
-    flags_[i] = static_cast<uint8_t>((flags_[i] & ~kStateMask) | s | kStateKnown);
+    flags_[i] = static_cast<uint8_t>((flags_[i] & ~kStateMask) | read_state(cx, cy) | kStateKnown);
   }
   return flags_[i] & kStateMask;
 }

@@ -8,8 +8,10 @@
 //
 // Coarse cells (cell_m, a whole number of map cells) are read lazily from the map during
 // a search: occupied when any map cell in them is >= occupied_value, unknown when all are
-// unknown, free otherwise. A cell is traversable when it is free and no occupied cell lies
-// within clearance_cells (Chebyshev), so the path keeps the vehicle off the walls; moves
+// unknown, free otherwise; just outside the searched area too (read, never entered: the
+// border of an area cut to a window is no frontier where the map is known beyond it). A
+// cell is traversable when it is free and no occupied cell lies within clearance_cells
+// (Chebyshev), so the path keeps the vehicle off the walls; moves
 // are 8-connected without corner cutting. An edge cell is a free cell with an unknown
 // 4-neighbour; a frontier cell is a traversable edge cell with at least
 // min_frontier_cells edge cells in its window (window_cells each side, 7 x 7 by default:
@@ -109,6 +111,7 @@ class FrontierSearch {
   FrontierResult run(const void* map, FrontierMapValue value_at, const Eigen::Vector2d& from_m,
                      const Eigen::Vector2d* goal_m) noexcept;
   uint8_t state(int32_t cx, int32_t cy) noexcept;
+  uint8_t read_state(int32_t cx, int32_t cy) const noexcept;  // from the map, uncached
   bool traversable(int32_t cx, int32_t cy) noexcept;
   bool edge_cell(int32_t cx, int32_t cy) noexcept;
   bool frontier(int32_t cx, int32_t cy, Eigen::Vector2d& unknown_dir) noexcept;

@@ -177,6 +177,31 @@ TEST(FrontierSearch, TheWindowBoundsTheStretchOfEdgeThatCounts) {
   EXPECT_NEAR(r.target_m.x(), 6.0, 0.2);
 }
 
+TEST(FrontierSearch, TheBorderOfAnAreaCutToAWindowIsNoFrontier) {
+  // A 10 m corridor known end to end, unknown only beyond its east end (x > 9 m). The
+  // searched area is cut to a window round the vehicle at x = 2 m, 4 m long: the corridor
+  // goes on, known and free, beyond the window's east edge, so that edge is no frontier and
+  // no frontier lies in the window.
+  CharMap m = box_map(200, 24);
+  paint(m, 180, 1, 199, 23, ' ');
+  FrontierSearchConfig c = config_for(m);
+  c.map_size_x_m = c.cell_m;  // the area comes from set_area, in at most max_cells
+  c.map_size_y_m = c.cell_m;
+  c.max_cells = 17 * 7;       // 0.2 m cells: the corridor's 1.2 m (7 cells) by 3.4 m
+  auto f = FrontierSearch::create(c);
+  ASSERT_TRUE(f) << f.error().message;
+  ASSERT_FALSE(f->set_area({0.0, 0.0}, {10.0, 1.2}, {2.0, 0.6}));  // cut
+  ASSERT_LT(f->config().map_origin_m.x() + f->config().map_size_x_m, 8.0);
+  EXPECT_EQ(f->search_frontier(&m, &char_value, {2.0, 0.6}).status, FrontierStatus::kNone);
+  EXPECT_FALSE(f->is_frontier_near(&m, &char_value,
+                                   {f->config().map_origin_m.x() + f->config().map_size_x_m - 0.1, 0.6}));
+  // The window moved on to the vehicle at x = 8 m holds the real frontier at 9 m.
+  ASSERT_FALSE(f->set_area({0.0, 0.0}, {10.0, 1.2}, {8.0, 0.6}));
+  const FrontierResult r = f->search_frontier(&m, &char_value, {8.0, 0.6});
+  ASSERT_EQ(r.status, FrontierStatus::kFound);
+  EXPECT_NEAR(r.target_m.x(), 9.0, 0.3);
+}
+
 TEST(FrontierSearch, BadConfigNamesTheField) {
   FrontierSearchConfig c = config_for(corridor_map());
   c.cell_m = 0.07;  // not a whole number of 0.05 m cells
