@@ -54,8 +54,8 @@ StopEnvelope wall_ahead(double wall_m) {
   StopEnvelope e;
   e.valid = true;
   for (uint32_t k = 0; k < kStopDirections; ++k) {
-    const double a = 2.0 * 3.14159265358979323846 * k / kStopDirections;
-    e.free_m[k] = std::cos(a) > 0.5 ? static_cast<float>(wall_m / std::cos(a)) : 50.0F;
+    const double cos_a = stop_direction(k).x();
+    e.free_m[k] = cos_a > 0.5 ? static_cast<float>(wall_m / cos_a) : 50.0F;
   }
   return e;
 }
@@ -112,7 +112,7 @@ TEST(SimVehicle, BrakingForTheEnvelopeIsNotSharedWithATurn) {
   e.valid = true;
   e.origin_m = p0.head<2>();
   for (uint32_t k = 0; k < kStopDirections; ++k) {
-    const double cos_a = std::cos(2.0 * 3.14159265358979323846 * k / kStopDirections);
+    const double cos_a = stop_direction(k).x();
     e.free_m[k] = cos_a > 0.02 ? static_cast<float>(std::min(50.0, 1.0 / cos_a)) : 50.0F;
   }
   v->set_stop_envelope(e);

@@ -92,8 +92,8 @@ TEST(StopEnvelope, StoppingWhereItEndsKeepsTheDiscOffTheWallsInEveryDirection) {
     const sim::StopEnvelope e = stop_envelope(slot, kRadiusM);
     ASSERT_TRUE(e.valid);
     for (uint32_t k = 0; k < sim::kStopDirections; ++k) {
-      const double a = 2.0 * 3.14159265358979323846 * k / sim::kStopDirections;
-      const Eigen::Vector3d dir(std::cos(a), std::sin(a), 0.0);
+      const Eigen::Vector2d d2 = sim::stop_direction(k);
+      const Eigen::Vector3d dir(d2.x(), d2.y(), 0.0);
       // Every point up to where the envelope ends, not only its end.
       for (double s = 0.0; s <= static_cast<double>(e.free_m[k]); s += 0.01) {
         const Eigen::Vector3d q = slot.pose.position_m + s * dir;

@@ -26,8 +26,8 @@ sim::StopEnvelope stop_envelope(const FrameSlot& slot, double radius_m) noexcept
   if (!own) return e;
   const double limit = std::min(radius_m + kStopStepM, *own - 0.02);
   for (uint32_t k = 0; k < sim::kStopDirections; ++k) {
-    const double a = 2.0 * 3.14159265358979323846 * k / sim::kStopDirections;
-    const Eigen::Vector3d dir(std::cos(a), std::sin(a), 0.0);
+    const Eigen::Vector2d d2 = sim::stop_direction(k);
+    const Eigen::Vector3d dir(d2.x(), d2.y(), 0.0);
     double s = 0.0;
     while (s < kStopLookM) {
       const std::optional<double> d = clearance_bound(slot, p0 + s * dir);

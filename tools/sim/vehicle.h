@@ -10,6 +10,7 @@
 // that it can always brake to a stop before the map's walls (v <= sqrt(2 a d)): a plan
 // replaced by one that turns back, or a failed plan, never leaves it coasting into a wall. Thread-safety: one thread. set_path() and step() are noexcept and
 // allocation-free (the path buffer is sized in create()).
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -47,6 +48,11 @@ struct StopEnvelope {
   Eigen::Vector2d origin_m = Eigen::Vector2d::Zero();
   float free_m[kStopDirections] = {};
 };
+// The unit vector of StopEnvelope::free_m[k]: k * 360 / kStopDirections degrees from +x.
+inline Eigen::Vector2d stop_direction(uint32_t k) noexcept {
+  const double a = 2.0 * 3.14159265358979323846 * k / kStopDirections;
+  return Eigen::Vector2d(std::cos(a), std::sin(a));
+}
 
 struct VehicleState {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
