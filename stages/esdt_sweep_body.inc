@@ -38,6 +38,23 @@ inline V lanes_below(std::size_t c, int32_t width) {
   return lane < width;
 }
 
+// Where the sites of voxel i of an n-voxel column lie: offsets <= lo inside below it, <= hi
+// above. Past `reach` (the farther end, or the radius if nearer) the sweep stops: every site
+// seen (exact) past the farther end, else the lane goes to the envelope. Offsets up to `both`
+// lie inside on both sides (the unclamped group).
+struct ColumnRoom {
+  std::size_t lo, hi, room, both, reach;
+};
+inline ColumnRoom column_room(std::size_t i, std::size_t n, std::size_t radius) {
+  ColumnRoom r;
+  r.lo = i;
+  r.hi = n - 1 - i;
+  r.room = r.lo > r.hi ? r.lo : r.hi;
+  r.both = r.lo < r.hi ? r.lo : r.hi;
+  r.reach = r.room < radius ? r.room : radius;
+  return r;
+}
+
 void sweep(const int32_t* in, std::size_t in_stride, int32_t width, int32_t* out, int32_t* mag,
            int32_t len, int32_t pitch, int32_t max_radius, uint8_t* needs_envelope) noexcept {
   const std::size_t p = static_cast<std::size_t>(pitch);
@@ -87,24 +104,20 @@ void sweep(const int32_t* in, std::size_t in_stride, int32_t width, int32_t* out
       const int32_t* const mc = mag + c;
       // Sites past an end of the column are not there: a group reads only the offsets that
       // lie inside, and once both ends are passed every site has been seen (exact).
-      const std::size_t room_lo = i;          // offsets <= room_lo lie inside, below
-      const std::size_t room_hi = n - 1 - i;  // and above
-      const std::size_t room = room_lo > room_hi ? room_lo : room_hi;
-      const std::size_t both = room_lo < room_hi ? room_lo : room_hi;
-      const std::size_t reach = room < ur ? room : ur;  // past it: exact, or the envelope's
+      const ColumnRoom room = column_room(i, n, ur);
       for (int32_t d = 1;; d += kUnroll) {
         const V bad = (best > floor + d * d) & ~envelope;
         if (!any_lane(bad)) break;
         const std::size_t ud = static_cast<std::size_t>(d);
-        if (ud > reach) {
-          if (ud <= room) envelope |= bad;  // else exact
+        if (ud > room.reach) {
+          if (ud <= room.room) envelope |= bad;  // else exact
           break;
         }
         // Offsets kUnroll at a time, one test a group; inside the column (most rows) the
         // group's candidates are reduced in a tree (min(a + e^2, b + e^2) = min(a, b) + e^2:
         // nothing overflows, see kSweepInf) so that `best` waits on one minimum a group, not
         // on 2 * kUnroll.
-        if (ud + kUnroll - 1 <= both) {
+        if (ud + kUnroll - 1 <= room.both) {
           const int32_t* lo = mc + (i - ud) * p;
           const int32_t* hi = mc + (i + ud) * p;
           V t[kUnroll];
@@ -119,8 +132,8 @@ void sweep(const int32_t* in, std::size_t in_stride, int32_t width, int32_t* out
           for (int32_t k = 0; k < kUnroll; ++k) {
             const int32_t e = d + k;
             const std::size_t ue = static_cast<std::size_t>(e);
-            if (ue <= room_lo) best = vmin(best, load(mc + (i - ue) * p) + e * e);
-            if (ue <= room_hi) best = vmin(best, load(mc + (i + ue) * p) + e * e);
+            if (ue <= room.lo) best = vmin(best, load(mc + (i - ue) * p) + e * e);
+            if (ue <= room.hi) best = vmin(best, load(mc + (i + ue) * p) + e * e);
           }
         }
       }
@@ -348,24 +361,19 @@ void sweep_narrow(const int32_t* in, std::size_t in_stride, int32_t width, int32
       const W cls = wload(classes + i * kL);
       const W floor = wselect(cls, floor_occupied, floor_free);
       const uint16_t* const mc = mag + c;
-      // Sites past an end of the column are not there: a group only reads the offsets that
-      // lie inside, and once both ends are passed every site has been seen (exact).
-      const std::size_t room_lo = i;          // offsets <= room_lo lie inside, below
-      const std::size_t room_hi = n - 1 - i;  // and above
-      const std::size_t room = room_lo > room_hi ? room_lo : room_hi;
-      const std::size_t both = room_lo < room_hi ? room_lo : room_hi;
-      const std::size_t reach = room < ur ? room : ur;  // past it: exact, or the envelope's
+      // As in sweep(): only the offsets inside the column are read.
+      const ColumnRoom room = column_room(i, n, ur);
       for (int32_t d = 1;; d += kUnroll) {
         const W bound = floor + squares[d];
         // best - min(best, bound) is best > bound's saturating difference: AVX2 has no
         // unsigned 16-bit compare.
         if (!any_lane_w((best - wmin(best, bound)) & ~envelope)) break;
         const std::size_t ud = static_cast<std::size_t>(d);
-        if (ud > reach) {
-          if (ud <= room) envelope |= reinterpret_cast<W>(best > bound);  // else exact
+        if (ud > room.reach) {
+          if (ud <= room.room) envelope |= reinterpret_cast<W>(best > bound);  // else exact
           break;
         }
-        if (ud + kUnroll - 1 <= both) {
+        if (ud + kUnroll - 1 <= room.both) {
           // Inside the column (most rows): one tree minimum a group, so that `best` waits on
           // one minimum, not on 2 * kUnroll (min(a + e^2, b + e^2) = min(a, b) + e^2: nothing
           // wraps).
@@ -378,17 +386,17 @@ void sweep_narrow(const int32_t* in, std::size_t in_stride, int32_t width, int32
             hi += p;
           }
           best = wmin(best, wmin(wmin(t[0], t[1]), wmin(t[2], t[3])));
-        } else if (ud > room_lo && ud + kUnroll - 1 <= room_hi) {  // the bottom passed
+        } else if (ud > room.lo && ud + kUnroll - 1 <= room.hi) {  // the bottom passed
           best = wmin(best, one_side_group(mc + (i + ud) * p, static_cast<std::ptrdiff_t>(p),
                                            squares + d));
-        } else if (ud > room_hi && ud + kUnroll - 1 <= room_lo) {  // the top passed
+        } else if (ud > room.hi && ud + kUnroll - 1 <= room.lo) {  // the top passed
           best = wmin(best, one_side_group(mc + (i - ud) * p, -static_cast<std::ptrdiff_t>(p),
                                            squares + d));
         } else {
           for (int32_t k = 0; k < kUnroll; ++k) {
             const std::size_t ue = ud + static_cast<std::size_t>(k);
-            if (ue <= room_lo) best = wmin(best, wload(mc + (i - ue) * p) + squares[d + k]);
-            if (ue <= room_hi) best = wmin(best, wload(mc + (i + ue) * p) + squares[d + k]);
+            if (ue <= room.lo) best = wmin(best, wload(mc + (i - ue) * p) + squares[d + k]);
+            if (ue <= room.hi) best = wmin(best, wload(mc + (i + ue) * p) + squares[d + k]);
           }
         }
       }
