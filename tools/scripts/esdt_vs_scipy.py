@@ -70,10 +70,6 @@ def time_scipy(frame, res, repeat):
     return float(np.median(times)), out
 
 
-def run_adit(adit, path_in, path_out, res, repeat):
-    """Returns (median_ms, error message or None)."""
-    return run_adit_cmd([adit, "esdt", path_in, path_out, "--resolution", repr(res),
-                         "--repeat", str(repeat)])
 
 
 def run_adit_cmd(cmd):
@@ -136,12 +132,15 @@ def main():
                 frame = tunnel_frame(n)
                 path_in = os.path.join(tmp, f"tunnel_{n}.npy")
                 np.save(path_in, frame)
-                adit_ms, err = run_adit(args.adit, path_in, path_out, res, args.repeat)
+                adit_cmd = [args.adit, "esdt", path_in, path_out, "--resolution", repr(res),
+                            "--repeat", str(args.repeat)]
+                adit_ms, err = run_adit_cmd(adit_cmd)
             else:
                 path_occ = os.path.join(tmp, f"{kind}_{n}.npy")
-                adit_ms, err = run_adit_cmd([args.adit, "esdt", "--kind", kind, "--size", str(n),
-                                             path_out, "--dump-occupied", path_occ,
-                                             "--repeat", str(args.repeat)])
+                adit_cmd = [args.adit, "esdt", "--kind", kind, "--size", str(n), path_out,
+                            "--repeat", str(args.repeat)]
+                # The first run also dumps the thresholded grid, which scipy then transforms.
+                adit_ms, err = run_adit_cmd(adit_cmd + ["--dump-occupied", path_occ])
                 frame = np.load(path_occ).astype(np.uint8) * 100 if err is None else None
                 if frame is None:
                     print(f"{kind} {n}: {err}", file=sys.stderr)
@@ -153,16 +152,11 @@ def main():
             # Further rounds, the order swapped each time: (scipy, adit) pairs close in time.
             scipy_times, adit_times = [scipy_ms], [adit_ms]
             for r in range(1, args.rounds if err is None else 1):
-                def time_adit():
-                    if kind is None:
-                        return run_adit(args.adit, path_in, path_out, res, args.repeat)
-                    return run_adit_cmd([args.adit, "esdt", "--kind", kind, "--size", str(n),
-                                         path_out, "--repeat", str(args.repeat)])
                 if r % 2 == 1:
                     scipy_r, _ = time_scipy(frame, res, args.repeat)
-                    adit_r, err_r = time_adit()
+                    adit_r, err_r = run_adit_cmd(adit_cmd)
                 else:
-                    adit_r, err_r = time_adit()
+                    adit_r, err_r = run_adit_cmd(adit_cmd)
                     scipy_r, _ = time_scipy(frame, res, args.repeat)
                 if err_r is not None:
                     err = err_r
