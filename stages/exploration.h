@@ -111,11 +111,12 @@ struct ExplorerConfig {
   // frame's voxel edge and frontier.clearance_cells from A*'s robot_radius_m, as for the
   // baseline, so that a frontier the search reaches is one A* can fly to. The default
   // 0.2 m cells keep 0.3 m off the walls and pass doors A* does not: on willow-full the
-  // vehicle chooses such frontiers and gives them up one after another (70 dead ends, 0.879
-  // explored at the 900 s limit; on the planner's cells with frontier_window_half_m 0.3,
-  // frontier_min_length_m 0.4 and frontier_max_cells 8 M: 510 s, home, 0.901, 20 dead
-  // ends). Not the default: subt seed 5 then flew from one far small frontier to the next
-  // (240 m, 150 m, 400 m apart) and was not home at 900 s.
+  // vehicle chooses such frontiers and gives them up one after another (60 dead ends, 0.869
+  // explored at the 900 s limit, 25 Dec). On the planner's cells with frontier_window_half_m
+  // 0.3 and frontier_min_length_m 0.4 every other world and map flies within 1.03x of the
+  // baseline, but willow-full gives up the frontiers it chose from one room and flies home
+  // at 612.1 s with 0.564 explored, so it is not the default. (Its subt seed 5, once not
+  // home at 900 s, was the frontier window's border chased as a frontier: fixed.)
   bool frontier_as_planner = false;
 };
 
