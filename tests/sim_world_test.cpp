@@ -11,6 +11,7 @@
 #include "tools/sim/loaded_world.h"
 #include "tools/sim/mine_world.h"
 #include "tools/sim/office_world.h"
+#include "tools/sim/sim_world.h"
 #include "tools/sim/world_metrics.h"
 #include "tools/sim/world.h"
 
@@ -398,6 +399,41 @@ TEST(SimLoadedWorld, LoadsSharedMaps) {
   auto room = load_world(dir + "/movingai2d/maps/8room_000.map", {});
   ASSERT_TRUE(room) << room.error().message;
   EXPECT_GT(room->free_cells(), 1000U);
+}
+
+// A map has no seed of its own: the seed turns the start heading (golden angle steps), so
+// seeds of a map differ in what the scanner first sees and what lies in its blind sector.
+TEST(SimLoadedWorld, TheSeedTurnsAMapsStartHeadingOnly) {
+  const std::string dir = adit::test::shared_data_dir();
+  if (dir.empty()) GTEST_SKIP() << "ADIT_SHARED_DATA_DIR not set: shared maps not available";
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  EXPECT_EQ(map_start_turn_rad(0), 0.0);
+  EXPECT_EQ(map_start_turn_rad(1), 0.0);
+  EXPECT_NEAR(map_start_turn_rad(2), 137.5 * kDeg, 1e-12);
+  EXPECT_NEAR(map_start_turn_rad(3), 275.0 * kDeg, 1e-12);
+  EXPECT_NEAR(map_start_turn_rad(4), 52.5 * kDeg, 1e-12);
+  for (uint64_t a = 1; a <= 100; ++a) {
+    EXPECT_GE(map_start_turn_rad(a), 0.0);
+    EXPECT_LT(map_start_turn_rad(a), 360.0 * kDeg);
+    for (uint64_t b = a + 1; b <= 100; ++b)
+      EXPECT_GT(std::abs(map_start_turn_rad(a) - map_start_turn_rad(b)), 0.1 * kDeg) << a << " " << b;
+  }
+  const std::string map = dir + "/occmaps/stage_cave.yaml";
+  auto one = build_world(world_config_from_name(map, 1));
+  auto four = build_world(world_config_from_name(map, 4));
+  ASSERT_TRUE(one) << one.error().message;
+  ASSERT_TRUE(four) << four.error().message;
+  EXPECT_EQ(one->start().position_m, four->start().position_m);
+  EXPECT_NEAR(std::remainder(four->start().yaw_rad - one->start().yaw_rad - 52.5 * kDeg, 360.0 * kDeg), 0.0, 1e-9);
+  EXPECT_EQ(one->free_cells(), four->free_cells());
+  // Built-in worlds keep their own seeds: the turn is for map files only.
+  auto small = build_world(world_config_from_name("small", 4));
+  ASSERT_TRUE(small) << small.error().message;
+  MineWorldConfig mc;
+  mc.seed = 4;
+  auto mine = build_mine_world(mc);
+  ASSERT_TRUE(mine) << mine.error().message;
+  EXPECT_EQ(small->start().yaw_rad, mine->world.start().yaw_rad);
 }
 
 }  // namespace

@@ -1,6 +1,18 @@
 #include "tools/sim/sim_world.h"
 
+#include <cmath>
+
 namespace adit::sim {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}  // namespace
+
+double map_start_turn_rad(uint64_t seed) noexcept {
+  if (seed <= 1) return 0.0;
+  constexpr double kGoldenAngleDeg = 137.5;
+  const double turns = std::fmod(static_cast<double>(seed - 1) * kGoldenAngleDeg, 360.0);
+  return turns * kPi / 180.0;
+}
 
 SimWorldConfig world_config_from_name(const std::string& name, uint64_t seed) {
   SimWorldConfig c;
@@ -54,8 +66,17 @@ Expected<World> build_world(const SimWorldConfig& c) {
       if (!forest) return forest.error();
       return std::move(forest->world);
     }
-    case WorldKind::kFile:
-      return load_world(c.path, c.loaded);
+    case WorldKind::kFile: {
+      Expected<World> world = load_world(c.path, c.loaded);
+      if (!world) return world;
+      const double turn_rad = map_start_turn_rad(c.seed);
+      if (turn_rad != 0.0) {
+        Pose start = world->start();
+        start.yaw_rad = std::remainder(start.yaw_rad + turn_rad, 2.0 * kPi);
+        world->set_start(start);
+      }
+      return world;
+    }
   }
   return make_error("world: unknown kind");
 }
