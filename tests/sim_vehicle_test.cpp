@@ -147,6 +147,23 @@ TEST(SimVehicle, TheStopEnvelopeLeavesOtherDirectionsFree) {
   EXPECT_DOUBLE_EQ(v->stop_speed_cap({1.0, 0.0}), c.max_speed_mps);
 }
 
+TEST(SimVehicle, HeldStillByItsEnvelopeItTurnsTowardsThePathInsteadOfWaiting) {
+  // Facing +x with a path straight behind it and no room that way (the scanner's blind
+  // sector, never observed): it must not move, and must turn to look along the path.
+  VehicleConfig c;
+  auto v = Vehicle::create(c, Pose{});
+  ASSERT_TRUE(v);
+  StopEnvelope e;
+  e.valid = true;
+  for (uint32_t k = 0; k < kStopDirections; ++k) e.free_m[k] = stop_direction(k).x() < 0.0 ? 0.0F : 5.0F;
+  v->set_stop_envelope(e);
+  const std::vector<Eigen::Vector3d> path = {{0, 0, 0}, {-10, 0.5, 0}};
+  v->set_path(path.data(), 2);
+  for (int i = 0; i < 200; ++i) v->step(0.01);  // 2 s at 2 rad/s: enough for half a turn
+  EXPECT_LT(v->state().position_m.head<2>().norm(), 0.02);
+  EXPECT_GT(std::abs(v->state().yaw_rad), 3.0);  // about pi: facing -x, along the path
+}
+
 TEST(SimVehicle, FliesTheSmallMineRouteWithoutCollision) {
   MineWorldConfig mc;
   mc.seed = 5;

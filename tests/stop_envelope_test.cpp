@@ -37,8 +37,13 @@ struct Room {
           best = std::min(best, (slot.frame.center_of(v) - slot.frame.center_of(o)).norm());
         }
         slot.esdf_m.at(v) = static_cast<float>(best);
+        slot.occupancy.at(v) = best == 0.0 ? 100 : 0;  // all observed: rock or free
       }
     }
+    // A scan all round, so that no direction is in a blind sector.
+    slot.scan.angle_min_rad = -3.14159265358979323846;
+    slot.scan.angle_increment_rad = 2.0 * 3.14159265358979323846 / 1440.0;
+    slot.scan.count = 1440;
   }
   // The true planar distance from q to the nearest rock voxel's square.
   double truth(const Eigen::Vector3d& q) const {
@@ -118,6 +123,68 @@ TEST(StopEnvelope, OpenSpaceIsFreeAsFarAsItLooksAndOutsideTheFrameIsInvalid) {
   EXPECT_GT(e.free_m[4], 0.2F);
   slot.pose.position_m = Eigen::Vector3d(5.0, 1.0, 0.05);
   EXPECT_FALSE(stop_envelope(slot, kRadiusM).valid);
+}
+
+// The scanner's 240 degrees from the pose's yaw (ROS convention: angle_min = -fov / 2).
+void scan_forward_240(FrameSlot& slot) {
+  constexpr double kFov = 240.0 * 3.14159265358979323846 / 180.0;
+  slot.scan.count = 1440;
+  slot.scan.angle_increment_rad = kFov / 1440.0;
+  slot.scan.angle_min_rad = -0.5 * kFov;
+}
+
+TEST(StopEnvelope, TheScanLooksWithinItsBeamsTurnedByTheYaw) {
+  Room room = corner_room();
+  FrameSlot& slot = room.slot;
+  scan_forward_240(slot);
+  slot.pose.yaw_rad = 0.0;
+  EXPECT_TRUE(scan_looked_along(slot, {1.0, 0.0}));
+  EXPECT_TRUE(scan_looked_along(slot, {-0.5, 0.86}));   // 120 degrees, the edge
+  EXPECT_FALSE(scan_looked_along(slot, {-1.0, 0.0}));   // straight behind
+  EXPECT_FALSE(scan_looked_along(slot, {-0.7, -0.7}));  // 225 degrees
+  slot.pose.yaw_rad = 3.14159265358979323846;           // turned round: behind is ahead
+  EXPECT_TRUE(scan_looked_along(slot, {-1.0, 0.0}));
+  EXPECT_FALSE(scan_looked_along(slot, {1.0, 0.0}));
+  slot.scan.count = 0;  // no beams: nothing was looked at
+  EXPECT_FALSE(scan_looked_along(slot, {-1.0, 0.0}));
+  slot.scan.count = 1440;
+  slot.pose.yaw_rad = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(scan_looked_along(slot, {-1.0, 0.0}));
+}
+
+TEST(StopEnvelope, NeverObservedSpaceEndsItInTheBlindSectorOnly) {
+  // Free space all round the vehicle at (1.5, 1.5), facing +x, but only x >= 1.2 m was
+  // ever observed: behind (the blind sector) the envelope ends before the disc reaches
+  // the unobserved voxels; ahead it does not care, as far as the ESDF allows.
+  Room room = corner_room();
+  FrameSlot& slot = room.slot;
+  scan_forward_240(slot);
+  slot.pose.position_m = Eigen::Vector3d(1.5, 0.5, 0.05);
+  slot.pose.yaw_rad = 0.0;
+  const sim::StopEnvelope observed = stop_envelope(slot, kRadiusM);
+  for (int32_t y = 0; y < kN; ++y) {
+    for (int32_t x = 0; x < 12; ++x) slot.occupancy.at(Index3{x, y, 0}) = 255;
+  }
+  for (int32_t y = 0; y < kN; ++y) {
+    for (int32_t x = 30; x < kN; ++x) {
+      if (slot.occupancy.at(Index3{x, y, 0}) == 0) slot.occupancy.at(Index3{x, y, 0}) = 255;
+    }
+  }
+  const sim::StopEnvelope e = stop_envelope(slot, kRadiusM);
+  ASSERT_TRUE(e.valid);
+  // Straight behind (direction 16, 180 degrees): the unobserved voxels begin at x = 1.2 m,
+  // 0.3 m off; the disc's front must stay short of them.
+  EXPECT_LE(static_cast<double>(e.free_m[16]), 0.3 - kRadiusM + 1e-6);
+  EXPECT_GT(static_cast<double>(observed.free_m[16]), 1.0);
+  // Ahead (0 degrees), unobserved space from x = 3.0 m counts as free as before.
+  EXPECT_EQ(e.free_m[0], observed.free_m[0]);
+  EXPECT_GT(static_cast<double>(e.free_m[0]), 1.0);
+  for (uint32_t k = 0; k < sim::kStopDirections; ++k) {
+    EXPECT_LE(e.free_m[k], observed.free_m[k]) << k;
+    if (scan_looked_along(slot, sim::stop_direction(k))) {
+      EXPECT_EQ(e.free_m[k], observed.free_m[k]) << k;
+    }
+  }
 }
 
 }  // namespace

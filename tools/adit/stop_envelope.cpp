@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "stages/occupancy_map.h"
+
 namespace adit::cli {
 
 // Until 25 Dec a fixed 0.125 m beyond the radius stood for both terms of clearance_bound,
@@ -17,6 +19,44 @@ std::optional<double> clearance_bound(const FrameSlot& slot, const Eigen::Vector
   const double half_diagonal_m = f.resolution_m * std::sqrt(0.5);
   return static_cast<double>(slot.esdf_m.at(v)) - off_centre_m - half_diagonal_m;
 }
+
+bool scan_looked_along(const FrameSlot& slot, const Eigen::Vector2d& dir) noexcept {
+  const LaserScan& scan = slot.scan;
+  if (scan.count == 0 || !std::isfinite(scan.angle_min_rad) || !std::isfinite(scan.angle_increment_rad) ||
+      !std::isfinite(slot.pose.yaw_rad) || !dir.allFinite()) {
+    return false;
+  }
+  constexpr double kPi = 3.14159265358979323846;
+  const double half_spacing = kPi / sim::kStopDirections;
+  const double span = static_cast<double>(scan.count - 1) * scan.angle_increment_rad;
+  if (std::abs(span) + 2.0 * half_spacing >= 2.0 * kPi) return true;  // all round
+  const double lo = std::min(scan.angle_min_rad, scan.angle_min_rad + span) - half_spacing;
+  const double width = std::abs(span) + 2.0 * half_spacing;
+  // The body angle, measured from lo, in [0, 2 pi).
+  double a = std::atan2(dir.y(), dir.x()) - slot.pose.yaw_rad - lo;
+  a -= 2.0 * kPi * std::floor(a / (2.0 * kPi));
+  return a <= width;
+}
+
+namespace {
+
+// Whether the vehicle's disc (radius_m), centred s metres along dir from p0, would reach
+// a voxel never observed: its front point and the two points radius_m either side of it,
+// in the vehicle's layer. Outside the frame counts as never observed.
+bool disc_meets_unobserved(const FrameSlot& slot, const Eigen::Vector3d& p0, const Eigen::Vector3d& dir,
+                           double s, double radius_m) noexcept {
+  const Eigen::Vector3d side(-dir.y(), dir.x(), 0.0);
+  const Eigen::Vector3d front = p0 + (s + radius_m) * dir;
+  const Eigen::Vector3d centre = p0 + s * dir;
+  const Eigen::Vector3d points[3] = {front, centre + radius_m * side, centre - radius_m * side};
+  for (const Eigen::Vector3d& q : points) {
+    const Index3 v = slot.frame.voxel_of(q);
+    if (!slot.occupancy.shape().contains(v) || slot.occupancy.at(v) == kMapUnknown) return true;
+  }
+  return false;
+}
+
+}  // namespace
 
 sim::StopEnvelope stop_envelope(const FrameSlot& slot, double radius_m) noexcept {
   sim::StopEnvelope e;
@@ -34,7 +74,16 @@ sim::StopEnvelope stop_envelope(const FrameSlot& slot, double radius_m) noexcept
       if (!d || *d < limit) break;
       s += std::max(kStopStepM, *d - limit);
     }
-    e.free_m[k] = static_cast<float>(std::min(s, kStopLookM));
+    s = std::min(s, kStopLookM);
+    if (!scan_looked_along(slot, d2)) {
+      // Half-voxel steps, so that no voxel the three points cross is skipped; the free
+      // distance ends a step before the first that meets one.
+      const double step = 0.5 * slot.frame.resolution_m;
+      double seen = 0.0;
+      while (seen < s && !disc_meets_unobserved(slot, p0, dir, seen, radius_m)) seen += step;
+      if (seen < s) s = std::max(0.0, seen - step);
+    }
+    e.free_m[k] = static_cast<float>(s);
   }
   e.origin_m = p0.head<2>();
   e.valid = true;

@@ -146,6 +146,7 @@ Eigen::Vector3d Vehicle::pursuit_target(double* remaining_m,
 void Vehicle::step(double dt) noexcept {
   if (!(std::isfinite(dt) && dt > 0.0)) return;
   Eigen::Vector3d desired = Eigen::Vector3d::Zero();
+  Eigen::Vector2d wanted_heading = Eigen::Vector2d::Zero();  // towards the pursuit target
   if (path_count_ > 0) {
     double remaining = 0.0;
     double corner_speed = config_.max_speed_mps;
@@ -154,6 +155,7 @@ void Vehicle::step(double dt) noexcept {
     const double dist = to.norm();
     if (dist > 1e-6) {
       const Eigen::Vector2d dir2 = to.head<2>();
+      wanted_heading = dir2;
       const double stop_cap = dir2.norm() > 1e-6 ? stop_speed_cap(dir2.normalized()) : config_.max_speed_mps;
       const double speed = std::min({config_.max_speed_mps, corner_speed, stop_cap,
                                      std::sqrt(2.0 * config_.max_accel_mps2 * remaining)});
@@ -195,8 +197,11 @@ void Vehicle::step(double dt) noexcept {
   const double speed = state_.velocity_mps.norm();
   if (speed > config_.max_speed_mps) state_.velocity_mps *= config_.max_speed_mps / speed;
   state_.position_m += 0.5 * (v0 + state_.velocity_mps) * dt;
-  // Yaw towards the horizontal direction of motion, rate limited.
-  const Eigen::Vector2d h = state_.velocity_mps.head<2>();
+  // Yaw towards the horizontal direction of motion, rate limited; when (nearly) still,
+  // towards where the path leads, so that a vehicle held by its envelope in the scanner's
+  // blind sector turns to look that way instead of waiting.
+  Eigen::Vector2d h = state_.velocity_mps.head<2>();
+  if (h.norm() <= 0.05) h = wanted_heading;
   if (h.norm() > 0.05) {
     const double err = wrap(std::atan2(h.y(), h.x()) - state_.yaw_rad);
     const double max_turn = config_.max_yaw_rate_radps * dt;
