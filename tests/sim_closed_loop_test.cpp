@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstdio>
 #include <cstdlib>
 #include <new>
 
@@ -114,6 +115,50 @@ TEST(SimClosedLoop, FlyingTheRouteMapsTheTunnelWithoutCollisions) {
   for (const auto& p : path) {
     EXPECT_LT(map.map().value(map.map().cell_x(p.x()), map.map().cell_y(p.y())), 50);
   }
+}
+
+// Two rooms joined by a 0.6 m door: the 0.35 m airframe passes it, a planner that keeps
+// 0.33 m off the walls does not, so what lies behind it is counted only by the airframe's
+// disc (explored_fraction's reach is the planner's, closed_loop.h planner_reach_radius_m).
+TEST(SimClosedLoop, TheExploredDenominatorLeavesOutWhatLiesBehindADoorThePlannerDoesNotPass) {
+  // 0.1 m cells: room A x 1..40, the wall x 41, room B x 42..61, y 1..40; the door y 18..23.
+  const int32_t w = 63, h = 42;
+  std::string text = "type octile\nheight " + std::to_string(h) + "\nwidth " + std::to_string(w) + "\nmap\n";
+  for (int32_t y = 0; y < h; ++y) {
+    for (int32_t x = 0; x < w; ++x) {
+      const bool border = x == 0 || y == 0 || x == w - 1 || y == h - 1;
+      const bool wall = x == 41 && !(y >= 18 && y <= 23);
+      // A screen in room B, 0.5 m behind the door, hides most of B from room A.
+      const bool screen = x == 47 && y >= 8 && y <= 33;
+      text += border || wall || screen ? '@' : '.';
+    }
+    text += '\n';
+  }
+  const std::string dir = adit::test::make_temp_dir();
+  const std::string path = dir + "/door.map";
+  {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs(text.c_str(), f);
+    std::fclose(f);
+  }
+  ClosedLoopConfig c;
+  c.world = world_config_from_name(path, 1);
+  auto airframe = ClosedLoopSim::create(c);
+  ASSERT_TRUE(airframe) << airframe.error().message;
+  ASSERT_LT(airframe->vehicle().state().position_m.x(), 4.1);  // the start is in room A
+  EXPECT_DOUBLE_EQ(airframe->reach_radius_m(), 0.175);
+  EXPECT_EQ(airframe->seeable_count(), airframe->seeable_count_vehicle_disc());
+  c.reach_radius_m = 0.329;
+  auto planner = ClosedLoopSim::create(c);
+  ASSERT_TRUE(planner) << planner.error().message;
+  EXPECT_DOUBLE_EQ(planner->reach_radius_m(), 0.329);
+  EXPECT_EQ(planner->seeable_count_vehicle_disc(), airframe->seeable_count());
+  // Room B behind the screen, 14 x 40 cells, is out of the planner's count only.
+  EXPECT_GE(airframe->seeable_count(), 40U * 40U + 20U * 40U - 26U);
+  EXPECT_LT(planner->seeable_count() + 14U * 30U, airframe->seeable_count());
+  EXPECT_GE(planner->seeable_count(), 40U * 40U);
+  std::system(("rm -rf '" + dir + "'").c_str());
 }
 
 TEST(SimClosedLoop, EveryWorldKindBuildsWithAFlyableStart) {

@@ -33,6 +33,8 @@ Json ClosedLoopResult::to_json() const {
               {"collisions", collisions},
               {"min_clearance_m", rounded(min_clearance_m)},
               {"explored_fraction", rounded(explored_fraction)},
+              {"explored_fraction_vehicle_disc", rounded(explored_fraction_vehicle_disc)},
+              {"reach_radius_m", rounded(reach_radius_m)},
               {"returned_home", returned_home},
               {"finished", finished},
               {"dead_ends", dead_ends},
@@ -84,6 +86,10 @@ std::string world_label(const sim::SimWorldConfig& w) {
 
 }  // namespace
 
+double planner_reach_radius_m(const PipelineConfig& pipeline) noexcept {
+  return pipeline.astar.robot_radius_m - pipeline.resolution_m * std::sqrt(0.5);
+}
+
 Status check_world_flyable(const std::string& world, double cell_m, const PipelineConfig& pipeline) {
   sim::SimWorldConfig wc = sim::world_config_from_name(world, 1);
   wc.loaded.movingai_resolution_m = cell_m;
@@ -102,7 +108,9 @@ Expected<std::unique_ptr<ClosedLoopDriver>> ClosedLoopDriver::create(
                       " must be in (0, 1e6]");
   }
   if (Status s = pipeline.validate(); !s) return s.error();
-  Expected<sim::ClosedLoopSim> s = sim::ClosedLoopSim::create(loop);
+  sim::ClosedLoopConfig counted = loop;
+  if (!(counted.reach_radius_m > 0.0)) counted.reach_radius_m = planner_reach_radius_m(pipeline);
+  Expected<sim::ClosedLoopSim> s = sim::ClosedLoopSim::create(counted);
   if (!s) return s.error();
   if (Status ok = sim::check_flyable(s->world(), s->vehicle().state().position_m.head<2>(),
                                      pipeline.astar.robot_radius_m);
@@ -264,6 +272,8 @@ ClosedLoopResult ClosedLoopDriver::result(const OccupancyMap& map) const {
   r.collisions = s.collisions;
   r.min_clearance_m = s.min_clearance_m;
   r.explored_fraction = sim_.explored_fraction(map);
+  r.explored_fraction_vehicle_disc = sim_.explored_fraction_vehicle_disc(map);
+  r.reach_radius_m = sim_.reach_radius_m();
   r.returned_home = (sim_.vehicle().state().position_m.head<2>() - start_m_.head<2>()).norm() < 1.0;
   r.dead_ends = dead_ends_;
   r.oscillations = oscillations_;

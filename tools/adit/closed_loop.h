@@ -41,7 +41,12 @@ struct ClosedLoopResult {
   double avg_speed_mps = 0.0;       // distance / exploration time
   uint64_t collisions = 0;
   double min_clearance_m = 0.0;
-  double explored_fraction = 0.0;   // of the free space reachable from the start (ground truth)
+  // Of the free space the vehicle could ever see (ground truth): from where a disc of
+  // reach_radius_m (the planner's, planner_reach_radius_m) can go from the start, and from
+  // where the airframe's own can.
+  double explored_fraction = 0.0;
+  double explored_fraction_vehicle_disc = 0.0;
+  double reach_radius_m = 0.0;
   bool returned_home = false;       // within 1 m of the start at the end
   bool finished = false;            // DONE at home before the time limit
   uint32_t dead_ends = 0;
@@ -72,6 +77,14 @@ struct ClosedLoopResult {
 // pushed away from walls (the pure-pursuit vehicle cuts corners of a wall-hugging path);
 // the explorer's frontier search covers the vehicle's known map (no extent in advance).
 PipelineConfig closed_loop_pipeline_config();
+
+// The clearance (metres) explored_fraction counts the vehicle's reach with when the loop
+// config sets none: A*'s robot_radius_m less half a frame voxel's planar diagonal. A* holds
+// the ESDF of its path's voxel centres above the radius, and the true distance from such a
+// centre to a wall can be that much less (0.4 - 0.071 = 0.329 m at 0.1 m), so every voxel
+// centre A* plans through is inside this reach: the denominator leaves out only space no
+// plan can fly to see.
+double planner_reach_radius_m(const PipelineConfig& pipeline) noexcept;
 
 // The world a closed loop would fly (name as --world; cell_m: a Moving AI map's cell edge),
 // checked for a vehicle with the pipeline's A* clearance (sim::check_flyable). Errors name

@@ -26,14 +26,20 @@ Expected<ClosedLoopSim> ClosedLoopSim::create(const ClosedLoopConfig& c) {
     return make_error("closed loop: the start pose is in rock at the flight height");
   Expected<Vehicle> vehicle = Vehicle::create(c.vehicle, start);
   if (!vehicle) return vehicle.error();
-  std::vector<uint8_t> reachable = seeable_cells(*world, start.position_m.head<2>(), c.vehicle.radius_m,
-                                                 c.scanner.max_range_m);
-  ClosedLoopSim sim(std::move(*world), std::move(*scanner), std::move(*vehicle),
-                    std::move(reachable), height);
+  const double airframe_m = c.vehicle.radius_m;
+  const double reach_m = std::max(airframe_m, std::isfinite(c.reach_radius_m) ? c.reach_radius_m : 0.0);
+  const Eigen::Vector2d from = start.position_m.head<2>();
+  ClosedLoopSim sim(std::move(*world), std::move(*scanner), std::move(*vehicle), height);
+  sim.reach_radius_m_ = reach_m;
+  sim.seeable_ = seeable_cells(sim.world_, from, reach_m, c.scanner.max_range_m);
+  sim.seeable_count_ = static_cast<std::size_t>(std::count(sim.seeable_.begin(), sim.seeable_.end(), uint8_t{1}));
+  if (reach_m > airframe_m) {
+    sim.seeable_vehicle_disc_ = seeable_cells(sim.world_, from, airframe_m, c.scanner.max_range_m);
+    sim.seeable_vehicle_disc_count_ = static_cast<std::size_t>(
+        std::count(sim.seeable_vehicle_disc_.begin(), sim.seeable_vehicle_disc_.end(), uint8_t{1}));
+  }
   sim.band_floor_m_ = static_cast<double>(floor_m);
   sim.band_ceiling_m_ = static_cast<double>(ceiling_m);
-  sim.reachable_count_ = static_cast<std::size_t>(
-      std::count(sim.reachable_.begin(), sim.reachable_.end(), uint8_t{1}));
   sim.scores_.min_clearance_m = sim.vehicle_.clearance(sim.world_);
   return sim;
 }
@@ -58,19 +64,29 @@ void ClosedLoopSim::sense(LaserScan& scan, Pose& pose) noexcept {
 }
 
 double ClosedLoopSim::explored_fraction(const OccupancyMap& map) const noexcept {
-  if (reachable_count_ == 0) return 0.0;
+  return known_share(map, seeable_, seeable_count_);
+}
+
+double ClosedLoopSim::explored_fraction_vehicle_disc(const OccupancyMap& map) const noexcept {
+  if (seeable_vehicle_disc_.empty()) return explored_fraction(map);
+  return known_share(map, seeable_vehicle_disc_, seeable_vehicle_disc_count_);
+}
+
+double ClosedLoopSim::known_share(const OccupancyMap& map, const std::vector<uint8_t>& cells,
+                                  std::size_t count) const noexcept {
+  if (count == 0 || cells.empty()) return 0.0;
   std::size_t known = 0;
   for (int32_t iy = 0; iy < world_.ny(); ++iy) {
     for (int32_t ix = 0; ix < world_.nx(); ++ix) {
       const std::size_t i = static_cast<std::size_t>(iy) * static_cast<std::size_t>(world_.nx()) +
                             static_cast<std::size_t>(ix);
-      if (!reachable_[i]) continue;
+      if (!cells[i]) continue;
       const Eigen::Vector2d c = world_.cell_center(ix, iy);
       const uint8_t v = map.value_at(c.x(), c.y());
       if (v < 50) ++known;
     }
   }
-  return static_cast<double>(known) / static_cast<double>(reachable_count_);
+  return static_cast<double>(known) / static_cast<double>(count);
 }
 
 }  // namespace adit::sim

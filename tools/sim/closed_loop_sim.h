@@ -32,6 +32,11 @@ struct ClosedLoopConfig {
   SimWorldConfig world{};
   ScannerConfig scanner{};
   VehicleConfig vehicle{};
+  // Where explored_fraction counts that the vehicle can go: cells whose centre keeps this
+  // many metres off rock (seeable_cells' disc). The planner's clearance, not the airframe's:
+  // a gap A* will not fly is one the vehicle does not pass, and what lies behind it is not
+  // there to explore. 0 (or less than vehicle.radius_m): the vehicle's own radius.
+  double reach_radius_m = 0.0;
 };
 
 struct ClosedLoopScores {
@@ -58,10 +63,19 @@ class ClosedLoopSim {
   void set_stop_envelope(const StopEnvelope& envelope) noexcept { vehicle_.set_stop_envelope(envelope); }
 
   // Fraction of the free cells the vehicle could ever see (ground truth, seeable_cells in
-  // world_metrics.h: in sight, within the scanner's range, of where the vehicle's disc can
-  // go from the start) that `map` (the vehicle's own) knows as free (< 50). One pass over
-  // the world: call it at the end.
+  // world_metrics.h: in sight, within the scanner's range, of where a disc of
+  // reach_radius_m() can go from the start) that `map` (the vehicle's own) knows as free
+  // (< 50). One pass over the world: call it at the end.
   double explored_fraction(const OccupancyMap& map) const noexcept;
+  // The same, counted from where the airframe's own disc (vehicle.radius_m) can go: gaps
+  // only the airframe passes, and what lies behind them, included (<= explored_fraction).
+  double explored_fraction_vehicle_disc(const OccupancyMap& map) const noexcept;
+  double reach_radius_m() const noexcept { return reach_radius_m_; }
+  // The denominators: cells counted by explored_fraction and by its vehicle-disc twin.
+  std::size_t seeable_count() const noexcept { return seeable_count_; }
+  std::size_t seeable_count_vehicle_disc() const noexcept {
+    return seeable_vehicle_disc_.empty() ? seeable_count_ : seeable_vehicle_disc_count_;
+  }
 
   double flight_height_m() const noexcept { return flight_height_m_; }
   double band_floor_m() const noexcept { return band_floor_m_; }
@@ -72,14 +86,21 @@ class ClosedLoopSim {
   const ClosedLoopScores& scores() const noexcept { return scores_; }
 
  private:
-  ClosedLoopSim(World w, Scanner s, Vehicle v, std::vector<uint8_t> r, double h)
-      : world_(std::move(w)), scanner_(std::move(s)), vehicle_(std::move(v)),
-        reachable_(std::move(r)), flight_height_m_(h) {}
+  ClosedLoopSim(World w, Scanner s, Vehicle v, double h)
+      : world_(std::move(w)), scanner_(std::move(s)), vehicle_(std::move(v)), flight_height_m_(h) {}
+  // Share of `cells` (seeable_cells, `count` of them set) that `map` knows as free.
+  double known_share(const OccupancyMap& map, const std::vector<uint8_t>& cells, std::size_t count) const noexcept;
+
   World world_;
   Scanner scanner_;
   Vehicle vehicle_;
-  std::vector<uint8_t> reachable_;  // ground truth: what the vehicle could see (seeable_cells)
-  std::size_t reachable_count_ = 0;
+  // Ground truth, what the vehicle could see (seeable_cells): from where a disc of
+  // reach_radius_m_ can go, and from where the airframe's can (empty: the same cells).
+  std::vector<uint8_t> seeable_;
+  std::size_t seeable_count_ = 0;
+  std::vector<uint8_t> seeable_vehicle_disc_;
+  std::size_t seeable_vehicle_disc_count_ = 0;
+  double reach_radius_m_ = 0.0;
   double flight_height_m_ = 0.5;
   double band_floor_m_ = 0.0;
   double band_ceiling_m_ = 1.0;
