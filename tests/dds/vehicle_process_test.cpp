@@ -309,7 +309,8 @@ TEST_F(VehicleProcess, FliesSetpointsAndExitsOnDone) {
 
   const Json s = Json::parse(read_file(summary));
   for (const char* key : {"world", "seed", "exploration_time_s", "distance_m", "avg_speed_mps", "collisions",
-                          "min_clearance_m", "explored_fraction", "returned_home", "finished", "namespace",
+                          "min_clearance_m", "explored_fraction", "explored_fraction_vehicle_disc", "reach_radius_m",
+                          "returned_home", "finished", "namespace",
                           "scans_published", "odometry_published", "setpoints_received", "statuses_received",
                           "last_state"}) {
     EXPECT_TRUE(s.contains(key)) << key;

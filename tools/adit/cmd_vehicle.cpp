@@ -235,6 +235,9 @@ int run_vehicle(const VehicleOptions& o) {
 
   sim::ClosedLoopConfig loop;
   loop.world = sim::world_config_from_name(o.world, o.seed);
+  // The planner is another process: explored_fraction counts the reach of adit's default
+  // planner (as adit run does for its own), the airframe's beside it.
+  loop.reach_radius_m = planner_reach_radius_m(closed_loop_pipeline_config());
   auto created = sim::ClosedLoopSim::create(loop);
   if (!created) return fail("world: " + created.error().message);
   sim::ClosedLoopSim& sim = *created;
@@ -412,6 +415,8 @@ int run_vehicle(const VehicleOptions& o) {
                {"collisions", scores.collisions},
                {"min_clearance_m", rounded(std::min(scores.min_clearance_m, 2.0))},
                {"explored_fraction", rounded(explored)},
+               {"explored_fraction_vehicle_disc", rounded(sim.explored_fraction_vehicle_disc(mapping->map()))},
+               {"reach_radius_m", rounded(sim.reach_radius_m())},
                {"returned_home", home},
                {"finished", finished},
                {"interrupted", interrupted},
