@@ -38,6 +38,7 @@ struct Room {
         }
         slot.esdf_m.at(v) = static_cast<float>(best);
         slot.occupancy.at(v) = best == 0.0 ? 100 : 0;  // all observed: rock or free
+        slot.occupied.at(v) = best == 0.0 ? 1 : 0;
       }
     }
     // A scan all round, so that no direction is in a blind sector.
@@ -123,6 +124,30 @@ TEST(StopEnvelope, OpenSpaceIsFreeAsFarAsItLooksAndOutsideTheFrameIsInvalid) {
   EXPECT_GT(e.free_m[4], 0.2F);
   slot.pose.position_m = Eigen::Vector3d(5.0, 1.0, 0.05);
   EXPECT_FALSE(stop_envelope(slot, kRadiusM).valid);
+}
+
+TEST(StopEnvelope, ANearbyWallIsNeverCreptIntoAFrameAtATime) {
+  // Straight at the corner room's wall face x = 2.0 m (y > 2 m), from 0.3 m off: each frame
+  // the vehicle flies as far towards it as the envelope allows, and a new envelope is taken
+  // there. The 2 cm granted below a near vehicle's own bound must not add up frame after
+  // frame (willow-full seed 1, t 37.5 s, 25 Dec: 0.166 m at the end).
+  Room room = corner_room();
+  FrameSlot& slot = room.slot;
+  slot.pose.position_m = Eigen::Vector3d(1.7, 3.0, 0.05);
+  double nearest = room.truth(slot.pose.position_m);
+  for (int frame = 0; frame < 100; ++frame) {
+    const sim::StopEnvelope e = stop_envelope(slot, kRadiusM);
+    ASSERT_TRUE(e.valid);
+    slot.pose.position_m.x() += static_cast<double>(e.free_m[0]);  // direction 0: +x
+    nearest = std::min(nearest, room.truth(slot.pose.position_m));
+  }
+  EXPECT_GE(nearest, kRadiusM);
+  // Held there, it may still fly along the wall and away from it.
+  const sim::StopEnvelope e = stop_envelope(slot, kRadiusM);
+  EXPECT_EQ(e.free_m[0], 0.0F);
+  EXPECT_GT(e.free_m[16], 0.5F);  // -x, away
+  EXPECT_GT(e.free_m[8], 0.0F);   // +y, along
+  EXPECT_GT(e.free_m[24], 0.0F);  // -y, along
 }
 
 // The scanner's 240 degrees from the pose's yaw (ROS convention: angle_min = -fov / 2).

@@ -56,6 +56,37 @@ bool disc_meets_unobserved(const FrameSlot& slot, const Eigen::Vector3d& p0, con
   return false;
 }
 
+// How much farther (metres) than radius + kStopStepM a wall voxel still counts as near
+// enough to forbid flying towards it: more than the envelope's 2 cm a frame, so that the
+// vehicle never creeps in from outside it.
+constexpr double kWallKeepM = 0.05;
+
+// The point of the nearest occupied voxel's square to p in p's layer, among the voxels
+// within reach_m of p's voxel either way (a square of them); nullopt when none is.
+std::optional<Eigen::Vector2d> nearest_wall_point(const FrameSlot& slot, const Eigen::Vector3d& p,
+                                                  double reach_m) noexcept {
+  const VoxelFrame& f = slot.frame;
+  const auto n = static_cast<int32_t>(std::ceil(reach_m / f.resolution_m));
+  const Index3 v = f.voxel_of(p);
+  const double half = 0.5 * f.resolution_m;
+  std::optional<Eigen::Vector2d> best;
+  double best_d2 = 0.0;
+  for (int32_t dy = -n; dy <= n; ++dy) {
+    for (int32_t dx = -n; dx <= n; ++dx) {
+      const Index3 q{v.x + dx, v.y + dy, v.z};
+      if (!slot.occupied.shape().contains(q) || slot.occupied.at(q) == 0) continue;
+      const Eigen::Vector2d c = f.center_of(q).head<2>();
+      const Eigen::Vector2d w(std::clamp(p.x(), c.x() - half, c.x() + half), std::clamp(p.y(), c.y() - half, c.y() + half));
+      const double d2 = (w - p.head<2>()).squaredNorm();
+      if (!best || d2 < best_d2) {
+        best = w;
+        best_d2 = d2;
+      }
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 sim::StopEnvelope stop_envelope(const FrameSlot& slot, double radius_m) noexcept {
@@ -65,9 +96,23 @@ sim::StopEnvelope stop_envelope(const FrameSlot& slot, double radius_m) noexcept
   const std::optional<double> own = clearance_bound(slot, p0);
   if (!own) return e;
   const double limit = std::min(radius_m + kStopStepM, *own - 0.02);
+  // Already nearer a wall than radius + step by the bound: it may fly along or away from
+  // the nearest wall voxel of its layer, not towards it. (The 2 cm below its own bound are
+  // for the bound's steps at voxel edges; granted towards the wall too, they were granted
+  // again every frame, and the vehicle crept a frame at a time into willow-full's wall,
+  // seed 1 at t 37.5 s, 25 Dec.)
+  const bool near_wall = *own < radius_m + kStopStepM;
+  const double keep_m = radius_m + kStopStepM + kWallKeepM;
+  std::optional<Eigen::Vector2d> wall = near_wall ? nearest_wall_point(slot, p0, keep_m) : std::nullopt;
+  const Eigen::Vector2d away = wall ? Eigen::Vector2d(p0.head<2>() - *wall) : Eigen::Vector2d::Zero();
+  if (wall && away.norm() >= keep_m) wall.reset();
   for (uint32_t k = 0; k < sim::kStopDirections; ++k) {
     const Eigen::Vector2d d2 = sim::stop_direction(k);
     const Eigen::Vector3d dir(d2.x(), d2.y(), 0.0);
+    if (wall && d2.dot(away) < -1e-9 * away.norm()) {  // towards it (along it is rounding)
+      e.free_m[k] = 0.0F;
+      continue;
+    }
     double s = 0.0;
     while (s < kStopLookM) {
       const std::optional<double> d = clearance_bound(slot, p0 + s * dir);

@@ -68,7 +68,7 @@ class ClosedLoopSim {
   // (< 50). One pass over the world: call it at the end.
   double explored_fraction(const OccupancyMap& map) const noexcept;
   // The same, counted from where the airframe's own disc (vehicle.radius_m) can go: gaps
-  // only the airframe passes, and what lies behind them, included (<= explored_fraction).
+  // only the airframe passes, and what lies behind them, included (lower where they are).
   double explored_fraction_vehicle_disc(const OccupancyMap& map) const noexcept;
   double reach_radius_m() const noexcept { return reach_radius_m_; }
   // The denominators: cells counted by explored_fraction and by its vehicle-disc twin.
