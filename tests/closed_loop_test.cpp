@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 
@@ -69,6 +70,43 @@ namespace {
 // ADIT_EXPLORE_DEBUG=1 closed_loop_test --gtest_also_run_disabled_tests
 // --gtest_filter='*DISABLED_OneWorld' prints the progress lines (ADIT_KEEP_PICTURES=1: and
 // the picture).
+// Starts facing a wall behind the scanner's 240 degrees: before 25 Dec both explorers flew
+// backwards into it (the baseline on office seed 3 at t 1.47 s; on tb3_sandbox seed 5,
+// turned 190 degrees, adit 3 contacts and the baseline 1). The blind-sector rule of the
+// stopping envelope makes the vehicle turn and look first.
+TEST(ClosedLoop, AWallInTheScannersBlindSectorAtTheStartIsNotFlownInto) {
+  FastRunOptions o;
+  o.world = "office";
+  o.seed = 3;
+  o.max_time_s = 20.0;
+  o.pipeline.explorer_kind = ExplorerKind::kNearestFrontier;
+  auto r = run_fast(o);
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(r->collisions, 0U);
+  EXPECT_TRUE(r->contacts.empty());
+  EXPECT_GT(r->distance_m, 5.0);  // it turned and flew, not hovered
+  const std::string dir = adit::test::shared_data_dir();
+  if (dir.empty()) GTEST_SKIP() << "ADIT_SHARED_DATA_DIR not set: shared maps not available";
+  for (ExplorerKind kind : {ExplorerKind::kAdit, ExplorerKind::kNearestFrontier}) {
+    FastRunOptions m;
+    m.world = dir + "/occmaps/tb3_sandbox.yaml";
+    m.seed = 5;
+    m.max_time_s = 60.0;
+    m.pipeline.explorer_kind = kind;
+    auto t = run_fast(m);
+    ASSERT_TRUE(t) << t.error().message;
+    EXPECT_EQ(t->collisions, 0U) << explorer_kind_name(kind);
+    EXPECT_EQ(t->contacts.size(), t->collisions);
+    EXPECT_TRUE(t->finished) << explorer_kind_name(kind);
+    // Every result names its count's reach, and the airframe's count is beside it.
+    EXPECT_NEAR(t->reach_radius_m, 0.4 - 0.1 * std::sqrt(0.5), 1e-9);
+    EXPECT_GT(t->explored_fraction_vehicle_disc, 0.9);
+    const Json j = t->to_json();
+    EXPECT_TRUE(j.contains("collisions_at"));
+    EXPECT_TRUE(j.contains("explored_fraction_vehicle_disc"));
+  }
+}
+
 TEST(ClosedLoop, DISABLED_OneWorld) {
   const char* world = std::getenv("ADIT_DEBUG_WORLD");
   const char* seed = std::getenv("ADIT_DEBUG_SEED");

@@ -21,6 +21,15 @@ namespace {
 // Three decimals, as the summaries have always shown them.
 double rounded(double v) { return std::round(v * 1000.0) / 1000.0; }
 
+// [{"t_s": .., "x_m": .., "y_m": ..}, ...]: where each contact began.
+Json contacts_json(const std::vector<ClosedLoopResult::Contact>& contacts) {
+  Json a = Json::array();
+  for (const ClosedLoopResult::Contact& c : contacts) {
+    a.push_back(Json{{"t_s", rounded(c.t_s)}, {"x_m", rounded(c.position_m.x())}, {"y_m", rounded(c.position_m.y())}});
+  }
+  return a;
+}
+
 }  // namespace
 
 Json ClosedLoopResult::to_json() const {
@@ -31,6 +40,7 @@ Json ClosedLoopResult::to_json() const {
               {"distance_m", rounded(distance_m)},
               {"avg_speed_mps", rounded(avg_speed_mps)},
               {"collisions", collisions},
+              {"collisions_at", contacts_json(contacts)},
               {"min_clearance_m", rounded(min_clearance_m)},
               {"explored_fraction", rounded(explored_fraction)},
               {"explored_fraction_vehicle_disc", rounded(explored_fraction_vehicle_disc)},
@@ -133,6 +143,7 @@ Expected<std::unique_ptr<ClosedLoopDriver>> ClosedLoopDriver::create(
   d->endpoints_m_.resize(frames / 5 + 16);
   d->dead_ends_m_.resize(1024);
   d->collisions_m_.resize(1024);
+  d->collision_times_s_.resize(1024);
   d->choices_m_.resize(1024);
   d->start_m_ = d->sim_.vehicle().state().position_m;
   return d;
@@ -211,6 +222,7 @@ void ClosedLoopDriver::advance_to(double t_s) noexcept {
       const uint64_t before = sim_.scores().collisions;
       sim_.step(physics_dt_s_);
       if (sim_.scores().collisions != before && collisions_count_ < collisions_m_.size()) {
+        collision_times_s_[collisions_count_] = t_s_ + static_cast<double>(i + 1) * physics_dt_s_;
         collisions_m_[collisions_count_++] = sim_.vehicle().state().position_m.head<2>();
       }
     }
@@ -270,6 +282,7 @@ ClosedLoopResult ClosedLoopDriver::result(const OccupancyMap& map) const {
   r.distance_m = s.distance_m;
   r.avg_speed_mps = r.exploration_time_s > 0.0 ? s.distance_m / r.exploration_time_s : 0.0;
   r.collisions = s.collisions;
+  for (std::size_t i = 0; i < collisions_count_; ++i) r.contacts.push_back({collision_times_s_[i], collisions_m_[i]});
   r.min_clearance_m = s.min_clearance_m;
   r.explored_fraction = sim_.explored_fraction(map);
   r.explored_fraction_vehicle_disc = sim_.explored_fraction_vehicle_disc(map);

@@ -49,6 +49,12 @@ struct ClosedLoopResult {
   double reach_radius_m = 0.0;
   bool returned_home = false;       // within 1 m of the start at the end
   bool finished = false;            // DONE at home before the time limit
+  // Where and when each contact began (the first 1024): simulated seconds, world metres.
+  struct Contact {
+    double t_s = 0.0;
+    Eigen::Vector2d position_m = Eigen::Vector2d::Zero();
+  };
+  std::vector<Contact> contacts;
   uint32_t dead_ends = 0;
   uint32_t oscillations = 0;
   uint64_t frames = 0;              // scans the vehicle gave the pipeline
@@ -164,6 +170,7 @@ class ClosedLoopDriver final : public PlanSink, public SimVehicle {
   std::vector<Eigen::Vector2d> endpoints_m_;
   std::vector<Eigen::Vector2d> dead_ends_m_;
   std::vector<Eigen::Vector2d> collisions_m_;
+  std::vector<double> collision_times_s_;  // beside collisions_m_
   std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> choices_m_;  // dead end -> target
   std::size_t trajectory_count_ = 0;
   // A* expansions of every planned frame (the A* side's; read by result() after the run).
