@@ -101,23 +101,26 @@ struct ExplorerConfig {
   // What the search counts as a frontier, in metres whatever its cell: at least
   // frontier_min_length_m of edge cells (lround(length / cell) of them) within
   // frontier_window_half_m (lround(half / cell) cells) each side of the frontier cell.
-  // They set frontier.min_frontier_cells and frontier.window_cells: on the default 0.2 m
-  // cells 4 in 7 x 7. On the planner's 0.1 m cells (frontier_as_planner) 0.3 m / 0.4 m is
-  // the baseline's frontier (4 in 7 x 7); 0.6 m / 0.8 m there left willow-full 0.783
-  // explored with 1 collision.
+  // They set frontier.min_frontier_cells and frontier.window_cells: on the planner's 0.1 m
+  // cells (frontier_as_planner, the default) 8 in 13 x 13; on 0.2 m cells 4 in 7 x 7.
+  // 0.3 m / 0.4 m (the baseline's frontier, 4 in 7 x 7 of 0.1 m) also goes for the smaller
+  // frontiers, at doors too narrow for A*: seed 1, 25 Dec, willow-full 484.0 -> 522.8 s
+  // (explored 0.898 -> 0.902), willow-full-0.05 439.6 -> 449.1 s (0.919 -> 0.930),
+  // ca_cave 37.5 -> 57.8 s, the 12 worlds and maps of the table 2318.8 -> 2387.6 s.
   double frontier_window_half_m = 0.6;
   double frontier_min_length_m = 0.8;
   // The frontier search on the planner's own cells: ExploreStep sets frontier.cell_m to the
   // frame's voxel edge and frontier.clearance_cells from A*'s robot_radius_m, as for the
-  // baseline, so that a frontier the search reaches is one A* can fly to. The default
-  // 0.2 m cells keep 0.3 m off the walls and pass doors A* does not: on willow-full the
-  // vehicle chooses such frontiers and gives them up one after another (60 dead ends, 0.869
-  // explored at the 900 s limit, 25 Dec). On the planner's cells with frontier_window_half_m
-  // 0.3 and frontier_min_length_m 0.4 every other world and map flies within 1.03x of the
-  // baseline, but willow-full gives up the frontiers it chose from one room and flies home
-  // at 612.1 s with 0.564 explored, so it is not the default. (Its subt seed 5, once not
-  // home at 900 s, was the frontier window's border chased as a frontier: fixed.)
-  bool frontier_as_planner = false;
+  // baseline, so that a frontier the search reaches is one A* can fly to. false: frontier.
+  // cell_m and clearance_cells as configured (0.2 m and 1 by default), which keep only
+  // 0.3 m off the walls and pass doors A* does not: on willow-full the vehicle chose such
+  // frontiers and gave them up one after another (60 dead ends, 0.869 explored at the 900 s
+  // limit, 25 Dec). Seed 1, 25 Dec, after the route fix (advance_route_by_legs): willow-full
+  // 900 s (0.868, not home) -> 484.0 s (0.898, home, 1.39 m/s), and every world and map of
+  // the table within 1.05x of the nearest-frontier baseline. Before that fix the planner's
+  // cells lost willow-full's west half (home at 612.1 s, 0.564): every route west from one
+  // room doubled back round its wall and the vehicle hovered at it (see exploration.cpp).
+  bool frontier_as_planner = true;
 };
 
 enum class ExplorerMode : uint8_t { kExplore, kReturn, kHome, kDone };

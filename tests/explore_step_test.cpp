@@ -1,6 +1,6 @@
 // ExploreStep's choice of frontier-search cells for adit's Explorer: the planner's (the
 // frame's voxel edge, kept A*'s radius off the walls, as the baseline always searches) with
-// explorer.frontier_as_planner, else its own coarser cells.
+// explorer.frontier_as_planner (the default), else its own coarser cells.
 #include <gtest/gtest.h>
 
 #include "runtime/explore_step.h"
@@ -18,21 +18,22 @@ PipelineConfig small_config() {
   return c;
 }
 
-TEST(ExploreStep, AditsExplorerSearchesOnItsOwnCellsUnlessAskedForThePlanners) {
+TEST(ExploreStep, AditsExplorerSearchesOnThePlannersCellsUnlessAskedForItsOwn) {
   PipelineConfig c = small_config();
-  auto own = ExploreStep::create(c);
-  ASSERT_TRUE(own) << own.error().message;
-  ASSERT_TRUE(own->explorer().uses_frontier_search());
-  EXPECT_DOUBLE_EQ(own->explorer().config().frontier.cell_m, 0.2);
-  EXPECT_EQ(own->explorer().config().frontier.clearance_cells, 1U);
-
-  c.explorer.frontier_as_planner = true;
   auto planner = ExploreStep::create(c);
   ASSERT_TRUE(planner) << planner.error().message;
+  ASSERT_TRUE(planner->explorer().uses_frontier_search());
   EXPECT_DOUBLE_EQ(planner->explorer().config().frontier.cell_m, 0.1);
   // A wall cell 4 cells (Chebyshev) away or more: its centre at least 0.4 m off.
   EXPECT_EQ(planner->explorer().config().frontier.clearance_cells, 3U);
 
+  c.explorer.frontier_as_planner = false;
+  auto own = ExploreStep::create(c);
+  ASSERT_TRUE(own) << own.error().message;
+  EXPECT_DOUBLE_EQ(own->explorer().config().frontier.cell_m, 0.2);
+  EXPECT_EQ(own->explorer().config().frontier.clearance_cells, 1U);
+
+  c.explorer.frontier_as_planner = true;
   // A coarser frame: cells of 0.2 m, one of them off the walls.
   c.resolution_m = 0.2;
   auto coarse = ExploreStep::create(c);
