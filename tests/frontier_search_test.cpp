@@ -202,6 +202,43 @@ TEST(FrontierSearch, TheBorderOfAnAreaCutToAWindowIsNoFrontier) {
   EXPECT_NEAR(r.target_m.x(), 9.0, 0.3);
 }
 
+// A room 6 m x 4 m split by a wall 0.2 m thick at x = 3 m with one door in it, from
+// y = 1.6 m, door_cells map cells (0.05 m) wide; beyond the wall 0.5 m known, then unknown.
+CharMap door_map(int32_t door_cells) {
+  CharMap m = box_map(120, 80);
+  paint(m, 60, 1, 64, 79, '#');
+  paint(m, 60, 32, 64, 32 + door_cells, '.');
+  paint(m, 74, 1, 119, 79, ' ');
+  return m;
+}
+
+// Issue 16: the search on the Explorer's old default cells (0.2 m, one cell off the walls)
+// went through doors that A* (0.4 m off the walls) cannot pass; on the planner's cells
+// (0.1 m, 3 cells: a wall cell's centre at least 0.4 m off) it does not, and still passes
+// a door A* does.
+TEST(FrontierSearch, OnThePlannersCellsADoorTooNarrowForAStarLeadsToNoFrontier) {
+  const Eigen::Vector2d start(1.0, 2.0);
+  const CharMap narrow = door_map(12);  // 0.6 m
+  FrontierSearchConfig planner = config_for(narrow);
+  planner.cell_m = 0.1;
+  planner.clearance_cells = 3;
+  auto on_planner = FrontierSearch::create(planner);
+  ASSERT_TRUE(on_planner) << on_planner.error().message;
+  EXPECT_EQ(on_planner->search_frontier(&narrow, &char_value, start).status, FrontierStatus::kNone);
+
+  auto on_coarse = FrontierSearch::create(config_for(narrow));  // 0.2 m, 1 cell
+  ASSERT_TRUE(on_coarse) << on_coarse.error().message;
+  const FrontierResult through = on_coarse->search_frontier(&narrow, &char_value, start);
+  ASSERT_EQ(through.status, FrontierStatus::kFound);
+  EXPECT_GT(through.target_m.x(), 3.2);  // behind the door
+
+  const CharMap wide = door_map(18);  // 0.9 m
+  const FrontierResult r = on_planner->search_frontier(&wide, &char_value, start);
+  ASSERT_EQ(r.status, FrontierStatus::kFound);
+  EXPECT_GT(r.target_m.x(), 3.2);
+  expect_path_clear(wide, *on_planner, r);
+}
+
 TEST(FrontierSearch, BadConfigNamesTheField) {
   FrontierSearchConfig c = config_for(corridor_map());
   c.cell_m = 0.07;  // not a whole number of 0.05 m cells
