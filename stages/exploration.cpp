@@ -23,52 +23,6 @@ bool plan_ok(AstarStatus s) noexcept {
   return s == AstarStatus::kFound || s == AstarStatus::kGoalMoved || s == AstarStatus::kPartial;
 }
 
-// How far from the vehicle a leg of the route may lie and still be taken as the one flown
-// along (metres): within half of A*'s 5 m frame, so that the goal A* gets is one it can
-// plan to.
-constexpr double kRouteReachM = 2.0;
-
-double distance_to_leg(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b) noexcept {
-  const Eigen::Vector2d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double s = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + s * ab - p).norm();
-}
-
-// Progress along the route (as advance_route in stages/route_progress.h: the point flown
-// towards, arrival, the distance to go), the point flown towards being the end of the leg
-// nearest the vehicle among the legs from the one into `next` up to 8 points on, up to the
-// first leg farther than reach_m from it; then on past every point within arrive_m.
-// advance_route's nearest of the next 8 points, unbounded, jumped across walls: on
-// willow-full a route east out of a room through its door and back west along the corridor
-// behind the room's wall had its corridor points nearest; the goal 3 m on from them lay
-// across the wall, A* found no path in its 5 m frame, the vehicle hovered, and every
-// frontier routed through that door was given up (40 of them in 320 s). And a point passed
-// farther than arrive_m away stayed the nearest (and the distance to go grew) until the
-// vehicle was halfway along the next leg: a vehicle flying a corridor's middle beside a
-// route that hugs one wall made no progress by that measure.
-RouteProgress advance_route_by_legs(const Eigen::Vector3d* route, uint32_t count, uint32_t next,
-                                    const Eigen::Vector2d& p, double arrive_m, double reach_m) noexcept {
-  RouteProgress r;
-  r.next = next;
-  double best = next > 0 ? distance_to_leg(p, route[next - 1].head<2>(), route[next].head<2>())
-                         : (route[next].head<2>() - p).norm();
-  for (uint32_t i = next + 1; i < count && i < next + 8; ++i) {
-    const double d = distance_to_leg(p, route[i - 1].head<2>(), route[i].head<2>());
-    if (d > reach_m) break;
-    if (d < best) {
-      best = d;
-      r.next = i;
-    }
-  }
-  const double arrive2 = arrive_m * arrive_m;
-  while (r.next + 1 < count && (route[r.next].head<2>() - p).squaredNorm() < arrive2) ++r.next;
-  r.arrived = r.next + 1 == count && (route[count - 1].head<2>() - p).squaredNorm() < arrive2;
-  r.remaining_m = (route[r.next].head<2>() - p).norm();
-  for (uint32_t i = r.next; i + 1 < count; ++i) r.remaining_m += (route[i + 1] - route[i]).head<2>().norm();
-  return r;
-}
-
 Error field_error(const char* field, double value, const char* rule) {
   return make_error(std::string("explorer.") + field + " = " + std::to_string(value) + ": " + rule);
 }
@@ -431,7 +385,7 @@ void Explorer::follow_route(const ExplorerInput& in, ExplorerDecision& d) noexce
   // measures afresh from its first step; only another target, reached by moving, restarts
   // the clock, so a refresh is never progress by itself.
   const RouteProgress progress =
-      advance_route_by_legs(path_.data(), route_count_, route_next_, p, config_.arrive_m, kRouteReachM);
+      advance_route(path_.data(), route_count_, route_next_, p, config_.arrive_m);
   route_next_ = progress.next;
   const Eigen::Vector2d target = path_[route_count_ - 1].head<2>();
   const bool arrived = progress.arrived;

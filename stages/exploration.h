@@ -115,11 +115,11 @@ struct ExplorerConfig {
   // cell_m and clearance_cells as configured (0.2 m and 1 by default), which keep only
   // 0.3 m off the walls and pass doors A* does not: on willow-full the vehicle chose such
   // frontiers and gave them up one after another (60 dead ends, 0.869 explored at the 900 s
-  // limit, 25 Dec). Seed 1, 25 Dec, after the route fix (advance_route_by_legs): willow-full
+  // limit, 25 Dec). Seed 1, 25 Dec, after the route fix (advance_route by legs): willow-full
   // 900 s (0.868, not home) -> 484.0 s (0.898, home, 1.39 m/s), and every world and map of
   // the table within 1.05x of the nearest-frontier baseline. Before that fix the planner's
   // cells lost willow-full's west half (home at 612.1 s, 0.564): every route west from one
-  // room doubled back round its wall and the vehicle hovered at it (see exploration.cpp).
+  // room doubled back round its wall and the vehicle hovered at it (see route_progress.h).
   bool frontier_as_planner = true;
 };
 

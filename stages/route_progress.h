@@ -18,23 +18,49 @@ struct RouteProgress {
   double remaining_m = 0.0;  // to `next`, then along the route to its end
 };
 
-// From `next` (the point flown towards so far): the nearest of the next 8 points, then on
-// past every one within arrive_m. The distance to go is to that point and then along the
-// route, not straight to a later point (that line may cross rock). count >= 1.
+// How far from the vehicle a leg of the route may lie and still be taken as the one flown
+// along (metres): within half of A*'s 5 m frame, so that the goal A* gets is one it can
+// plan to.
+inline constexpr double kRouteReachM = 2.0;
+
+// Distance (metres, in the plane) from p to the segment a-b.
+template <typename Point>
+double distance_to_leg(const Eigen::Vector2d& p, const Point& a, const Point& b) noexcept {
+  const Eigen::Vector2d a2 = a.template head<2>();
+  const Eigen::Vector2d ab = b.template head<2>() - a2;
+  const double len2 = ab.squaredNorm();
+  const double s = len2 > 0.0 ? std::clamp((p - a2).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a2 + s * ab - p).norm();
+}
+
+// From `next` (the point flown towards so far): the end of the leg nearest p among the leg
+// into `next` and the legs up to 8 points on, up to the first leg farther than reach_m
+// from p; then on past every point within arrive_m. The distance to go is to that point
+// and then along the route, not straight to a later point (that line may cross rock).
+// count >= 1.
+// Until 25 Dec it took the nearest of the next 8 points, unbounded, and that jumped across
+// walls: on willow-full a route east out of a room through its door and back west along
+// the corridor behind the room's wall had its corridor points nearest; the goal 3 m on from
+// them lay across the wall, A* found no path in its 5 m frame, the vehicle hovered, and
+// every frontier routed through that door was given up (40 of them in 320 s). And a point
+// passed farther than arrive_m away stayed the nearest (the distance to go grew) until the
+// vehicle was halfway along the next leg: a vehicle flying a corridor's middle beside a
+// route that hugs one wall made no progress by that measure.
 template <typename Point>
 RouteProgress advance_route(const Point* route, uint32_t count, uint32_t next, const Eigen::Vector2d& p,
-                            double arrive_m) noexcept {
+                            double arrive_m, double reach_m = kRouteReachM) noexcept {
   RouteProgress r;
-  uint32_t best = next;
-  double best_d2 = 1e300;
-  for (uint32_t i = next; i < std::min(count, next + 8); ++i) {
-    const double d2 = (route[i].template head<2>() - p).squaredNorm();
-    if (d2 < best_d2) {
-      best_d2 = d2;
-      best = i;
+  r.next = next;
+  double best = next > 0 ? distance_to_leg(p, route[next - 1], route[next])
+                         : (route[next].template head<2>() - p).norm();
+  for (uint32_t i = next + 1; i < count && i < next + 8; ++i) {
+    const double d = distance_to_leg(p, route[i - 1], route[i]);
+    if (d > reach_m) break;
+    if (d < best) {
+      best = d;
+      r.next = i;
     }
   }
-  r.next = best;
   const double arrive2 = arrive_m * arrive_m;
   while (r.next + 1 < count && (route[r.next].template head<2>() - p).squaredNorm() < arrive2) ++r.next;
   r.arrived = r.next + 1 == count && (route[count - 1].template head<2>() - p).squaredNorm() < arrive2;
