@@ -76,7 +76,8 @@ std::optional<Eigen::Vector2d> nearest_wall_point(const FrameSlot& slot, const E
       const Index3 q{v.x + dx, v.y + dy, v.z};
       if (!slot.occupied.shape().contains(q) || slot.occupied.at(q) == 0) continue;
       const Eigen::Vector2d c = f.center_of(q).head<2>();
-      const Eigen::Vector2d w(std::clamp(p.x(), c.x() - half, c.x() + half), std::clamp(p.y(), c.y() - half, c.y() + half));
+      const Eigen::Vector2d w(std::clamp(p.x(), c.x() - half, c.x() + half),
+                              std::clamp(p.y(), c.y() - half, c.y() + half));
       const double d2 = (w - p.head<2>()).squaredNorm();
       if (!best || d2 < best_d2) {
         best = w;

@@ -4,7 +4,7 @@
 // the point `lookahead_m` further along the path than its nearest point, at max speed,
 // braking so that it can stop at the path's end (v <= sqrt(2 a d)) and slowing for the
 // bends ahead (see corner_deviation_m); yaw turns towards the
-// direction of motion at a limited rate. Collisions are judged against the ground truth:
+// direction of motion at a limited rate (when still, towards where the path leads). Collisions are judged against the ground truth:
 // see collides(). A stopping envelope (set_stop_envelope: how far the vehicle's own map is
 // free in each direction from a point) caps the speed in the direction it wants to fly so
 // that it can always brake to a stop before the map's walls (v <= sqrt(2 a d)): a plan
