@@ -61,8 +61,8 @@ bool disc_meets_unobserved(const FrameSlot& slot, const Eigen::Vector3d& p0, con
 // vehicle never creeps in from outside it.
 constexpr double kWallKeepM = 0.05;
 
-// The point of the nearest occupied voxel's square to p in p's layer, among the voxels
-// within reach_m of p's voxel either way (a square of them); nullopt when none is.
+// The point of the nearest occupied voxel's square to p in p's layer, when one is nearer
+// than reach_m; nullopt otherwise.
 std::optional<Eigen::Vector2d> nearest_wall_point(const FrameSlot& slot, const Eigen::Vector3d& p,
                                                   double reach_m) noexcept {
   const VoxelFrame& f = slot.frame;
@@ -70,7 +70,7 @@ std::optional<Eigen::Vector2d> nearest_wall_point(const FrameSlot& slot, const E
   const Index3 v = f.voxel_of(p);
   const double half = 0.5 * f.resolution_m;
   std::optional<Eigen::Vector2d> best;
-  double best_d2 = 0.0;
+  double best_d2 = reach_m * reach_m;
   for (int32_t dy = -n; dy <= n; ++dy) {
     for (int32_t dx = -n; dx <= n; ++dx) {
       const Index3 q{v.x + dx, v.y + dy, v.z};
@@ -79,7 +79,7 @@ std::optional<Eigen::Vector2d> nearest_wall_point(const FrameSlot& slot, const E
       const Eigen::Vector2d w(std::clamp(p.x(), c.x() - half, c.x() + half),
                               std::clamp(p.y(), c.y() - half, c.y() + half));
       const double d2 = (w - p.head<2>()).squaredNorm();
-      if (!best || d2 < best_d2) {
+      if (d2 < best_d2) {
         best = w;
         best_d2 = d2;
       }
@@ -104,9 +104,8 @@ sim::StopEnvelope stop_envelope(const FrameSlot& slot, double radius_m) noexcept
   // seed 1 at t 37.5 s, 25 Dec.)
   const bool near_wall = *own < radius_m + kStopStepM;
   const double keep_m = radius_m + kStopStepM + kWallKeepM;
-  std::optional<Eigen::Vector2d> wall = near_wall ? nearest_wall_point(slot, p0, keep_m) : std::nullopt;
+  const std::optional<Eigen::Vector2d> wall = near_wall ? nearest_wall_point(slot, p0, keep_m) : std::nullopt;
   const Eigen::Vector2d away = wall ? Eigen::Vector2d(p0.head<2>() - *wall) : Eigen::Vector2d::Zero();
-  if (wall && away.norm() >= keep_m) wall.reset();
   for (uint32_t k = 0; k < sim::kStopDirections; ++k) {
     const Eigen::Vector2d d2 = sim::stop_direction(k);
     const Eigen::Vector3d dir(d2.x(), d2.y(), 0.0);

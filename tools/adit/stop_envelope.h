@@ -36,8 +36,8 @@ bool scan_looked_along(const FrameSlot& slot, const Eigen::Vector2d& dir) noexce
 // The free distance in each of sim::kStopDirections directions from the slot's pose before
 // clearance_bound drops below radius_m + kStopStepM (or below the vehicle's own bound less
 // 2 cm, if it is already nearer a wall, so that it may fly out; then 0 in the directions
-// towards the nearest occupied voxel of its layer within 3 voxels): sphere tracing in the
-// vehicle's layer. In a direction the scan did not look along (the scanner's blind sector,
+// towards the nearest occupied voxel of its layer, if that is nearer than radius_m +
+// kStopStepM + 5 cm): sphere tracing in the vehicle's layer. In a direction the scan did not look along (the scanner's blind sector,
 // scan_looked_along) it also ends where the disc would first reach a voxel never observed
 // (occupancy 255): the ESDF calls such space free, and a wall there is one no scan has
 // shown yet, so the vehicle must turn to look before it flies that way (an unseen wall
