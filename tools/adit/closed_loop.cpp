@@ -142,8 +142,7 @@ Expected<std::unique_ptr<ClosedLoopDriver>> ClosedLoopDriver::create(
   d->expansions_.resize(frames);
   d->endpoints_m_.resize(frames / 5 + 16);
   d->dead_ends_m_.resize(1024);
-  d->collisions_m_.resize(1024);
-  d->collision_times_s_.resize(1024);
+  d->contacts_.resize(1024);
   d->choices_m_.resize(1024);
   d->start_m_ = d->sim_.vehicle().state().position_m;
   return d;
@@ -221,9 +220,9 @@ void ClosedLoopDriver::advance_to(double t_s) noexcept {
     for (int64_t i = 0; i < steps; ++i) {
       const uint64_t before = sim_.scores().collisions;
       sim_.step(physics_dt_s_);
-      if (sim_.scores().collisions != before && collisions_count_ < collisions_m_.size()) {
-        collision_times_s_[collisions_count_] = t_s_ + static_cast<double>(i + 1) * physics_dt_s_;
-        collisions_m_[collisions_count_++] = sim_.vehicle().state().position_m.head<2>();
+      if (sim_.scores().collisions != before && contacts_count_ < contacts_.size()) {
+        contacts_[contacts_count_++] = {t_s_ + static_cast<double>(i + 1) * physics_dt_s_,
+                                        sim_.vehicle().state().position_m.head<2>()};
       }
     }
     t_s_ = t_s;
@@ -282,7 +281,7 @@ ClosedLoopResult ClosedLoopDriver::result(const OccupancyMap& map) const {
   r.distance_m = s.distance_m;
   r.avg_speed_mps = r.exploration_time_s > 0.0 ? s.distance_m / r.exploration_time_s : 0.0;
   r.collisions = s.collisions;
-  for (std::size_t i = 0; i < collisions_count_; ++i) r.contacts.push_back({collision_times_s_[i], collisions_m_[i]});
+  r.contacts.assign(contacts_.begin(), contacts_.begin() + static_cast<std::ptrdiff_t>(contacts_count_));
   r.min_clearance_m = s.min_clearance_m;
   r.explored_fraction = sim_.explored_fraction(map);
   r.explored_fraction_vehicle_disc = sim_.explored_fraction_vehicle_disc(map);
@@ -310,8 +309,7 @@ Status ClosedLoopDriver::write_picture(const std::string& path, const OccupancyM
                            endpoints_m_.begin() + static_cast<std::ptrdiff_t>(endpoints_count_));
   marks.dead_ends_m.assign(dead_ends_m_.begin(),
                            dead_ends_m_.begin() + static_cast<std::ptrdiff_t>(dead_ends_count_));
-  marks.collisions_m.assign(collisions_m_.begin(),
-                            collisions_m_.begin() + static_cast<std::ptrdiff_t>(collisions_count_));
+  for (std::size_t i = 0; i < contacts_count_; ++i) marks.collisions_m.push_back(contacts_[i].position_m);
   marks.choices_m.assign(choices_m_.begin(), choices_m_.begin() + static_cast<std::ptrdiff_t>(choices_count_));
   marks.start_m = start_m_.head<2>();
   return sim::write_map_picture(path, map, marks);

@@ -169,8 +169,7 @@ class ClosedLoopDriver final : public PlanSink, public SimVehicle {
   std::vector<Eigen::Vector2d> trajectory_m_;
   std::vector<Eigen::Vector2d> endpoints_m_;
   std::vector<Eigen::Vector2d> dead_ends_m_;
-  std::vector<Eigen::Vector2d> collisions_m_;
-  std::vector<double> collision_times_s_;  // beside collisions_m_
+  std::vector<ClosedLoopResult::Contact> contacts_;  // where and when each contact began
   std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> choices_m_;  // dead end -> target
   std::size_t trajectory_count_ = 0;
   // A* expansions of every planned frame (the A* side's; read by result() after the run).
@@ -179,7 +178,7 @@ class ClosedLoopDriver final : public PlanSink, public SimVehicle {
   std::array<uint64_t, kAstarStatusCount> plan_status_counts_{};
   std::size_t endpoints_count_ = 0;
   std::size_t dead_ends_count_ = 0;
-  std::size_t collisions_count_ = 0;
+  std::size_t contacts_count_ = 0;
   std::size_t choices_count_ = 0;
 };
 
