@@ -384,8 +384,7 @@ void Explorer::follow_route(const ExplorerInput& in, ExplorerDecision& d) noexce
   // between two ways round a wall has made none. A new route (a refresh, or another target)
   // measures afresh from its first step; only another target, reached by moving, restarts
   // the clock, so a refresh is never progress by itself.
-  const RouteProgress progress =
-      advance_route(path_.data(), route_count_, route_next_, p, config_.arrive_m);
+  const RouteProgress progress = advance_route(path_.data(), route_count_, route_next_, p, config_.arrive_m);
   route_next_ = progress.next;
   const Eigen::Vector2d target = path_[route_count_ - 1].head<2>();
   const bool arrived = progress.arrived;

@@ -70,8 +70,6 @@ def time_scipy(frame, res, repeat):
     return float(np.median(times)), out
 
 
-
-
 def run_adit_cmd(cmd):
     """Runs an `adit esdt ... --repeat N` command line; returns (median_ms, error or None)."""
     try:

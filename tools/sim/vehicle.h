@@ -3,9 +3,9 @@
 // limited speed and acceleration that follows the latest plan by pure pursuit: it aims at
 // the point `lookahead_m` further along the path than its nearest point, at max speed,
 // braking so that it can stop at the path's end (v <= sqrt(2 a d)) and slowing for the
-// bends ahead (see corner_deviation_m); yaw turns towards the
-// direction of motion at a limited rate (when still, towards where the path leads). Collisions are judged against the ground truth:
-// see collides(). A stopping envelope (set_stop_envelope: how far the vehicle's own map is
+// bends ahead (see corner_deviation_m); yaw turns towards the direction of motion at a
+// limited rate (when still, towards where the path leads). Collisions are judged against
+// the ground truth: see collides(). A stopping envelope (set_stop_envelope: how far the vehicle's own map is
 // free in each direction from a point) caps the speed in the direction it wants to fly so
 // that it can always brake to a stop before the map's walls (v <= sqrt(2 a d)): a plan
 // replaced by one that turns back, or a failed plan, never leaves it coasting into a wall. Thread-safety: one thread. set_path() and step() are noexcept and
