@@ -164,6 +164,38 @@ TEST(SimVehicle, HeldStillByItsEnvelopeItTurnsTowardsThePathInsteadOfWaiting) {
   EXPECT_GT(std::abs(v->state().yaw_rad), 3.0);  // about pi: facing -x, along the path
 }
 
+TEST(SimVehicle, WithNoRoomTowardsItsTargetItSlidesAlongTheOpenSideOrHolds) {
+  // Too near a wall at x = 0: the envelope, taken afresh every 0.1 s (a frame), forbids
+  // every direction with a part towards it. A path off 45 degrees into the wall is flown
+  // along it (-y), never towards it; a path straight into the wall leaves no open
+  // direction within 90 degrees: it holds.
+  VehicleConfig c;
+  StopEnvelope e;
+  e.valid = true;
+  for (uint32_t k = 0; k < kStopDirections; ++k) e.free_m[k] = stop_direction(k).x() > 1e-9 ? 0.0F : 5.0F;
+  for (const Eigen::Vector3d& goal : {Eigen::Vector3d(10, -10, 0), Eigen::Vector3d(10, 0, 0)}) {
+    auto v = Vehicle::create(c, Pose{});
+    ASSERT_TRUE(v);
+    const std::vector<Eigen::Vector3d> path = {{0, 0, 0}, goal};
+    v->set_path(path.data(), 2);
+    double max_x = 0.0;
+    for (int i = 0; i < 200; ++i) {
+      if (i % 10 == 0) {
+        e.origin_m = v->state().position_m.head<2>();
+        v->set_stop_envelope(e);
+      }
+      v->step(0.01);
+      max_x = std::max(max_x, v->state().position_m.x());
+    }
+    EXPECT_LT(max_x, 1e-9) << goal.transpose();
+    if (goal.y() < 0.0) {
+      EXPECT_LT(v->state().position_m.y(), -0.5);
+    } else {
+      EXPECT_LT(v->state().position_m.head<2>().norm(), 1e-9);
+    }
+  }
+}
+
 TEST(SimVehicle, FliesTheSmallMineRouteWithoutCollision) {
   MineWorldConfig mc;
   mc.seed = 5;

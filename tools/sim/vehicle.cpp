@@ -156,10 +156,12 @@ void Vehicle::step(double dt) noexcept {
     if (dist > 1e-6) {
       const Eigen::Vector2d dir2 = to.head<2>();
       wanted_heading = dir2;
+      const double path_cap = std::min({config_.max_speed_mps, corner_speed,
+                                        std::sqrt(2.0 * config_.max_accel_mps2 * remaining)});
       const double stop_cap = dir2.norm() > 1e-6 ? stop_speed_cap(dir2.normalized()) : config_.max_speed_mps;
-      const double speed = std::min({config_.max_speed_mps, corner_speed, stop_cap,
-                                     std::sqrt(2.0 * config_.max_accel_mps2 * remaining)});
-      desired = (speed / dist) * to;
+      desired = (std::min(path_cap, stop_cap) / dist) * to;
+      // No room at all that way: along the open direction that keeps the most of it.
+      if (stop_cap <= 0.0 && dir2.norm() > 1e-6) desired = slide_velocity(dir2.normalized(), path_cap);
     }
   }
   // Whatever the path wants: no faster along the current motion than the vehicle can stop
@@ -207,6 +209,29 @@ void Vehicle::step(double dt) noexcept {
     const double max_turn = config_.max_yaw_rate_radps * dt;
     state_.yaw_rad = wrap(state_.yaw_rad + std::clamp(err, -max_turn, max_turn));
   }
+}
+
+Eigen::Vector3d Vehicle::slide_velocity(const Eigen::Vector2d& wanted, double speed_mps) const noexcept {
+  // A direction between two of the envelope's samples is capped by both (stop_speed_cap),
+  // so the candidates are the midpoints between samples. Judged by the speed they make
+  // good along `wanted`: a direction barely open (a few mm flown away from a wall since the
+  // envelope was taken) is no better than none.
+  const double step = 2.0 * kPi / kStopDirections;
+  Eigen::Vector2d best = Eigen::Vector2d::Zero();
+  double best_good = 0.0;  // m/s along wanted
+  for (uint32_t k = 0; k < kStopDirections; ++k) {
+    const double a = (k + 0.5) * step;
+    const Eigen::Vector2d d(std::cos(a), std::sin(a));
+    const double c = d.dot(wanted);
+    if (c <= 0.0) continue;
+    const double speed = std::min(speed_mps, stop_speed_cap(d));
+    if (speed * c > best_good) {
+      best = d;
+      best_good = speed * c;
+    }
+  }
+  const Eigen::Vector2d v = best_good * best;
+  return Eigen::Vector3d(v.x(), v.y(), 0.0);
 }
 
 double Vehicle::stop_speed_cap(const Eigen::Vector2d& dir) const noexcept {

@@ -76,6 +76,14 @@ class Vehicle {
   // The speed cap (m/s) for flying along unit direction `dir` from where the vehicle is,
   // from the envelope (max_speed_mps without one).
   double stop_speed_cap(const Eigen::Vector2d& dir) const noexcept;
+  // The velocity (m/s) flown when the envelope leaves no room towards the pursuit target
+  // (unit `wanted`): its part along the open direction nearest to it, as a safety filter
+  // keeps what of a command it can, no faster than speed_mps nor that direction's cap; zero
+  // when no open direction lies within 90 degrees. A plan along a wall the vehicle is
+  // already too near is flown along the wall, not held at it for ever: at a bend of subt
+  // seed 3 (t 284.8 s, 25 Dec) both explorers hovered there until they gave up the two
+  // tunnels beyond it and went home with 0.789 explored.
+  Eigen::Vector3d slide_velocity(const Eigen::Vector2d& wanted, double speed_mps) const noexcept;
 
   // Advances by dt_s seconds (ignored unless finite and > 0).
   void step(double dt_s) noexcept;
