@@ -164,7 +164,9 @@ TEST(StopEnvelope, TheScanLooksWithinItsBeamsTurnedByTheYaw) {
   scan_forward_240(slot);
   slot.pose.yaw_rad = 0.0;
   EXPECT_TRUE(scan_looked_along(slot, {1.0, 0.0}));
-  EXPECT_TRUE(scan_looked_along(slot, {-0.5, 0.86}));   // 120 degrees, the edge
+  EXPECT_TRUE(scan_looked_along(slot, {-0.48, 0.87}));   // 119 degrees, inside the edge
+  EXPECT_FALSE(scan_looked_along(slot, {-0.52, 0.85}));  // 121 degrees, beyond it
+  EXPECT_FALSE(scan_looked_along(slot, {0.0, 0.0}));     // no direction
   EXPECT_FALSE(scan_looked_along(slot, {-1.0, 0.0}));   // straight behind
   EXPECT_FALSE(scan_looked_along(slot, {-0.7, -0.7}));  // 225 degrees
   slot.pose.yaw_rad = 3.14159265358979323846;           // turned round: behind is ahead
@@ -206,10 +208,53 @@ TEST(StopEnvelope, NeverObservedSpaceEndsItInTheBlindSectorOnly) {
   EXPECT_GT(static_cast<double>(e.free_m[0]), 1.0);
   for (uint32_t k = 0; k < sim::kStopDirections; ++k) {
     EXPECT_LE(e.free_m[k], observed.free_m[k]) << k;
-    if (scan_looked_along(slot, sim::stop_direction(k))) {
+    // Within 30 degrees of the yaw the whole disc, sides included, stays within the beams.
+    if (sim::stop_direction(k).x() > std::cos(30.5 * 3.14159265358979323846 / 180.0)) {
       EXPECT_EQ(e.free_m[k], observed.free_m[k]) << k;
     }
   }
+}
+
+TEST(StopEnvelope, TheDiscsOuterSideAtTheScansEdgeCountsAsUnseen) {
+  // Facing -20 degrees, so +y (direction 8) lies 10 degrees inside the beams' edge; never
+  // observed: x < 1.4 m, just left of the vehicle at (1.5, 0.5). Flown along +y, the disc's
+  // left side (x = 1.325 m) sweeps that space at bearings beyond the beams for the first
+  // metre: the envelope must not count it free, whatever the direction's own bearing.
+  Room room = corner_room();
+  FrameSlot& slot = room.slot;
+  scan_forward_240(slot);
+  slot.pose.position_m = Eigen::Vector3d(1.5, 0.5, 0.05);
+  slot.pose.yaw_rad = -20.0 * 3.14159265358979323846 / 180.0;
+  ASSERT_TRUE(scan_looked_along(slot, sim::stop_direction(8)));
+  const sim::StopEnvelope observed = stop_envelope(slot, kRadiusM);
+  for (int32_t y = 0; y < kN; ++y) {
+    for (int32_t x = 0; x < 14; ++x) slot.occupancy.at(Index3{x, y, 0}) = 255;
+  }
+  const sim::StopEnvelope e = stop_envelope(slot, kRadiusM);
+  ASSERT_TRUE(e.valid);
+  EXPECT_GT(static_cast<double>(observed.free_m[8]), 1.0);
+  EXPECT_LT(static_cast<double>(e.free_m[8]), 0.1);
+  // Straight ahead the disc never leaves the beams: as before.
+  EXPECT_EQ(e.free_m[0], observed.free_m[0]);
+}
+
+TEST(StopEnvelope, AWallSeenButNotYetConfirmedEndsIt) {
+  // Open space ahead of (1.0, 0.5) but for one voxel at (1.55, 0.55) hit more often than
+  // missed (occupancy 60, under the planner's > 70: the ESDF calls it free). Flown along
+  // +x the disc's front reaches it at 0.55 - 0.05 - 0.175 m; at 50 (as often missed as
+  // hit) it is free.
+  Room room = corner_room();
+  FrameSlot& slot = room.slot;
+  slot.pose.position_m = Eigen::Vector3d(1.0, 0.5, 0.05);
+  const Index3 seen{15, 5, 0};
+  slot.occupancy.at(seen) = 50;
+  const sim::StopEnvelope even = stop_envelope(slot, kRadiusM);
+  slot.occupancy.at(seen) = 60;
+  const sim::StopEnvelope e = stop_envelope(slot, kRadiusM);
+  ASSERT_TRUE(e.valid);
+  EXPECT_GT(static_cast<double>(even.free_m[0]), 0.9);
+  EXPECT_LE(static_cast<double>(e.free_m[0]), 0.5 - kRadiusM + 1e-6);
+  EXPECT_GT(static_cast<double>(e.free_m[0]), 0.5 - kRadiusM - 0.06);
 }
 
 }  // namespace

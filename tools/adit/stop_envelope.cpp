@@ -23,35 +23,52 @@ std::optional<double> clearance_bound(const FrameSlot& slot, const Eigen::Vector
 bool scan_looked_along(const FrameSlot& slot, const Eigen::Vector2d& dir) noexcept {
   const LaserScan& scan = slot.scan;
   if (scan.count == 0 || !std::isfinite(scan.angle_min_rad) || !std::isfinite(scan.angle_increment_rad) ||
-      !std::isfinite(slot.pose.yaw_rad) || !dir.allFinite()) {
+      !std::isfinite(slot.pose.yaw_rad) || !dir.allFinite() || dir.squaredNorm() == 0.0) {
     return false;
   }
   constexpr double kPi = 3.14159265358979323846;
-  const double half_spacing = kPi / sim::kStopDirections;
   const double span = static_cast<double>(scan.count - 1) * scan.angle_increment_rad;
-  if (std::abs(span) + 2.0 * half_spacing >= 2.0 * kPi) return true;  // all round
-  const double lo = std::min(scan.angle_min_rad, scan.angle_min_rad + span) - half_spacing;
-  const double width = std::abs(span) + 2.0 * half_spacing;
+  if (std::abs(span) >= 2.0 * kPi) return true;  // all round
+  const double lo = std::min(scan.angle_min_rad, scan.angle_min_rad + span);
   // The body angle, measured from lo, in [0, 2 pi).
   double a = std::atan2(dir.y(), dir.x()) - slot.pose.yaw_rad - lo;
   a -= 2.0 * kPi * std::floor(a / (2.0 * kPi));
-  return a <= width;
+  return a <= std::abs(span);
 }
 
 namespace {
 
-// Whether the vehicle's disc (radius_m), centred s metres along dir from p0, would reach
-// a voxel never observed: its front point and the two points radius_m either side of it,
-// in the vehicle's layer. Outside the frame counts as never observed.
-bool disc_meets_unobserved(const FrameSlot& slot, const Eigen::Vector3d& p0, const Eigen::Vector3d& dir,
-                           double s, double radius_m) noexcept {
+// Above this occupancy (of 100) a voxel has been hit more often than missed: a wall seen but
+// not yet confirmed. The planner's threshold (> 70) takes about five hits (Cartographer's
+// 0.55 per hit, stages/occupancy_map.h), half a second of scans, and until then the ESDF
+// calls it free.
+constexpr uint8_t kTentativeOccupancy = 50;
+
+// Whether the vehicle's disc (radius_m), centred s metres along dir from p0, would reach a
+// voxel that may be a wall the ESDF does not know: one hit more often than missed but not
+// yet over the planner's threshold, or one never observed in a bearing the scan did not look
+// towards (outside the frame counts as never observed). The disc's front half-circle is
+// sampled at five lateral offsets (-r, -r/2, 0, r/2, r: 0.0875 m apart at the 0.175 m
+// radius, so no 0.1 m voxel in its path lies between them), in the vehicle's layer.
+// (Bearings per point, not by dir alone: along a direction just inside the scan's edge, the
+// disc's outer side sweeps space beyond it, never observed. And tentative walls: a vehicle
+// held in its blind sector slid out along the sector's edge and met a pillar of
+// tb3_sandbox first seen 0.34 m off, seed 2 at t 1.62 s, 25 Dec.)
+bool disc_meets_unconfirmed(const FrameSlot& slot, const Eigen::Vector3d& p0, const Eigen::Vector3d& dir,
+                            double s, double radius_m) noexcept {
   const Eigen::Vector3d side(-dir.y(), dir.x(), 0.0);
-  const Eigen::Vector3d front = p0 + (s + radius_m) * dir;
   const Eigen::Vector3d centre = p0 + s * dir;
-  const Eigen::Vector3d points[3] = {front, centre + radius_m * side, centre - radius_m * side};
-  for (const Eigen::Vector3d& q : points) {
+  for (int i = -2; i <= 2; ++i) {
+    const double lateral = 0.5 * i * radius_m;
+    const double ahead = std::sqrt(std::max(0.0, radius_m * radius_m - lateral * lateral));
+    const Eigen::Vector3d q = centre + ahead * dir + lateral * side;
     const Index3 v = slot.frame.voxel_of(q);
-    if (!slot.occupancy.shape().contains(v) || slot.occupancy.at(v) == kMapUnknown) return true;
+    if (!slot.occupancy.shape().contains(v)) {
+      if (!scan_looked_along(slot, (q - p0).head<2>())) return true;
+      continue;
+    }
+    const uint8_t value = slot.occupancy.at(v);
+    if (value == kMapUnknown ? !scan_looked_along(slot, (q - p0).head<2>()) : value > kTentativeOccupancy) return true;
   }
   return false;
 }
@@ -120,14 +137,12 @@ sim::StopEnvelope stop_envelope(const FrameSlot& slot, double radius_m) noexcept
       s += std::max(kStopStepM, *d - limit);
     }
     s = std::min(s, kStopLookM);
-    if (!scan_looked_along(slot, d2)) {
-      // Half-voxel steps, so that no voxel the three points cross is skipped; the free
-      // distance ends a step before the first that meets one.
-      const double step = 0.5 * slot.frame.resolution_m;
-      double seen = 0.0;
-      while (seen < s && !disc_meets_unobserved(slot, p0, dir, seen, radius_m)) seen += step;
-      if (seen < s) s = std::max(0.0, seen - step);
-    }
+    // Half-voxel steps, so that no voxel the sampled points cross is skipped; the free
+    // distance ends a step before the first that meets one.
+    const double step = 0.5 * slot.frame.resolution_m;
+    double seen = 0.0;
+    while (seen < s && !disc_meets_unconfirmed(slot, p0, dir, seen, radius_m)) seen += step;
+    if (seen < s) s = std::max(0.0, seen - step);
     e.free_m[k] = static_cast<float>(s);
   }
   e.origin_m = p0.head<2>();

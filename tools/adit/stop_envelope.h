@@ -27,23 +27,28 @@ inline constexpr double kStopLookM = 2.4;
 // a voxel's diagonal nearer than that centre. Nullopt when q is outside the frame.
 std::optional<double> clearance_bound(const FrameSlot& slot, const Eigen::Vector3d& q) noexcept;
 
-// Whether the slot's scan looked along world direction `dir` (a unit vector in the plane):
-// its body angle from the pose's yaw lies within the scan's beams [angle_min, angle_min +
-// (count - 1) increment], widened by half a stopping direction's spacing. False for a scan
-// with no beams or a non-finite pose or scan.
+// Whether the slot's scan looked along world direction `dir` (a vector in the plane): its
+// body angle from the pose's yaw lies within the scan's beams [angle_min, angle_min +
+// (count - 1) increment]. False for a zero vector, a scan with no beams or a non-finite
+// pose or scan.
 bool scan_looked_along(const FrameSlot& slot, const Eigen::Vector2d& dir) noexcept;
 
 // The free distance in each of sim::kStopDirections directions from the slot's pose before
 // clearance_bound drops below radius_m + kStopStepM (or below the vehicle's own bound less
 // 2 cm, if it is already nearer a wall, so that it may fly out; then 0 in the directions
 // towards the nearest occupied voxel of its layer, if that is nearer than radius_m +
-// kStopStepM + 5 cm): sphere tracing in the vehicle's layer. In a direction the scan did not look along (the scanner's blind sector,
-// scan_looked_along) it also ends where the disc would first reach a voxel never observed
-// (occupancy 255): the ESDF calls such space free, and a wall there is one no scan has
-// shown yet, so the vehicle must turn to look before it flies that way (an unseen wall
-// behind it was the baseline's contact on office seed 3, t 1.47 s, 25 Dec). Ahead, unknown
-// space is the edge of what the scanner sees every frame and stays free: the end-points
-// lie there. Invalid when the pose is not finite or outside the frame.
+// kStopStepM + 5 cm): sphere tracing in the vehicle's layer. It also ends where the disc
+// would first reach a voxel the ESDF calls free but that may be rock:
+//  - one never observed (occupancy 255) in a bearing the scan did not look towards (the
+//    scanner's blind sector, judged per point of the disc, so that the outer side of a disc
+//    flown along the sector's edge counts too): a wall there is one no scan has shown yet,
+//    so the vehicle must turn to look before it flies that way (an unseen wall behind it
+//    was the baseline's contact on office seed 3, t 1.47 s, 25 Dec). Within the beams,
+//    unknown space is the edge of what the scanner sees every frame and stays free: the
+//    end-points lie there;
+//  - one hit more often than missed (occupancy > 50) but not yet over the planner's
+//    threshold (> 70, about five scans of hits): a wall just seen.
+// Invalid when the pose is not finite or outside the frame.
 sim::StopEnvelope stop_envelope(const FrameSlot& slot, double radius_m) noexcept;
 
 }  // namespace adit::cli
