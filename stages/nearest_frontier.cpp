@@ -136,6 +136,8 @@ void NearestFrontierExplorer::follow(const ExplorerInput& in, ExplorerDecision& 
       search_.give_up(target);
       ++dead_ends_;
       d.dead_end = true;
+    } else {
+      home_route_direct_ = true;  // home is not given up: its route is flown as it is
     }
     choose(in, d);
   } else if (mode_ == ExplorerMode::kExplore && (++tick_ % config_.route_refresh_every) == 0 &&
@@ -190,7 +192,7 @@ ExplorerDecision NearestFrontierExplorer::step(const ExplorerInput& in) noexcept
   }
   d.path_m = out_.data();
   d.path_count = n;
-  d.path_is_trail = false;
+  d.path_is_trail = mode_ == ExplorerMode::kHome && home_route_direct_;
   d.goal_m = route_point_ahead(route_.data(), route_count_, route_next_, p, config_.route_ahead_m);
   return d;
 }

@@ -15,7 +15,12 @@
 //  - unreachable when the route's remaining length has not shrunk by no_progress_m in
 //    no_progress_time_s (given up, counted as a dead end): choose again.
 // No frontier left: HOME, a search_goal route to the first pose; DONE there (hover at
-// home, the goal override home) once a last search finds no frontier. While no route is known the vehicle holds
+// home, the goal override home) once a last search finds no frontier. A route home not
+// shortened in no_progress_time_s is from then on flown as it is whenever A* has no usable
+// plan (path_is_trail): the search keeps A*'s clearance, but where the vehicle hovers on a
+// one-voxel island of it (the ESDF's local maximum, all round it a few cm under
+// robot_radius_m) A* finds no way off; tb3_sandbox seed 1 held there from t 5.1 s to the
+// 900 s limit (25 Dec). The Explorer flies its own trail back then. While no route is known the vehicle holds
 // where it is (a goal override on itself), so the end-point rule never drives.
 //
 // Thread-safety: one thread. step() is noexcept and allocation-free; create() allocates
@@ -87,6 +92,7 @@ class NearestFrontierExplorer {
   double progress_remaining_m_ = 1e300;
   uint32_t chosen_ = 0;
   uint32_t dead_ends_ = 0;
+  bool home_route_direct_ = false;     // HOME made no progress: its route is flyable as it is
 };
 
 }  // namespace adit

@@ -166,6 +166,35 @@ TEST(NearestFrontier, ATargetNotApproachedIsUnreachableAndGivenUp) {
   EXPECT_GT(std::fabs(f.explorer.target_m().x() - west), 5.0);
 }
 
+TEST(NearestFrontier, ARouteHomeNotGotAlongIsFlownAsItIsWhenThePlannerHasNone) {
+  // Nothing left but home, 8 m west, and the vehicle makes no way along the route (A*
+  // finds none off a one-voxel island of its clearance, say): home is not given up, and
+  // after no_progress_time_s the route is the decision's own path, flown when no plan is
+  // usable (path_is_trail), until home.
+  Corridor m;
+  m.set(0.0, 2.0, 100);
+  m.set(14.0, 20.0, 100);
+  m.set(2.0, 14.0, 255);
+  m.set(3.0, 14.0, 0);
+  Flight f = make_flight(m);
+  f.step(4.0);  // home
+  m.set(2.0, 3.0, 100);  // the last frontier seen: rock
+  double x = 4.0;
+  ExplorerDecision d;
+  for (int i = 0; i < 40; ++i) d = f.step(x = std::min(12.0, x + 0.2));
+  for (int i = 0; i < 20 && d.mode != ExplorerMode::kHome; ++i) d = f.step(x);
+  ASSERT_EQ(d.mode, ExplorerMode::kHome);
+  EXPECT_FALSE(d.path_is_trail);  // through plans, as long as they take it along
+  for (int i = 0; i < 85; ++i) d = f.step(x);
+  EXPECT_EQ(d.mode, ExplorerMode::kHome);
+  EXPECT_FALSE(d.dead_end);
+  EXPECT_TRUE(d.path_is_trail);
+  ASSERT_GE(d.path_count, 1U);
+  EXPECT_NEAR(d.path_m[d.path_count - 1].x(), 4.0, 1e-9);
+  f.fly_x(x, 4.0);
+  EXPECT_EQ(f.step(x).mode, ExplorerMode::kDone);
+}
+
 TEST(NearestFrontier, WithoutAnyFrontierAtHomeItIsDoneAtOnce) {
   Corridor m;
   m.set(0.0, 2.0, 100);
