@@ -67,6 +67,8 @@ Expected<Explorer> Explorer::create(const ExplorerConfig& c) {
   if (c.frontier_every < 1) return field_error("frontier_every", c.frontier_every, "must be >= 1");
   if (c.min_frontier_cells < 1) return field_error("min_frontier_cells", c.min_frontier_cells, "must be >= 1");
   if (c.max_path_points < 2) return field_error("max_path_points", c.max_path_points, "must be >= 2");
+  if (!(std::isfinite(c.behind_frontier_m) && c.behind_frontier_m >= 0.0))
+    return field_error("behind_frontier_m", c.behind_frontier_m, "must be finite and >= 0 (0: off)");
   if (!(std::isfinite(c.route_ahead_m) && c.route_ahead_m > 0.0))
     return field_error("route_ahead_m", c.route_ahead_m, "must be finite and > 0");
   if (c.route_refresh_every < 1) return field_error("route_refresh_every", c.route_refresh_every, "must be >= 1");
@@ -289,21 +291,44 @@ bool Explorer::revisiting(const Eigen::Vector2d& p) const noexcept {
   return false;
 }
 
+void Explorer::set_search_area(const ExplorerInput& in) noexcept {
+  if (!frontier_on_known_map_) return;
+  // The known part of the map (plus a margin: the unknown just beyond it is what makes a
+  // frontier), home and the vehicle inside.
+  const Eigen::Vector2d p = in.pose.position_m.head<2>();
+  Eigen::Vector2d lo = p;
+  Eigen::Vector2d hi = p;
+  if (in.map.known_bounds != nullptr) in.map.known_bounds(in.map.context, lo, hi);
+  const Eigen::Vector2d margin = Eigen::Vector2d::Constant(config_.frontier_margin_m);
+  lo = lo.cwiseMin(crumbs_[0].head<2>()) - margin;
+  hi = hi.cwiseMax(crumbs_[0].head<2>()) + margin;
+  if (!frontier_->set_area(lo, hi, p)) ++frontier_areas_cut_;
+}
+
+bool Explorer::frontier_close_behind(const ExplorerInput& in) noexcept {
+  set_search_area(in);
+  const Eigen::Vector2d p = in.pose.position_m.head<2>();
+  const FrontierResult r = frontier_->search_frontier(in.map.context, in.map.value_at, p);
+  if (r.status != FrontierStatus::kFound || r.path_count == 0 || !(r.length_m < config_.behind_frontier_m)) {
+    return false;
+  }
+  // The way the route leaves: towards its first point a metre or more off (else its end).
+  Eigen::Vector2d way = frontier_->path()[r.path_count - 1] - p;
+  for (uint32_t i = 1; i < r.path_count; ++i) {
+    if ((frontier_->path()[i] - p).norm() >= 1.0) {
+      way = frontier_->path()[i] - p;
+      break;
+    }
+  }
+  const Eigen::Vector2d heading(std::cos(in.pose.yaw_rad), std::sin(in.pose.yaw_rad));
+  return way.dot(heading) < 0.0;
+}
+
 bool Explorer::start_route(const ExplorerInput& in, bool home) noexcept {
   route_count_ = 0;
   route_next_ = 0;
   const Eigen::Vector2d p = in.pose.position_m.head<2>();
-  if (frontier_on_known_map_) {
-    // The known part of the map (plus a margin: the unknown just beyond it is what makes
-    // a frontier), home and the vehicle inside.
-    Eigen::Vector2d lo = p;
-    Eigen::Vector2d hi = p;
-    if (in.map.known_bounds != nullptr) in.map.known_bounds(in.map.context, lo, hi);
-    const Eigen::Vector2d margin = Eigen::Vector2d::Constant(config_.frontier_margin_m);
-    lo = lo.cwiseMin(crumbs_[0].head<2>()) - margin;
-    hi = hi.cwiseMax(crumbs_[0].head<2>()) + margin;
-    if (!frontier_->set_area(lo, hi, p)) ++frontier_areas_cut_;
-  }
+  set_search_area(in);
   const FrontierResult r =
       home ? frontier_->search_goal(in.map.context, in.map.value_at, p, crumbs_[0].head<2>())
            : frontier_->search_frontier(in.map.context, in.map.value_at, p);
@@ -410,6 +435,14 @@ void Explorer::follow_route(const ExplorerInput& in, ExplorerDecision& d) noexce
   if (arrived && mode_ == ExplorerMode::kHome) {
     mode_ = ExplorerMode::kDone;
     route_count_ = 0;
+  } else if (arrived && !frontier_along(target, route_unknown_dir_, in.map)) {
+    // At the frontier, but the scans on the way have seen beyond it (no unknown along the
+    // way on): never back to this one, and on to the next at once, as the baseline does.
+    // Committing on into it cost 0.7-1.8 s at every such arrival (A* failing to reach a
+    // goal inside the rock beyond), six times on office seed 1 (25 Dec).
+    frontier_->give_up(target);
+    start_return(in);
+    reset_timers(t, p);
   } else if (arrived) {
     // At the frontier: on into the unknown, and never back to this one.
     frontier_->give_up(target);
@@ -481,12 +514,14 @@ ExplorerDecision Explorer::step(const ExplorerInput& in) noexcept {
       bad_since_s_ = t;
     }
     // The frontier search reads ~10^5 map cells: every frontier_every-th step is enough.
+    bool close_behind = false;
     if (in.map.valid() && !committed_ && (++frontier_tick_ % config_.frontier_every) == 0) {
       if (frontier_ahead(in)) {
         no_frontier_since_s_ = -1.0;
       } else if (no_frontier_since_s_ < 0.0) {
         no_frontier_since_s_ = t;
       }
+      close_behind = map_search && config_.behind_frontier_m > 0.0 && frontier_close_behind(in);
     }
     // On ground flown before (a loop closed): far enough of it means nothing new ahead.
     if (revisiting(p)) {
@@ -502,7 +537,7 @@ ExplorerDecision Explorer::step(const ExplorerInput& in) noexcept {
         (bad_since_s_ >= 0.0 && t - bad_since_s_ > config_.dead_end_time_s) ||
         (no_frontier_since_s_ >= 0.0 && t - no_frontier_since_s_ > config_.no_frontier_time_s) ||
         (t - anchor_time_s_ > config_.no_progress_time_s) ||
-        (!committed_ && revisit_m_ > config_.revisit_m);
+        (!committed_ && revisit_m_ > config_.revisit_m) || close_behind;
     if (dead_end) {
       ++dead_ends_;
       d.dead_end = true;

@@ -12,15 +12,20 @@
 //     space is explored already.
 // Dead end: no candidate, or the plan failing (status not kFound/kGoalMoved/kPartial), for
 // more than dead_end_time_s; or, with a map, no frontier (unknown next to known free) in
-// the half disc ahead for no_frontier_time_s; or flying over its own old trail for
-// revisit_m (a loop closed); or no progress (< no_progress_m in no_progress_time_s).
+// the half disc ahead for no_frontier_time_s; or, with the map search, the nearest
+// frontier by path nearer than behind_frontier_m and its route leaving backwards (taken
+// now, not come back for: FUEL's lesson that small frontiers left behind cost the most);
+// or flying over its own old trail for revisit_m (a loop closed); or no progress
+// (< no_progress_m in no_progress_time_s).
 // RETURN: with a map and config.frontier set (the closed loop), a FrontierSearch through
 //   the known free space of the vehicle's own map to the nearest frontier (in a tunnel
 //   network: back the way it came to the nearest branch nobody has looked into), re-run
 //   every route_refresh_every steps so that a frontier seen meanwhile is not flown to
 //   for nothing; at the frontier a goal override branch_goal_m on into the unknown, held
-//   until reached or commit_time_s, then EXPLORE again. A frontier reached, or not
-//   approached for no_progress_time_s, is given up (never chosen again).
+//   until reached or commit_time_s, then EXPLORE again; if the scans on the way have seen
+//   through it already (no unknown along that way, frontier_along), the next frontier at
+//   once instead. A frontier reached, or not approached for no_progress_time_s, is given
+//   up (never chosen again).
 //   Without: a direct path back along the breadcrumbs to the last junction with an
 //   unexplored branch, and there the goal override along that branch.
 // HOME: nothing left to explore: the search's path to the start (else the breadcrumbs).
@@ -58,7 +63,12 @@ struct ExplorerConfig {
   double breadcrumb_spacing_m = 0.5;
   uint32_t max_breadcrumbs = 16384;      // 8 km of trail at 0.5 m
   uint32_t max_junctions = 512;
-  double dead_end_time_s = 1.0;
+  // 0.5 s, not 1 s, with no_frontier_time_s 0.3 s (not 0.5 s) and frontier_radius_m 6 m (not
+  // 24 m), issue 16: the map search to the nearest frontier is where a dead end leads, so
+  // the sooner it is declared the less is flown on into mapped space. 25 Dec, 12 worlds
+  // and maps x seeds 1-3, the time summed: 2444.7 -> 2299.3 s (all three, with the
+  // vehicle's slide), and subt seed 3 fully explored.
+  double dead_end_time_s = 0.5;
   double junction_merge_m = 3.0;         // an observation this close joins a junction
   double branch_merge_rad = 0.6;         // branches closer in direction are one
   double back_exclusion_rad = 1.25;      // an opening this close to the way back is it
@@ -80,9 +90,15 @@ struct ExplorerConfig {
   // the search to the nearest frontier was quicker. 25 Dec, seed 1: small 100.4 -> 85.8 s,
   // stage_cave 44.2 -> 36.4 s, ca_cave 57.0 -> 43.0 s, office 113.3 -> 122.8 s; 5 seeds:
   // office 131.5 -> 120.2, small 90.5 -> 86.3, subt 705.8 -> 717.8, forest 80.0 -> 90.6 s.
-  double no_frontier_time_s = 0.5;
+  double no_frontier_time_s = 0.3;
   double frontier_ray_m = 25.0;          // with a map: how far branch rays look for unknown
-  double frontier_radius_m = 24.0;       // with a map: frontier search ahead (> scanner range)
+  double frontier_radius_m = 6.0;        // with a map: frontier search ahead (see dead_end_time_s)
+  // With the map search: a frontier nearer than this by path whose route leaves backwards
+  // (more than 90 degrees off the heading) is a dead end of the way ahead. 0: off. 3 m:
+  // 25 Dec, 12 worlds and maps x seeds 1-3, with the arrival check (start_return at a
+  // frontier seen through): tb3_sandbox 13.2 -> 12.3 s, the sum 2280.3 -> 2248.0 s.
+  // Costs one more map search every frontier_every-th step while exploring.
+  double behind_frontier_m = 3.0;
   uint32_t min_frontier_cells = 30;      // lattice hits (every 2nd map cell) that make a frontier
   uint32_t frontier_every = 2;           // steps between frontier searches
   double revisit_m = 15.0;               // flown over old trail this far: a loop closed
@@ -213,6 +229,8 @@ class Explorer {
   bool frontier_ahead(const ExplorerInput& in) const noexcept;
   bool revisiting(const Eigen::Vector2d& p) const noexcept;
   void start_return(const ExplorerInput& in) noexcept;
+  void set_search_area(const ExplorerInput& in) noexcept;
+  bool frontier_close_behind(const ExplorerInput& in) noexcept;
   void reset_timers(double t, const Eigen::Vector2d& p) noexcept;
   uint32_t fill_path() noexcept;
   bool start_route(const ExplorerInput& in, bool home) noexcept;

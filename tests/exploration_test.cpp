@@ -327,10 +327,15 @@ uint8_t tmap_value(const void* context, double x_m, double y_m) noexcept {
 }
 
 // The dead-end rule of the tests below: a frontier ahead is 6 lattice cells (the 2 m wide
-// ends of the T's arms have 10), checked every 5th step, none for 1 s is a dead end. The
-// closed loop's defaults (30 cells, every 2nd step, 0.5 s) end a narrow arm's exploration
-// by the end-point rule at once; these tests are about where the dead ends lead.
+// ends of the T's arms have 10) within 24 m, checked every 5th step, none for 1 s (or a
+// failing end-point for 1 s) is a dead end, and a frontier close behind is not. The closed
+// loop's defaults (30 cells within 6 m, every 2nd step, 0.3 s and 0.5 s, a frontier within
+// 3 m behind) end a narrow arm's exploration by the end-point rule at once; these tests
+// are about where the dead ends lead.
 void old_dead_end_rule(ExplorerConfig& c) {
+  c.behind_frontier_m = 0.0;
+  c.frontier_radius_m = 24.0;
+  c.dead_end_time_s = 1.0;
   c.min_frontier_cells = 6;
   c.frontier_every = 5;
   c.no_frontier_time_s = 1.0;
@@ -458,6 +463,58 @@ ExplorerDecision fly_to_home_route(Driver& d, const TMap& m) {
     dec = map_step(d, m, {20.0, -9.0}, 90.0 * kDeg, EndpointStatus::kOk);
   }
   return dec;
+}
+
+TEST(Explorer, AFrontierCloseBehindEndsTheWayAheadAtOnce) {
+  // Flying east along the stem from x = 4 m with the bar's north end unknown ahead (a
+  // frontier ahead, so the end-point rule would go on), and the stem's west end unknown
+  // 1.5 m behind: taken now, not come back for after the whole T.
+  for (const double behind_m : {0.0, 3.0}) {
+    TMap m;
+    m.set(19.0, 6.0, 21.0, 10.0, 255);
+    m.set(0.5, -1.0, 2.5, 1.0, 255);
+    ExplorerConfig c = map_config();
+    c.behind_frontier_m = behind_m;
+    Driver d = make_driver(c);
+    ExplorerDecision dec;
+    for (int i = 0; i < 20 && !dec.dead_end; ++i) dec = map_step(d, m, {4.0 + 0.02 * i, 0.0}, 0.0, EndpointStatus::kOk);
+    if (behind_m == 0.0) {
+      EXPECT_FALSE(dec.dead_end);
+      EXPECT_EQ(dec.mode, ExplorerMode::kExplore);
+      continue;
+    }
+    ASSERT_TRUE(dec.dead_end);
+    ASSERT_EQ(dec.mode, ExplorerMode::kReturn);
+    ASSERT_GE(dec.path_count, 1U);
+    EXPECT_NEAR(dec.path_m[dec.path_count - 1].x(), 2.5, 0.3);  // the west end's edge
+    ASSERT_TRUE(dec.goal_override);
+    EXPECT_LT(dec.goal_m.x(), 4.0);  // planned back west
+  }
+}
+
+TEST(Explorer, AtAFrontierSeenThroughOnTheWayTheNextOneIsTakenAtOnce) {
+  // The dead end at the bar's south end sends the explorer north to the unknown north end;
+  // a metre before it gets there the scans show the north end (rock at y = 10 m). At the
+  // frontier there is nothing on to commit to: the next frontier (none: home) at once,
+  // not a goal on into the rock beyond.
+  TMap m;
+  m.set(19.0, 6.0, 21.0, 10.0, 255);
+  Driver d = make_driver(map_config());
+  ExplorerDecision dec = fly_to_the_bars_end(d, m, false);
+  ASSERT_TRUE(dec.dead_end);
+  ASSERT_EQ(dec.mode, ExplorerMode::kReturn);
+  const double target_y = dec.path_m[dec.path_count - 1].y();
+  double y = -9.0;
+  for (; y <= target_y - 1.0 && dec.mode == ExplorerMode::kReturn; y += 0.2) {
+    dec = map_step(d, m, {20.0, y}, 90.0 * kDeg, EndpointStatus::kOk);
+  }
+  ASSERT_EQ(dec.mode, ExplorerMode::kReturn);
+  m.set(19.0, 6.0, 21.0, 10.0, 0);
+  dec = map_step(d, m, {20.0, target_y}, 90.0 * kDeg, EndpointStatus::kOk);
+  EXPECT_EQ(dec.mode, ExplorerMode::kHome);
+  EXPECT_EQ(d.explorer.frontiers_given_up(), 1U);
+  ASSERT_GE(dec.path_count, 1U);
+  EXPECT_LT(dec.path_m[dec.path_count - 1].y(), target_y);  // home lies south-west
 }
 
 TEST(Explorer, SwingingBackAndForthOnARouteIsNoProgress) {

@@ -71,6 +71,7 @@ void bind_pipeline_config(ConfigBinder& b, PipelineConfig& c, PolicyNames& polic
   b.add("explore.commit_time_s", &c.explorer.commit_time_s, 0.01, 600.0);
   b.add("explore.frontier_every", &c.explorer.frontier_every, uint32_t{1}, uint32_t{1000});
   b.add("explore.frontier_radius_m", &c.explorer.frontier_radius_m, 0.1, 1000.0);
+  b.add("explore.behind_frontier_m", &c.explorer.behind_frontier_m, 0.0, 1000.0);
   b.add("explore.branch_goal_m", &c.explorer.branch_goal_m, 0.1, 100.0);
   b.add("explore.arrive_m", &c.explorer.arrive_m, 0.05, 100.0);
   b.add("explore.revisit_m", &c.explorer.revisit_m, 0.1, 10000.0);
