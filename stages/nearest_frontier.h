@@ -20,8 +20,9 @@
 // plan (path_is_trail): the search keeps A*'s clearance, but where the vehicle hovers on a
 // one-voxel island of it (the ESDF's local maximum, all round it a few cm under
 // robot_radius_m) A* finds no way off; tb3_sandbox seed 1 held there from t 5.1 s to the
-// 900 s limit (25 Dec). The Explorer flies its own trail back then. While no route is known the vehicle holds
-// where it is (a goal override on itself), so the end-point rule never drives.
+// 900 s limit (25 Dec). The Explorer flies its own trail back then. While no route is
+// known the vehicle holds where it is (a goal override on itself), so the end-point rule
+// never drives.
 //
 // Thread-safety: one thread. step() is noexcept and allocation-free; create() allocates
 // the search's cells and the route.
