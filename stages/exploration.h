@@ -12,9 +12,10 @@
 //     space is explored already.
 // Dead end: no candidate, or the plan failing (status not kFound/kGoalMoved/kPartial), for
 // more than dead_end_time_s; or, with a map, no frontier (unknown next to known free) in
-// the half disc ahead for no_frontier_time_s; or, with the map search, the nearest
-// frontier by path nearer than behind_frontier_m and its route leaving backwards (taken
-// now, not come back for: FUEL's lesson that small frontiers left behind cost the most);
+// the half disc ahead for no_frontier_time_s; or, with the map search and
+// behind_frontier_m > 0 (off by default), the nearest frontier by path nearer than that and
+// its route leaving backwards (taken now, not come back for: FUEL's lesson that small
+// frontiers left behind cost the most);
 // or flying over its own old trail for revisit_m (a loop closed); or no progress
 // (< no_progress_m in no_progress_time_s).
 // RETURN: with a map and config.frontier set (the closed loop), a FrontierSearch through
@@ -94,11 +95,16 @@ struct ExplorerConfig {
   double frontier_ray_m = 25.0;          // with a map: how far branch rays look for unknown
   double frontier_radius_m = 6.0;        // with a map: frontier search ahead (see dead_end_time_s)
   // With the map search: a frontier nearer than this by path whose route leaves backwards
-  // (more than 90 degrees off the heading) is a dead end of the way ahead. 0: off. 3 m:
-  // 25 Dec, 12 worlds and maps x seeds 1-3, with the arrival check (start_return at a
-  // frontier seen through): tb3_sandbox 13.2 -> 12.3 s, the sum 2280.3 -> 2248.0 s.
-  // Costs one more map search every frontier_every-th step while exploring.
-  double behind_frontier_m = 3.0;
+  // (more than 90 degrees off the heading) is a dead end of the way ahead. 0: off (the
+  // default). 3 m in the simulator's closed loop: 25 Dec, 12 worlds and maps x seeds 1-3,
+  // with the arrival check (start_return at a frontier seen through): tb3_sandbox 13.2 ->
+  // 12.3 s, the sum 2280.3 -> 2248.0 s. Off because it turns the vehicle round into the
+  // scanner's blind sector, where A* calls never-observed space free: the closed loop's
+  // stopping envelope holds its vehicle there until it has looked, but a vehicle on DDS
+  // (`adit vehicle`, a real airframe) has no such envelope, and on small seed 2 it flew
+  // backwards into an unseen wall 2.6 s after its start. Costs one more map search every
+  // frontier_every-th step while exploring.
+  double behind_frontier_m = 0.0;
   uint32_t min_frontier_cells = 30;      // lattice hits (every 2nd map cell) that make a frontier
   uint32_t frontier_every = 2;           // steps between frontier searches
   double revisit_m = 15.0;               // flown over old trail this far: a loop closed

@@ -329,9 +329,9 @@ uint8_t tmap_value(const void* context, double x_m, double y_m) noexcept {
 // The dead-end rule of the tests below: a frontier ahead is 6 lattice cells (the 2 m wide
 // ends of the T's arms have 10) within 24 m, checked every 5th step, none for 1 s (or a
 // failing end-point for 1 s) is a dead end, and a frontier close behind is not. The closed
-// loop's defaults (30 cells within 6 m, every 2nd step, 0.3 s and 0.5 s, a frontier within
-// 3 m behind) end a narrow arm's exploration by the end-point rule at once; these tests
-// are about where the dead ends lead.
+// loop's defaults (30 cells within 6 m, every 2nd step, 0.3 s and 0.5 s) end a narrow arm's
+// exploration by the end-point rule at once; these tests are about where the dead ends
+// lead.
 void old_dead_end_rule(ExplorerConfig& c) {
   c.behind_frontier_m = 0.0;
   c.frontier_radius_m = 24.0;
