@@ -334,9 +334,16 @@ bool Explorer::start_route(const ExplorerInput& in, bool home) noexcept {
            : frontier_->search_frontier(in.map.context, in.map.value_at, p);
   if (r.status != FrontierStatus::kFound || r.path_count == 0) return false;
   const double z = home ? crumbs_[0].z() : in.pose.position_m.z();
-  const uint32_t n = std::min(r.path_count, static_cast<uint32_t>(path_.size()));
+  uint32_t n = std::min(r.path_count, static_cast<uint32_t>(path_.size()));
   for (uint32_t i = 0; i < n; ++i) {
     path_[i] = Eigen::Vector3d(frontier_->path()[i].x(), frontier_->path()[i].y(), z);
+  }
+  // The search ends at the first cell within 1 m of home; the route goes on to home itself
+  // (flown before, so flyable), as the baseline's does. Ended there, DONE came up to 1.7 m
+  // from home, and a vehicle slow at that moment ended its run there (tb3_sandbox seed 4,
+  // "home no" at 13.2 s, 25 Dec).
+  if (home && n < path_.size() && (path_[n - 1].head<2>() - crumbs_[0].head<2>()).norm() > 1e-6) {
+    path_[n++] = crumbs_[0];
   }
   route_count_ = n;
   route_unknown_dir_ = r.unknown_dir;

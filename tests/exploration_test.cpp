@@ -422,7 +422,8 @@ TEST(Explorer, WithAMapADeadEndLeadsToTheNearestFrontierThenHome) {
   ASSERT_TRUE(dec.dead_end);
   ASSERT_EQ(dec.mode, ExplorerMode::kHome);
   ASSERT_GE(dec.path_count, 2U);
-  EXPECT_LT((dec.path_m[dec.path_count - 1].head<2>() - Eigen::Vector2d(1.0, 0.0)).norm(), 1.0);
+  // The route ends at home itself, not at the search's last cell within 1 m of it.
+  EXPECT_LT((dec.path_m[dec.path_count - 1].head<2>() - Eigen::Vector2d(1.0, 0.0)).norm(), 1e-9);
   // Fly home along the route's points: done there, hovering over the start.
   const std::vector<Eigen::Vector3d> route(dec.path_m, dec.path_m + dec.path_count);
   for (std::size_t i = 1; i < route.size() && dec.mode == ExplorerMode::kHome; ++i) {
