@@ -64,11 +64,10 @@ struct ExplorerConfig {
   double breadcrumb_spacing_m = 0.5;
   uint32_t max_breadcrumbs = 16384;      // 8 km of trail at 0.5 m
   uint32_t max_junctions = 512;
-  // 0.5 s, not 1 s, with no_frontier_time_s 0.3 s (not 0.5 s) and frontier_radius_m 6 m (not
-  // 24 m), issue 16: the map search to the nearest frontier is where a dead end leads, so
-  // the sooner it is declared the less is flown on into mapped space. 25 Dec, 12 worlds
-  // and maps x seeds 1-3, the time summed: 2444.7 -> 2299.3 s (all three, with the
-  // vehicle's slide), and subt seed 3 fully explored.
+  // 0.5 s, not 1 s, with no_frontier_time_s 0.3 s (not 0.5 s), issue 16: the map search to
+  // the nearest frontier is where a dead end leads, so the sooner it is declared the less
+  // is flown on into mapped space. 25 Dec, 12 worlds and maps x 5 seeds, with the arrival
+  // rule: 2362.4 -> 2315.6 s summed.
   double dead_end_time_s = 0.5;
   double junction_merge_m = 3.0;         // an observation this close joins a junction
   double branch_merge_rad = 0.6;         // branches closer in direction are one
@@ -93,7 +92,13 @@ struct ExplorerConfig {
   // office 131.5 -> 120.2, small 90.5 -> 86.3, subt 705.8 -> 717.8, forest 80.0 -> 90.6 s.
   double no_frontier_time_s = 0.3;
   double frontier_ray_m = 25.0;          // with a map: how far branch rays look for unknown
-  double frontier_radius_m = 6.0;        // with a map: frontier search ahead (see dead_end_time_s)
+  // With a map: frontier search ahead (> scanner range). 6 m made the simulator's closed loop
+  // 2% quicker (2268.2 s against 2315.6 s, 5 seeds of 12 worlds and maps), but declared the
+  // first dead end within a second of the start, where all behind the vehicle is never
+  // observed and A* calls it free: a vehicle on DDS, without the closed loop's stopping
+  // envelope, flew back into an unseen wall in 2 of 3 runs of small seed 2 (12 m: 2 of 3;
+  // 24 m: 0 of 3, min clearance 0.55 m). 25 Dec.
+  double frontier_radius_m = 24.0;
   // With the map search: a frontier nearer than this by path whose route leaves backwards
   // (more than 90 degrees off the heading) is a dead end of the way ahead. 0: off (the
   // default). 3 m in the simulator's closed loop: 25 Dec, 12 worlds and maps x seeds 1-3,
