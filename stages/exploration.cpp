@@ -338,13 +338,10 @@ bool Explorer::start_route(const ExplorerInput& in, bool home) noexcept {
   for (uint32_t i = 0; i < n; ++i) {
     path_[i] = Eigen::Vector3d(frontier_->path()[i].x(), frontier_->path()[i].y(), z);
   }
-  // The search ends at the first cell within 1 m of home; the route goes on to home itself
-  // (flown before, so flyable), as the baseline's does. Ended there, DONE came up to 1.7 m
-  // from home, and a vehicle slow at that moment ended its run there (tb3_sandbox seed 4,
-  // "home no" at 13.2 s, 25 Dec).
-  if (home && n < path_.size() && (path_[n - 1].head<2>() - crumbs_[0].head<2>()).norm() > 1e-6) {
-    path_[n++] = crumbs_[0];
-  }
+  // As the baseline's: ended at the search's last cell, DONE came up to 1.7 m from home, and
+  // a vehicle slow at that moment ended its run there (tb3_sandbox seed 4, "home no" at
+  // 13.2 s, 25 Dec).
+  if (home) n = route_on_to_home(path_.data(), n, static_cast<uint32_t>(path_.size()), crumbs_[0]);
   route_count_ = n;
   route_unknown_dir_ = r.unknown_dir;
   // Progress is measured afresh on the new route; another target also restarts the clock.

@@ -91,11 +91,8 @@ bool NearestFrontierExplorer::route_home(const ExplorerInput& in) noexcept {
   const FrontierResult r = search_.search_goal(in.map.context, in.map.value_at, p, home_m_.head<2>());
   if (r.status != FrontierStatus::kFound || r.path_count == 0) return false;
   take_route(r, in.time_s, p);
-  // The search ends at the first cell within 1 m of home; the route goes on to home itself
-  // (flown before, so flyable), where DONE is judged.
-  if (route_count_ < route_.size() && (route_[route_count_ - 1] - home_m_.head<2>()).norm() > 1e-6) {
-    route_[route_count_++] = home_m_.head<2>();
-  }
+  route_count_ = route_on_to_home(route_.data(), route_count_, static_cast<uint32_t>(route_.size()),
+                                  Eigen::Vector2d(home_m_.head<2>()));
   return true;
 }
 

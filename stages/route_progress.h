@@ -89,4 +89,16 @@ Eigen::Vector2d route_point_ahead(const Point* route, uint32_t count, uint32_t n
   return route[count - 1].template head<2>();
 }
 
+// A search route home (FrontierSearch::search_goal) ends at the first traversable cell
+// within 1 m of home; the route goes on to home itself, flown before and so flyable, where
+// DONE is judged. Appends `home` unless the route already ends there or is full
+// (capacity points); returns the new count. count >= 1.
+template <typename Point>
+uint32_t route_on_to_home(Point* route, uint32_t count, uint32_t capacity, const Point& home) noexcept {
+  if (count < capacity && (route[count - 1].template head<2>() - home.template head<2>()).norm() > 1e-6) {
+    route[count++] = home;
+  }
+  return count;
+}
+
 }  // namespace adit

@@ -83,5 +83,20 @@ TEST(RouteProgress, PassesEveryPointWithinArrivalAndArrivesAtTheEnd) {
   EXPECT_NEAR(end.x(), 4.0, 1e-12);
 }
 
+TEST(RouteProgress, ARouteHomeGoesOnToHomeItselfUnlessItEndsThereOrIsFull) {
+  std::vector<Eigen::Vector3d> route = {{0, 0, 1}, {3.0, 0.4, 1}, {0, 0, 0}};
+  const Eigen::Vector3d home(3.5, 0.2, 1.5);
+  EXPECT_EQ(route_on_to_home(route.data(), 2, 3, home), 3U);
+  EXPECT_EQ(route[2], home);  // z too: the height of home
+  EXPECT_EQ(route_on_to_home(route.data(), 3, 3, home), 3U);  // ends there already
+  route[2] = {3.4, 0.2, 1.0};
+  EXPECT_EQ(route_on_to_home(route.data(), 3, 3, home), 3U);  // full: kept as it is
+  EXPECT_EQ(route[2], Eigen::Vector3d(3.4, 0.2, 1.0));
+  std::vector<Eigen::Vector2d> flat = {{0, 0}, {3.5, 0.2}, {0, 0}, {0, 0}};
+  EXPECT_EQ(route_on_to_home(flat.data(), 2, 4, Eigen::Vector2d(3.5, 0.2)), 2U);
+  EXPECT_EQ(route_on_to_home(flat.data(), 2, 4, Eigen::Vector2d(4.0, 0.2)), 3U);
+  EXPECT_EQ(flat[2], Eigen::Vector2d(4.0, 0.2));
+}
+
 }  // namespace
 }  // namespace adit
