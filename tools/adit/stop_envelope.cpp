@@ -63,11 +63,7 @@ bool disc_meets_unconfirmed(const FrameSlot& slot, const Eigen::Vector3d& p0, co
     const double ahead = std::sqrt(std::max(0.0, radius_m * radius_m - lateral * lateral));
     const Eigen::Vector3d q = centre + ahead * dir + lateral * side;
     const Index3 v = slot.frame.voxel_of(q);
-    if (!slot.occupancy.shape().contains(v)) {
-      if (!scan_looked_along(slot, (q - p0).head<2>())) return true;
-      continue;
-    }
-    const uint8_t value = slot.occupancy.at(v);
+    const uint8_t value = slot.occupancy.shape().contains(v) ? slot.occupancy.at(v) : kMapUnknown;
     if (value == kMapUnknown ? !scan_looked_along(slot, (q - p0).head<2>()) : value > kTentativeOccupancy) return true;
   }
   return false;

@@ -5,11 +5,13 @@
 // braking so that it can stop at the path's end (v <= sqrt(2 a d)) and slowing for the
 // bends ahead (see corner_deviation_m); yaw turns towards the direction of motion at a
 // limited rate (when still, towards where the path leads). Collisions are judged against
-// the ground truth: see collides(). A stopping envelope (set_stop_envelope: how far the vehicle's own map is
-// free in each direction from a point) caps the speed in the direction it wants to fly so
-// that it can always brake to a stop before the map's walls (v <= sqrt(2 a d)): a plan
-// replaced by one that turns back, or a failed plan, never leaves it coasting into a wall. Thread-safety: one thread. set_path() and step() are noexcept and
-// allocation-free (the path buffer is sized in create()).
+// the ground truth: see collides(). A stopping envelope (set_stop_envelope: how far the
+// vehicle's own map is free in each direction from a point) caps the speed in the direction
+// it wants to fly so that it can always brake to a stop before the map's walls
+// (v <= sqrt(2 a d)): a plan replaced by one that turns back, or a failed plan, never leaves
+// it coasting into a wall; with no room at all that way it slides (slide_velocity).
+// Thread-safety: one thread. set_path() and step() are noexcept and allocation-free (the
+// path buffer is sized in create()).
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -77,8 +79,9 @@ class Vehicle {
   // from the envelope (max_speed_mps without one).
   double stop_speed_cap(const Eigen::Vector2d& dir) const noexcept;
   // The velocity (m/s) flown when the envelope leaves no room towards the pursuit target
-  // (unit `wanted`): its part along the open direction nearest to it, as a safety filter
-  // keeps what of a command it can, no faster than speed_mps nor that direction's cap; zero
+  // (unit `wanted`): along the open direction within 90 degrees of it that makes the most
+  // speed good along it (no faster than speed_mps nor that direction's cap), with its
+  // projection on that direction, as a safety filter keeps what of a command it can; zero
   // when no open direction lies within 90 degrees. A plan along a wall the vehicle is
   // already too near is flown along the wall, not held at it for ever: at a bend of subt
   // seed 3 (t 284.8 s, 25 Dec) both explorers hovered there until they gave up the two
