@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <functional>
+#include <limits>
 #include <new>
 #include <vector>
 
@@ -280,6 +281,17 @@ TEST(Explorer, BadConfigNamesTheField) {
   e = Explorer::create(c);
   ASSERT_FALSE(e);
   EXPECT_NE(e.error().message.find("window_cells"), std::string::npos) << e.error().message;
+  // The close-behind rule: 0 is off, a negative or non-finite distance is refused by name.
+  for (const double bad : {-1.0, std::nan(""), std::numeric_limits<double>::infinity()}) {
+    c = ExplorerConfig{};
+    c.behind_frontier_m = bad;
+    e = Explorer::create(c);
+    ASSERT_FALSE(e) << bad;
+    EXPECT_NE(e.error().message.find("behind_frontier_m"), std::string::npos) << e.error().message;
+  }
+  c = ExplorerConfig{};
+  c.behind_frontier_m = 0.0;
+  EXPECT_TRUE(Explorer::create(c));
 }
 
 TEST(Explorer, StepDoesNotAllocateAndIgnoresBadPoses) {
